@@ -1,0 +1,271 @@
+"""Meshing and sparse assembly of one component: the stationary structure, or one blade.
+
+A component holds matrices on its full nodal DOFs (six per node: x, y, z, rx, ry, rz) in
+its own coordinates — global axes for the stationary structure, the rotating frame at
+azimuth 0 for a blade (origin at the hub, spinning about ``axis``). Constraints (supports,
+rigid links, hub attachments) are applied afterwards by :mod:`fem.constraints`.
+SI units: m, kg, N, s, rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from fem import beam
+
+DOFS_PER_NODE = 6
+
+
+class StructureError(ValueError):
+    """A structure that cannot be analysed; ``key`` names the model-file key at fault."""
+
+    def __init__(self, key: str, reason: str):
+        self.key = key
+        self.reason = reason
+        super().__init__(f"{key}: {reason}" if key else reason)
+
+
+@dataclass(frozen=True)
+class BeamElements:
+    """Element data, one entry per element (arrays of shape (nel,) unless stated)."""
+    node1: np.ndarray          # node indices (int)
+    node2: np.ndarray
+    frames: np.ndarray         # (nel, 3, 3), rows = local axes in component coordinates
+    length: np.ndarray         # m
+    EA: np.ndarray             # N
+    EIy: np.ndarray            # N m²
+    EIz: np.ndarray            # N m²
+    GJ: np.ndarray             # N m²
+    mass_per_length: np.ndarray  # kg/m
+    cg_y: np.ndarray           # m
+    cg_z: np.ndarray           # m
+    torsional_inertia: np.ndarray  # kg m (per length, about the mass centre)
+    polar_radius_sq: np.ndarray    # m², (Iy + Iz)/A
+
+    @property
+    def count(self) -> int:
+        return len(self.length)
+
+    def dofs(self) -> np.ndarray:
+        """(nel, 12) component DOF indices of each element."""
+        base = np.arange(DOFS_PER_NODE)
+        return np.hstack([self.node1[:, None] * DOFS_PER_NODE + base,
+                          self.node2[:, None] * DOFS_PER_NODE + base])
+
+
+@dataclass(frozen=True)
+class Component:
+    """Assembled matrices of one component on its full nodal DOFs.
+
+    ``coriolis``, ``softening`` and ``centrifugal`` are the rotating-frame terms at unit
+    spin speed (G = Ω·coriolis, K_Ω = Ω²·softening, f_c = Ω²·centrifugal); they are zero
+    for a component with no spin ``axis``.
+    """
+    node_names: tuple[str, ...]
+    positions: np.ndarray      # (n, 3), m
+    mass: sp.csr_matrix
+    stiffness: sp.csr_matrix
+    damping: sp.csr_matrix
+    coriolis: sp.csr_matrix
+    softening: sp.csr_matrix
+    centrifugal: np.ndarray
+    elements: BeamElements
+    axis: np.ndarray | None = None
+
+    @property
+    def size(self) -> int:
+        return DOFS_PER_NODE * len(self.node_names)
+
+    def index(self, node: str) -> int:
+        return self.node_names.index(node)
+
+
+def mesh_beams(nodes: dict, beams, sections, key_prefix="beams"):
+    """Subdivide every beam into its elements.
+
+    Returns (node_names, positions, elements) where intermediate nodes are named
+    ``"<beam>:<j>"`` (``<beam>`` the beam's name or ``beams[i]``).
+    """
+    names = list(nodes)
+    positions = [np.asarray(nodes[n], dtype=float) for n in names]
+    index = {n: i for i, n in enumerate(names)}
+    rows = []
+    for i, b in enumerate(beams):
+        label = b.name or f"{key_prefix}[{i + 1}]"
+        p1, p2 = positions[index[b.start]], positions[index[b.end]]
+        chain = [index[b.start]]
+        for j in range(1, b.elements):
+            names.append(f"{label}:{j}")
+            positions.append(p1 + (p2 - p1) * j / b.elements)
+            chain.append(len(names) - 1)
+        chain.append(index[b.end])
+        up = None if b.up is None else np.asarray(b.up, dtype=float)
+        for a, c in zip(chain[:-1], chain[1:]):
+            rows.append((a, c, sections[b.section], up))
+    positions = np.array(positions, dtype=float).reshape(-1, 3)
+    return tuple(names), positions, _element_data(rows, positions)
+
+
+def _element_data(rows, positions) -> BeamElements:
+    n1 = np.array([r[0] for r in rows], dtype=int)
+    n2 = np.array([r[1] for r in rows], dtype=int)
+    secs = [r[2] for r in rows]
+    if rows:
+        ups = np.array([_up_vector(positions[a], positions[b], up) for a, b, _, up in rows])
+        frames = beam.element_frames(positions[n1], positions[n2], ups)
+    else:
+        frames = np.zeros((0, 3, 3))
+
+    def prop(f):
+        return np.array([f(s) for s in secs], dtype=float)
+
+    return BeamElements(
+        node1=n1, node2=n2, frames=frames,
+        length=np.linalg.norm(positions[n2] - positions[n1], axis=1) if rows else np.zeros(0),
+        EA=prop(lambda s: s.material.E * s.A), EIy=prop(lambda s: s.material.E * s.Iy),
+        EIz=prop(lambda s: s.material.E * s.Iz), GJ=prop(lambda s: s.material.G * s.J),
+        mass_per_length=prop(lambda s: s.mass_per_length),
+        cg_y=prop(lambda s: s.cg_offset[0]), cg_z=prop(lambda s: s.cg_offset[1]),
+        torsional_inertia=prop(lambda s: s.torsional_inertia),
+        polar_radius_sq=prop(lambda s: (s.Iy + s.Iz) / s.A),
+    )
+
+
+def _up_vector(p1, p2, up):
+    if up is not None:
+        return up
+    along = (p2 - p1) / np.linalg.norm(p2 - p1)
+    return np.array([0.0, 1.0, 0.0]) if abs(along[2]) > 1.0 - 1e-9 else np.array([0.0, 0.0, 1.0])
+
+
+def scatter(element_matrices: np.ndarray, element_dofs: np.ndarray, size: int) -> sp.csr_matrix:
+    """Sparse sum of (nel, k, k) element matrices at their (nel, k) DOF indices."""
+    rows = np.repeat(element_dofs, element_dofs.shape[1], axis=1).ravel()
+    cols = np.tile(element_dofs, (1, element_dofs.shape[1])).ravel()
+    return sp.csr_matrix((element_matrices.ravel(), (rows, cols)), shape=(size, size))
+
+
+def scatter_vector(element_vectors: np.ndarray, element_dofs: np.ndarray, size: int) -> np.ndarray:
+    out = np.zeros(size)
+    np.add.at(out, element_dofs.ravel(), element_vectors.ravel())
+    return out
+
+
+def beam_matrices(elements: BeamElements, size: int):
+    """Global mass and elastic stiffness of all beam elements (sparse, component DOFs)."""
+    if elements.count == 0:
+        empty = sp.csr_matrix((size, size))
+        return empty, empty
+    e = elements
+    K = beam.to_global(beam.local_stiffness(e.length, e.EA, e.EIy, e.EIz, e.GJ), e.frames)
+    M = beam.to_global(beam.local_mass(e.length, e.mass_per_length, e.cg_y, e.cg_z,
+                                       e.torsional_inertia), e.frames)
+    dofs = e.dofs()
+    return scatter(M, dofs, size), scatter(K, dofs, size)
+
+
+def point_mass_blocks(mass, inertia, frame=None):
+    """6×6 mass matrix of a lumped mass: diagonal in ``frame`` (rows = axes; default global)."""
+    Q = np.eye(3) if frame is None else np.asarray(frame)
+    block = np.zeros((6, 6))
+    block[:3, :3] = Q.T @ np.diag(mass) @ Q
+    block[3:, 3:] = Q.T @ np.diag(inertia) @ Q
+    return block
+
+
+def rotating_point_mass(block, position, axis):
+    """Unit-speed rotating-frame terms (G1, K1, f1) of a lumped mass (6×6 ``block``).
+
+    Translation (mass matrix Mt at position x): G1 = Mt ã + ã Mt, K1 = ãᵀ Mt ã, f1 = ãᵀ Mt ã x.
+    Rotation (inertia J, small rotation θ, body rate ω + ω̃θ + θ̇ + second-order terms, kept
+    to second order in θ): G1 = J ã + ã J − skew(J a), stiffness contribution
+    −[ãᵀ J ã + sym(J a aᵀ) − (aᵀ J a) I] (a softening K1 of that sign), static moment ãᵀ J a.
+    Checked against the free symmetric top (``docs/theory.md``).
+    """
+    a = np.asarray(axis, dtype=float)
+    spin = beam._skew(a)
+    Mt, J = block[:3, :3], block[3:, 3:]
+    G1, K1, f1 = np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)
+    G1[:3, :3] = Mt @ spin + spin @ Mt
+    K1[:3, :3] = spin.T @ Mt @ spin
+    f1[:3] = spin.T @ Mt @ spin @ np.asarray(position, dtype=float)
+    Ja = J @ a
+    G1[3:, 3:] = J @ spin + spin @ J - beam._skew(Ja)
+    K1[3:, 3:] = spin.T @ J @ spin + 0.5 * (np.outer(Ja, a) + np.outer(a, Ja)) - (a @ Ja) * np.eye(3)
+    f1[3:] = spin.T @ Ja
+    return G1, K1, f1
+
+
+def spring_blocks(k, c):
+    """12×12 stiffness and damping of a six-DOF spring between two nodes (u_a − u_b)."""
+    def pair(values):
+        d = np.diag(np.asarray(values, dtype=float))
+        return np.block([[d, -d], [-d, d]])
+    return pair(k), pair(c)
+
+
+def assemble_component(nodes: dict, beams, sections, masses=(), springs=(), axis=None,
+                       key_prefix="") -> Component:
+    """Mesh and assemble one component.
+
+    ``nodes`` maps names to positions (m); ``beams``, ``masses`` and ``springs`` are the model
+    dataclasses (:class:`whirlmb.model.Beam`, ``PointMass``, ``Spring``); ``axis`` (unit,
+    through the origin) makes it a rotating component with unit-speed rotating terms.
+    """
+    names, positions, elements = mesh_beams(nodes, beams, sections, key_prefix + "beams")
+    size = DOFS_PER_NODE * len(names)
+    M, K = beam_matrices(elements, size)
+    index = {n: i for i, n in enumerate(names)}
+    extra_M, extra_K, extra_C = [], [], []
+    G1 = sp.csr_matrix((size, size))
+    K1 = sp.csr_matrix((size, size))
+    f1 = np.zeros(size)
+    if axis is not None and elements.count:
+        e = elements
+        g, k1, f = beam.rotating_matrices(positions[e.node1], positions[e.node2], e.frames,
+                                          e.length, e.mass_per_length, e.cg_y, e.cg_z, axis)
+        dofs = e.dofs()
+        G1, K1, f1 = scatter(g, dofs, size), scatter(k1, dofs, size), scatter_vector(f, dofs, size)
+    lumped_G, lumped_K = [], []
+    for pm in masses:
+        i = index[pm.node]
+        block = point_mass_blocks(pm.mass, pm.inertia)
+        dofs = _node_dofs(i)
+        extra_M.append((block, dofs))
+        if axis is not None:
+            g, k1, f = rotating_point_mass(block, positions[i], axis)
+            lumped_G.append((g, dofs))
+            lumped_K.append((k1, dofs))
+            f1[dofs] += f
+    for s in springs:
+        ks, cs = spring_blocks(s.k, s.c)
+        if s.node_b is None:
+            dofs = _node_dofs(index[s.node_a])
+            extra_K.append((ks[:6, :6], dofs))
+            extra_C.append((cs[:6, :6], dofs))
+        else:
+            dofs = np.concatenate([_node_dofs(index[s.node_a]), _node_dofs(index[s.node_b])])
+            extra_K.append((ks, dofs))
+            extra_C.append((cs, dofs))
+    M = M + _sum_blocks(extra_M, size)
+    K = K + _sum_blocks(extra_K, size)
+    C = _sum_blocks(extra_C, size)
+    G1 = G1 + _sum_blocks(lumped_G, size)
+    K1 = K1 + _sum_blocks(lumped_K, size)
+    return Component(names, positions, M.tocsr(), K.tocsr(), C.tocsr(), G1.tocsr(), K1.tocsr(),
+                     f1, elements, None if axis is None else np.asarray(axis, dtype=float))
+
+
+def _node_dofs(i: int) -> np.ndarray:
+    return DOFS_PER_NODE * i + np.arange(DOFS_PER_NODE)
+
+
+def _sum_blocks(blocks, size) -> sp.csr_matrix:
+    if not blocks:
+        return sp.csr_matrix((size, size))
+    mats = np.array([b for b, _ in blocks])
+    dofs = np.array([d for _, d in blocks])
+    return scatter(mats, dofs, size)

@@ -1,0 +1,269 @@
+"""3D Euler-Bernoulli beam element kernels (2 nodes, 12 DOF), vectorised over elements.
+
+DOFs per node are ``ux, uy, uz, rx, ry, rz``; element DOFs are node 1 = 0..5, node 2 = 6..11.
+In the local frame (x from node 1 to node 2, y and z from an ``up`` vector) the axial
+displacement u and the torsion angle θx interpolate linearly; the transverse displacements
+v (local y) and w (local z) interpolate by cubic Hermite polynomials in ξ = x/L ∈ [0, 1]
+with the nodal slopes θz = dv/dx and θy = −dw/dx:
+
+    H1 = 1 − 3ξ² + 2ξ³,  H2 = L(ξ − 2ξ² + ξ³),  H3 = 3ξ² − 2ξ³,  H4 = L(ξ³ − ξ²),
+    v = H1 v1 + H2 θz1 + H3 v2 + H4 θz2,   w = H1 w1 − H2 θy1 + H3 w2 − H4 θy2.
+
+Element matrices are integrals over the element of products of these maps, evaluated by
+Gauss-Legendre quadrature with enough points to be exact for the polynomial degree of each
+integrand.  The mass centre of a section may be offset from the elastic axis by
+(0, cg_y, cg_z) (local axes); its linearised displacement u + θ × e couples bending and
+torsion in the mass and rotating-frame matrices.  Rotating-frame terms follow from the
+kinetic energy ½∫ m |u̇ + ω × (x_c + u)|² dx of a structure spinning about an axis through
+the origin.  SI units throughout (m, N, kg, s, rad).
+"""
+import numpy as np
+
+PARALLEL_TOLERANCE = 1e-6  # |x × up| / |up| below this: up is "parallel" to the element
+
+# Local DOF indices of the interpolated fields.
+AXIAL_DOFS = np.array([0, 6])           # u1, u2
+TORSION_DOFS = np.array([3, 9])         # θx1, θx2
+V_DOFS = np.array([1, 5, 7, 11])        # v1, θz1, v2, θz2
+W_DOFS = np.array([2, 4, 8, 10])        # w1, θy1, w2, θy2
+W_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])  # w-plane Hermite signs, since θy = −w'
+
+# Quadrature point counts (n-point Gauss is exact for polynomial degree 2n − 1).
+STIFFNESS_POINTS = 2   # u'², θx'² degree 0; v''², w''² degree 2
+GEOMETRIC_POINTS = 3   # linear P times v'², w'² (degree 4): degree 5
+MASS_POINTS = 4        # cubic N_c times cubic N_c: degree 6 (also x_c·N_c, degree 4)
+
+
+def _elementwise(*arrays):
+    """Float arrays broadcast to a common (nel,) shape."""
+    return np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in arrays))
+
+
+def _skew(vectors):
+    """Cross-product matrices (..., 3, 3): skew(a) @ b = a × b."""
+    a = np.asarray(vectors, dtype=float)
+    zero = np.zeros(a.shape[:-1])
+    return np.stack([np.stack([zero, -a[..., 2], a[..., 1]], -1),
+                     np.stack([a[..., 2], zero, -a[..., 0]], -1),
+                     np.stack([-a[..., 1], a[..., 0], zero], -1)], -2)
+
+
+def _gram(coefficient, maps):
+    """Pointwise c Bᵀ B, (npts, nel, 12, 12), for c (npts, nel) and B (npts, nel, k, 12)."""
+    return np.einsum('pn,pnki,pnkj->pnij', coefficient, maps, maps)
+
+
+def _integrate(length, weights, integrand):
+    """∫_0^L f dx ≈ L Σ w_p f(ξ_p) for f (npts, nel, ...)."""
+    scale = np.asarray(weights)[:, None] * np.asarray(length)[None, :]
+    return np.einsum('pn,pn...->n...', scale, integrand)
+
+
+def gauss_points(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre abscissae xi in [0,1] and weights summing to 1."""
+    abscissae, weights = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (abscissae + 1.0), 0.5 * weights
+
+
+def _hermite(length, xi):
+    """Cubic Hermite functions H1..H4 and their first and second x-derivatives,
+    each (npts, nel, 4); length in m."""
+    s, L = np.broadcast_arrays(np.asarray(xi, dtype=float)[:, None], length[None, :])
+    values = np.stack([1 - 3 * s**2 + 2 * s**3, L * (s - 2 * s**2 + s**3),
+                       3 * s**2 - 2 * s**3, L * (s**3 - s**2)], -1)
+    slopes = np.stack([(6 * s**2 - 6 * s) / L, 1 - 4 * s + 3 * s**2,
+                       (6 * s - 6 * s**2) / L, 3 * s**2 - 2 * s], -1)
+    curvatures = np.stack([(12 * s - 6) / L**2, (6 * s - 4) / L,
+                           (6 - 12 * s) / L**2, (6 * s - 2) / L], -1)
+    return values, slopes, curvatures
+
+
+def _linear(length, xi):
+    """Linear functions (1 − ξ, ξ) and their x-derivatives, each (npts, nel, 2)."""
+    s, L = np.broadcast_arrays(np.asarray(xi, dtype=float)[:, None], length[None, :])
+    return np.stack([1 - s, s], -1), np.stack([-1 / L, 1 / L], -1)
+
+
+def shape_functions(length, xi) -> tuple[np.ndarray, np.ndarray]:
+    """length (nel,) in m, xi (npts,). Returns N_t, N_r, both (npts, nel, 3, 12): the local
+    translations (u, v, w) of the beam axis (m) and the local rotations (θx, θy, θz) (rad)
+    at xi, as linear maps of the 12 local element DOFs."""
+    (length,) = _elementwise(length)
+    hermite, hermite_slopes, _ = _hermite(length, xi)
+    linear, _ = _linear(length, xi)
+    shape = hermite.shape[:2] + (3, 12)
+    translations, rotations = np.zeros(shape), np.zeros(shape)
+    translations[:, :, 0, AXIAL_DOFS] = linear
+    translations[:, :, 1, V_DOFS] = hermite
+    translations[:, :, 2, W_DOFS] = hermite * W_SIGNS
+    rotations[:, :, 0, TORSION_DOFS] = linear
+    rotations[:, :, 1, W_DOFS] = -hermite_slopes * W_SIGNS   # θy = −w'
+    rotations[:, :, 2, V_DOFS] = hermite_slopes              # θz = v'
+    return translations, rotations
+
+
+def shape_derivatives(length, xi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """d/dx of the axis translations (npts,nel,3,12): (u', v', w') (dimensionless);
+    d/dx of the torsion angle (npts,nel,12): θx' (rad/m);
+    curvatures (npts,nel,2,12): (v'', w'') (1/m)."""
+    (length,) = _elementwise(length)
+    _, hermite_slopes, hermite_curvatures = _hermite(length, xi)
+    _, linear_slopes = _linear(length, xi)
+    npts_nel = linear_slopes.shape[:2]
+    slopes = np.zeros(npts_nel + (3, 12))
+    slopes[:, :, 0, AXIAL_DOFS] = linear_slopes
+    slopes[:, :, 1, V_DOFS] = hermite_slopes
+    slopes[:, :, 2, W_DOFS] = hermite_slopes * W_SIGNS
+    twist_rate = np.zeros(npts_nel + (12,))
+    twist_rate[:, :, TORSION_DOFS] = linear_slopes
+    curvatures = np.zeros(npts_nel + (2, 12))
+    curvatures[:, :, 0, V_DOFS] = hermite_curvatures
+    curvatures[:, :, 1, W_DOFS] = hermite_curvatures * W_SIGNS
+    return slopes, twist_rate, curvatures
+
+
+def _default_up(axes_x):
+    """Global z, or global y for elements along z, (nel, 3)."""
+    along_z = np.linalg.norm(np.cross(axes_x, [0.0, 0.0, 1.0]), axis=1) < PARALLEL_TOLERANCE
+    return np.where(along_z[:, None], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0])
+
+
+def element_frames(node1, node2, up) -> np.ndarray:
+    """node1, node2 (nel,3) global positions (m), up (nel,3) or (3,) (need not be unit nor
+    exactly perpendicular). Returns R (nel,3,3) whose ROWS are the unit local x, y, z axes in
+    global coordinates: x = (node2−node1)/L; z = normalise(x × up); y = z × x (so local y
+    lies in the plane of x and up, on up's side). Raise ValueError if up is (nearly) parallel
+    to x (|x × up| <= PARALLEL_TOLERANCE |up|, which includes up = 0) or an element has
+    zero length.
+    If up is None, or its row for an element is None or NaN, use global z, or global y when
+    the element is along z."""
+    node1, node2 = np.atleast_2d(node1).astype(float), np.atleast_2d(node2).astype(float)
+    span = node2 - node1
+    length = np.linalg.norm(span, axis=1)
+    if np.any(length <= 0.0):
+        raise ValueError('element_frames: zero-length element')
+    axes_x = span / length[:, None]
+    defaults = _default_up(axes_x)
+    if up is None:
+        up = defaults
+    else:
+        if isinstance(up, (list, tuple)) and any(row is None for row in up):
+            up = [[np.nan] * 3 if row is None else row for row in up]
+        up = np.broadcast_to(np.asarray(up, dtype=float), axes_x.shape)
+        up = np.where(np.isnan(up).any(axis=1)[:, None], defaults, up)
+    axes_z = np.cross(axes_x, up)
+    norm_z = np.linalg.norm(axes_z, axis=1)
+    bad = norm_z <= PARALLEL_TOLERANCE * np.linalg.norm(up, axis=1)  # also catches up = 0
+    if np.any(bad):
+        raise ValueError(f'element_frames: up is (nearly) parallel to elements {np.flatnonzero(bad)}')
+    axes_z /= norm_z[:, None]
+    return np.stack([axes_x, np.cross(axes_z, axes_x), axes_z], axis=1)
+
+
+def transformation(R) -> np.ndarray:
+    """(nel,12,12) block-diagonal of R four times: q_local = T q_global."""
+    R = np.asarray(R, dtype=float)
+    T = np.zeros(R.shape[:-2] + (12, 12))
+    for block in range(4):
+        T[..., 3 * block:3 * block + 3, 3 * block:3 * block + 3] = R
+    return T
+
+
+def to_global(matrices_local, R) -> np.ndarray:
+    """Tᵀ A T for local element matrices A (nel,12,12)."""
+    T = transformation(R)
+    return np.swapaxes(T, -1, -2) @ matrices_local @ T
+
+
+def vector_to_global(vectors_local, R) -> np.ndarray:
+    """Tᵀ f for local element vectors f (nel,12)."""
+    return np.einsum('nji,nj->ni', transformation(R), vectors_local)
+
+
+def local_stiffness(length, EA, EIy, EIz, GJ) -> np.ndarray:
+    """Elastic stiffness (nel,12,12): ∫ EA u'² + EIz v''² + EIy w''² + GJ θx'² dx, with
+    length in m, EA in N, EIy, EIz in N m² (Iy about local y governs w, Iz about local z
+    governs v), GJ in N m². By quadrature of the strain-displacement maps."""
+    length, EA, EIy, EIz, GJ = _elementwise(length, EA, EIy, EIz, GJ)
+    xi, weights = gauss_points(STIFFNESS_POINTS)
+    slopes, twist_rate, curvatures = shape_derivatives(length, xi)
+    ones = np.ones((len(xi), 1))
+    integrand = (_gram(ones * EA, slopes[:, :, 0:1]) + _gram(ones * EIz, curvatures[:, :, 0:1])
+                 + _gram(ones * EIy, curvatures[:, :, 1:2]) + _gram(ones * GJ, twist_rate[:, :, None]))
+    return _integrate(length, weights, integrand)
+
+
+def mass_centre_shape(length, xi, cg_y, cg_z) -> np.ndarray:
+    """(npts,nel,3,12): local displacement (m) of the section's mass centre, which sits at
+    (0, cg_y, cg_z) (m) from the elastic axis in local axes: u_c = u_axis + θ × e
+    (linearised), i.e. N_c = N_t − skew(e) N_r."""
+    length, cg_y, cg_z = _elementwise(length, cg_y, cg_z)
+    translations, rotations = shape_functions(length, xi)
+    offset = np.stack([np.zeros_like(cg_y), cg_y, cg_z], -1)
+    return translations - _skew(offset) @ rotations
+
+
+def local_mass(length, mass_per_length, cg_y, cg_z, torsional_inertia) -> np.ndarray:
+    """Consistent mass (nel,12,12): ∫ m N_cᵀ N_c dx + ∫ I_x N_θxᵀ N_θx dx, with m the mass
+    per length (kg/m) taken at the mass centre offset (cg_y, cg_z) (m), and
+    torsional_inertia I_x the polar mass moment of inertia per length about the MASS CENTRE
+    (kg m), i.e. m·r_g². No bending rotary inertia (Euler–Bernoulli)."""
+    length, m, cg_y, cg_z, inertia = _elementwise(length, mass_per_length, cg_y, cg_z,
+                                                  torsional_inertia)
+    xi, weights = gauss_points(MASS_POINTS)
+    centre_maps = mass_centre_shape(length, xi, cg_y, cg_z)
+    _, rotations = shape_functions(length, xi)
+    ones = np.ones((len(xi), 1))
+    integrand = _gram(ones * m, centre_maps) + _gram(ones * inertia, rotations[:, :, 0:1])
+    return _integrate(length, weights, integrand)
+
+
+def local_geometric_stiffness(length, axial_force_1, axial_force_2, polar_radius_sq) -> np.ndarray:
+    """Geometric stiffness (nel,12,12) of an axial force P(x) (N, tension positive) varying
+    linearly from axial_force_1 at node 1 to axial_force_2 at node 2:
+    ∫ P (u'² + v'² + w'²) dx + ∫ P r_p² θx'² dx, with r_p² = (Iy+Iz)/A (m²), from the
+    Green–Lagrange strain (u'² kept: it stiffens a centrifugally loaded bar)."""
+    length, force_1, force_2, radius_sq = _elementwise(length, axial_force_1, axial_force_2,
+                                                       polar_radius_sq)
+    xi, weights = gauss_points(GEOMETRIC_POINTS)
+    slopes, twist_rate, _ = shape_derivatives(length, xi)
+    force = (1 - xi)[:, None] * force_1 + xi[:, None] * force_2
+    integrand = _gram(force, slopes) + _gram(force * radius_sq, twist_rate[:, :, None])
+    return _integrate(length, weights, integrand)
+
+
+def rotating_matrices(node1, node2, R, length, mass_per_length, cg_y, cg_z, axis):
+    """Rotating-frame inertial terms for unit spin speed (1 rad/s) about the unit vector
+    `axis` (3,) through the ORIGIN of the coordinates node1/node2 (m) are given in (the hub).
+    Returns (G1, K1, f1) in GLOBAL element coordinates, (nel,12,12), (nel,12,12), (nel,12):
+    G = Ω G1 (Coriolis, skew, kg/s per rad/s), K_Ω = Ω² K1 (centrifugal softening, symmetric
+    PSD, SUBTRACTED from the stiffness), f_c = Ω² f1 (centrifugal load, N per (rad/s)²):
+        G1 = 2 ∫ m N_gᵀ ã N_g dx,  K1 = ∫ m N_gᵀ ãᵀã N_g dx,  f1 = ∫ m N_gᵀ ãᵀã x_c dx,
+    ã the cross-product matrix of axis, N_g = Rᵀ N_c T the global mass-centre displacement
+    as a map of the global element DOFs, x_c the global position of the mass centre.
+    From KE = ½∫ m |u̇ + ω × (x_c + u)|² dx: M ü + G u̇ + (K − K_Ω) u = f_c."""
+    length, m, cg_y, cg_z = _elementwise(length, mass_per_length, cg_y, cg_z)
+    node1, node2, R = (np.asarray(a, dtype=float) for a in (node1, node2, R))
+    xi, weights = gauss_points(MASS_POINTS)
+    R_transposed = np.swapaxes(R, -1, -2)
+    global_maps = R_transposed @ mass_centre_shape(length, xi, cg_y, cg_z) @ transformation(R)
+    offset = np.stack([np.zeros_like(cg_y), cg_y, cg_z], -1)
+    centre_offset = np.einsum('nij,nj->ni', R_transposed, offset)
+    centres = (node1 + centre_offset)[None] + xi[:, None, None] * (node2 - node1)[None]
+    spin = _skew(axis)
+    spin_sq = spin.T @ spin
+    mass_maps = m[None, :, None, None] * global_maps
+    G1 = 2 * _integrate(length, weights, np.swapaxes(mass_maps, -1, -2) @ spin @ global_maps)
+    K1 = _integrate(length, weights, np.swapaxes(mass_maps, -1, -2) @ spin_sq @ global_maps)
+    f1 = _integrate(length, weights, np.einsum('pnki,kl,pnl->pni', mass_maps, spin_sq, centres))
+    return G1, K1, f1
+
+
+def axial_end_forces(local_displacements, local_loads, local_stiffness_matrices) -> tuple[np.ndarray, np.ndarray]:
+    """From element local DOFs q (nel,12), the element's consistent local load vector f
+    (nel,12) and local stiffness K (nel,12,12): element end forces F = K q − f (N); returns the
+    axial force (N, tension positive) at node 1 (= −F[0]) and node 2 (= F[6]). Exact at the
+    nodes for a uniform bar under distributed axial load (1D superconvergence)."""
+    end_forces = (np.einsum('nij,nj->ni', local_stiffness_matrices, local_displacements)
+                  - local_loads)
+    return -end_forces[:, 0], end_forces[:, 6]

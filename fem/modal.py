@@ -1,0 +1,135 @@
+"""Eigen-analysis: undamped and damped modes, state-space poles, MAC and mode tracking.
+
+Dense LAPACK through :mod:`scipy.linalg`; a singular mass matrix (DOFs with stiffness but
+no inertia) is handled by the generalised eigenproblem, whose infinite eigenvalues are
+dropped. Frequencies in Hz, poles in 1/s (real part) and rad/s (imaginary part).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+from scipy.optimize import linear_sum_assignment
+
+
+def _dense(a) -> np.ndarray:
+    return np.asarray(a.toarray() if hasattr(a, "toarray") else a, dtype=float)
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Undamped modes: natural frequencies (Hz, ascending) and mass-normalised shapes (columns)."""
+    frequency_hz: np.ndarray
+    shapes: np.ndarray
+
+    @property
+    def angular_frequency(self) -> np.ndarray:
+        """rad/s."""
+        return 2.0 * np.pi * self.frequency_hz
+
+
+@dataclass(frozen=True)
+class Poles:
+    """Eigenvalues ``s`` of ``M q'' + C q' + K q = 0`` with their (displacement-part) shapes.
+
+    Sorted by |Im s| then Re s. ``frequency_hz = |Im s|/2π``, ``damping_ratio = −Re s/|s|``.
+    """
+    values: np.ndarray
+    shapes: np.ndarray
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return np.abs(self.values.imag) / (2.0 * np.pi)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        magnitude = np.abs(self.values)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(magnitude > 0.0, -self.values.real / magnitude, 0.0)
+
+    @property
+    def max_growth(self) -> float:
+        """Largest real part (1/s); positive means unstable."""
+        return float(np.max(self.values.real)) if self.values.size else float("-inf")
+
+
+def undamped_modes(mass, stiffness, count: int | None = None) -> Modes:
+    """Solve ``K φ = ω² M φ``; rigid-body/mechanism modes appear at 0 Hz."""
+    M, K = _dense(mass), _dense(stiffness)
+    try:
+        la.cholesky(M)
+        eigenvalues, shapes = la.eigh(K, M)
+    except la.LinAlgError:
+        eigenvalues, shapes = _singular_mass_modes(M, K)
+    eigenvalues = np.clip(eigenvalues, 0.0, None)
+    order = np.argsort(eigenvalues)[:count]
+    return Modes(np.sqrt(eigenvalues[order]) / (2.0 * np.pi), shapes[:, order])
+
+
+def _singular_mass_modes(M, K):
+    values, vectors = la.eig(K, M)
+    finite = np.isfinite(values) & (np.abs(values) < 1e300)
+    values, vectors = values[finite].real, vectors[:, finite].real
+    norms = np.sqrt(np.abs(np.einsum('ij,ik,kj->j', vectors, M, vectors)))
+    return values, vectors / np.where(norms > 0, norms, 1.0)
+
+
+def poles(mass, damping, stiffness) -> Poles:
+    """State-space eigenvalues of ``M q'' + C q' + K q = 0`` (C may hold Coriolis terms)."""
+    M, C, K = _dense(mass), _dense(damping), _dense(stiffness)
+    n = M.shape[0]
+    eye, zero = np.eye(n), np.zeros((n, n))
+    A = np.block([[zero, eye], [-K, -C]])
+    B = np.block([[eye, zero], [zero, M]])
+    values, vectors = la.eig(A, B)
+    finite = np.isfinite(values) & (np.abs(values) < 1e300)
+    values, vectors = values[finite], vectors[:n, finite]
+    order = np.lexsort((values.real, np.round(np.abs(values.imag), 9)))
+    return Poles(values[order], vectors[:, order])
+
+
+def mac(shapes_a: np.ndarray, shapes_b: np.ndarray) -> np.ndarray:
+    """Modal assurance criterion (thesis eq. 2.16), ``|aᴴ b|² / ((aᴴa)(bᴴb))`` for all pairs."""
+    a, b = np.atleast_2d(shapes_a), np.atleast_2d(shapes_b)
+    cross = np.abs(a.conj().T @ b) ** 2
+    norms = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+    return cross / np.where(norms > 0, norms, 1.0)
+
+
+def track(previous_shapes: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+    """Order of ``shapes`` columns that best continues ``previous_shapes`` (max total MAC).
+
+    Returns index array ``p`` so that ``shapes[:, p[i]]`` continues ``previous_shapes[:, i]``.
+    """
+    cost = -mac(previous_shapes, shapes)
+    rows, cols = linear_sum_assignment(cost)
+    order = np.empty(len(rows), dtype=int)
+    order[rows] = cols
+    return order
+
+
+def modal_damping(mass, stiffness, ratio: float, modes: int) -> np.ndarray:
+    """Thesis §2.1 (Géradin & Rixen) damping: ``ratio`` on the first ``modes`` elastic modes,
+    a stiffness-proportional tail ``a K`` with ``a = 2 ratio / ω_m`` above them:
+
+        C = a K + Σ_{s≤m} K x_s (2ε/(ω_s³ μ_s) − a/(ω_s² μ_s)) x_sᵀ K,
+
+    so that ``x_sᵀ C x_s = 2 ε ω_s μ_s`` for s ≤ m and ``ε_s = a ω_s / 2`` above.
+    Zero-frequency (mechanism) modes are left undamped.
+    """
+    M, K = _dense(mass), _dense(stiffness)
+    result = undamped_modes(M, K)
+    omega = result.angular_frequency
+    elastic = np.flatnonzero(omega > 1e-6 * max(omega.max(initial=0.0), 1e-300))[:modes]
+    if ratio == 0.0 or elastic.size == 0:
+        return np.zeros_like(K)
+    a = 2.0 * ratio / omega[elastic[-1]]
+    C = a * K
+    for s in elastic:
+        x = result.shapes[:, s]
+        mu = x @ M @ x
+        Kx = K @ x
+        C += np.outer(Kx, Kx) * (2.0 * ratio / (omega[s] ** 3 * mu) - a / (omega[s] ** 2 * mu))
+    return C

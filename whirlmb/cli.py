@@ -1,0 +1,182 @@
+"""The ``whirlmb`` command (MODEL_FORMAT.md, "Command line").
+
+Bad input — a model file, a key, an option — prints one line naming file, key and reason
+on standard error and exits with status 2; no traceback. Results are written atomically.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+from whirlmb.errors import ModelError
+
+EXIT_BAD_INPUT = 2
+METHODS = ("floquet", "lti", "coleman")
+
+
+class UsageError(ModelError):
+    """A bad command-line option (``file`` holds the option's name)."""
+
+
+def parse_speeds(text: str, option: str = "--speeds") -> list[float]:
+    """``START:STOP:COUNT`` → COUNT speeds from START to STOP inclusive (rad/s)."""
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise UsageError(option, "", f"expected START:STOP:COUNT (e.g. 2:40:39), got '{text}'")
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+        count = int(parts[2])
+    except ValueError:
+        raise UsageError(option, "", f"START and STOP must be numbers and COUNT a whole number, "
+                                     f"got '{text}'") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise UsageError(option, "", f"START and STOP must be finite, got '{text}'")
+    if count < 1:
+        raise UsageError(option, "", f"COUNT must be at least 1, got {count}")
+    if start < 0 or stop < start:
+        raise UsageError(option, "", f"need 0 <= START <= STOP, got '{text}'")
+    if count == 1:
+        if start != stop:
+            raise UsageError(option, "", f"COUNT 1 needs START == STOP, got '{text}'")
+        return [start]
+    step = (stop - start) / (count - 1)
+    return [start + i * step for i in range(count)]
+
+
+def write_json_atomic(path: str, payload: dict):
+    """Write ``payload`` as JSON to ``path`` via a temporary file and a rename."""
+    target = Path(path)
+    if target.parent and not target.parent.exists():
+        raise UsageError("--json", "", f"directory '{target.parent}' does not exist")
+    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or ".")
+    try:
+        with os.fdopen(handle, "w") as out:
+            json.dump(payload, out, indent=1)
+            out.write("\n")
+        os.replace(temporary, target)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def _progress(iterable, description: str):
+    """A progress bar on a terminal, silence otherwise."""
+    if not sys.stderr.isatty():
+        return iterable
+    from tqdm import tqdm
+    return tqdm(iterable, desc=description, unit="speed", file=sys.stderr)
+
+
+# --- commands ------------------------------------------------------------------------
+def cmd_modes(args) -> dict:
+    from whirlmb.analysis import run_modes
+    from whirlmb.model import load_model
+    if args.count is not None and args.count < 1:
+        raise UsageError("--count", "", f"must be at least 1, got {args.count}")
+    result = run_modes(load_model(args.model), args.count or 10)
+    if not args.quiet:
+        print(f"{result.model}: {len(result.frequency_hz)} modes at rest")
+        for i, f in enumerate(result.frequency_hz, 1):
+            print(f"  {i:3d}  {f:12.5f} Hz")
+    return result.to_dict()
+
+
+def cmd_stability(args) -> dict:
+    from whirlmb.analysis import run_lti
+    from whirlmb.model import load_model
+    speeds = parse_speeds(args.speeds)
+    model = load_model(args.model)
+    if args.method != "lti":
+        raise UsageError("--method", "", f"'{args.method}' is not available in this version "
+                                         "(only 'lti', for a rotor on a fixed hub)")
+    result = run_lti(model, speeds, progress=lambda s: _progress(s, "lti"))
+    if args.plot:
+        raise UsageError("--plot", "", "plots are not available in this version")
+    if not args.quiet:
+        print(f"{result.model}: method {result.method}, {len(speeds)} speeds")
+        print(f"  {'speed rad/s':>12} {'max growth 1/s':>15}  lowest frequencies Hz")
+        for p in result.points:
+            freqs = " ".join(f"{f:9.4f}" for f in sorted(set(round(x, 6) for x in p.frequency_hz))[:4])
+            print(f"  {p.speed:12.4f} {p.max_growth:15.6g}  {freqs}")
+    return result.to_dict()
+
+
+def _not_yet(name: str):
+    def command(args):
+        raise UsageError(name, "", "this command is not available in this version of whirlmb")
+    return command
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="whirlmb", description=(
+        "Stability of structures with spinning rotors (whirl flutter, ground resonance)."))
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("modes", help="undamped modes of the structure at rest")
+    p.add_argument("model")
+    p.add_argument("--count", type=int, default=None, help="number of modes (default 10)")
+    _common(p, cmd_modes)
+
+    p = sub.add_parser("stability", help="characteristic exponents over a speed sweep")
+    p.add_argument("model")
+    p.add_argument("--speeds", required=True, help="START:STOP:COUNT in rad/s, e.g. 2:40:39")
+    p.add_argument("--method", choices=METHODS, default="floquet")
+    p.add_argument("--integrator", default=None)
+    p.add_argument("--plot", default=None, metavar="OUT.png")
+    _common(p, cmd_stability)
+
+    p = sub.add_parser("campbell", help="Campbell diagram over a speed sweep")
+    p.add_argument("model")
+    p.add_argument("--speeds", required=True)
+    p.add_argument("--plot", default=None)
+    _common(p, _not_yet("campbell"))
+
+    p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
+    p.add_argument("model")
+    p.add_argument("--speed", type=float, required=True)
+    _common(p, _not_yet("crosscheck"))
+
+    p = sub.add_parser("flutter", help="aeroelastic stability over airspeed")
+    p.add_argument("model")
+    p.add_argument("--velocities", required=True)
+    p.add_argument("--speed", type=float, default=None)
+    _common(p, _not_yet("flutter"))
+
+    p = sub.add_parser("study", help="run a study script")
+    p.add_argument("name")
+    p.add_argument("--out", default=None)
+    p.add_argument("--quiet", action="store_true", help=argparse.SUPPRESS)
+    p.set_defaults(handler=_not_yet("study"), json=None)
+    return parser
+
+
+def _common(p, handler):
+    p.add_argument("--json", default=None, metavar="OUT", help="write results as JSON")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(handler=handler)
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        payload = args.handler(args)
+        if args.json:
+            write_json_atomic(args.json, payload)
+    except ModelError as exc:
+        print(f"whirlmb: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("whirlmb: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

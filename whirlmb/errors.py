@@ -1,0 +1,28 @@
+"""The one error type for bad input: it names the file, the key path and what is wrong."""
+
+from __future__ import annotations
+
+
+class ModelError(Exception):
+    """Bad input: a model file, a command-line option or a structure that cannot be analysed.
+
+    Attributes
+    ----------
+    file : str
+        The model file (or the command-line option, e.g. ``--speeds``).
+    key : str
+        The key path inside the file, e.g. ``beams[2].section`` (tables of an array
+        counted from 1), or ``""`` when the whole file is meant.
+    reason : str
+        What is wrong, in words.
+    """
+
+    def __init__(self, file: str, key: str, reason: str):
+        self.file = str(file)
+        self.key = key
+        self.reason = reason
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        where = f"{self.file}: {self.key}" if self.key else self.file
+        return f"{where}: {self.reason}"

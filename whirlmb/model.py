@@ -1,0 +1,541 @@
+"""Model files: TOML (read with :mod:`tomllib`) into validated, immutable dataclasses.
+
+The keys are the contract of ``shared/design/MODEL_FORMAT.md`` (documented with the
+additions in ``docs/model-format.md``). SI units throughout: m, kg, s, N, rad, rad/s.
+Every bad input raises :class:`whirlmb.errors.ModelError` naming file, key path and reason.
+
+>>> model = load_model("studies/models/hammond-rigid.toml")      # doctest: +SKIP
+>>> model.rotors[0].blades
+4
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from types import MappingProxyType
+from typing import Mapping
+
+from whirlmb.errors import ModelError
+from whirlmb.reader import TableReader
+
+DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
+ROTATION_NAMES = ("rx", "ry", "rz")
+SHAPES = {"circle": ("d",), "tube": ("d", "t"), "rectangle": ("b", "h"),
+          "general": ("A", "Iy", "Iz", "J")}
+COUPLINGS = ("partial", "full")
+
+
+@dataclass(frozen=True)
+class Material:
+    """Isotropic material: Young's modulus ``E`` (Pa), density ``rho`` (kg/m³), shear modulus ``G`` (Pa)."""
+    name: str
+    E: float
+    rho: float
+    G: float
+
+
+@dataclass(frozen=True)
+class Section:
+    """Beam cross-section with its resolved material.
+
+    ``Iy`` (m⁴) is about local y and governs deflection along local z, ``Iz`` the other way;
+    ``J`` (m⁴) is the torsion constant; ``cg_offset`` (m) the mass centre from the elastic
+    axis in local (y, z); ``mass_radius_of_gyration`` (m) the torsional radius of gyration
+    about the mass centre.
+    """
+    name: str
+    material: Material
+    shape: str
+    A: float
+    Iy: float
+    Iz: float
+    J: float
+    mass_per_length: float
+    cg_offset: tuple[float, float] = (0.0, 0.0)
+    mass_radius_of_gyration: float = 0.0
+
+    @property
+    def torsional_inertia(self) -> float:
+        """Polar mass moment of inertia per length about the mass centre (kg m)."""
+        return self.mass_per_length * self.mass_radius_of_gyration ** 2
+
+
+@dataclass(frozen=True)
+class Beam:
+    """A line of ``elements`` beam elements from node ``start`` to node ``end``."""
+    start: str
+    end: str
+    section: str
+    elements: int
+    up: tuple[float, float, float] | None = None
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class RigidLink:
+    """Node ``slave`` follows node ``master`` rigidly (an RBE2-like link)."""
+    master: str
+    slave: str
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """Lumped mass at ``node``: effective mass per direction (kg) and inertia (kg m²)."""
+    node: str
+    mass: tuple[float, float, float]
+    inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Spring/damper on six DOFs: ``node_b`` is None for a spring to ground.
+
+    ``k`` in N/m (translations) and N m/rad (rotations); ``c`` in N s/m and N m s/rad.
+    """
+    node_a: str
+    node_b: str | None
+    k: tuple[float, ...]
+    c: tuple[float, ...] = (0.0,) * 6
+
+
+@dataclass(frozen=True)
+class Support:
+    """Fixed DOFs of a node, as names from :data:`DOF_NAMES`."""
+    node: str
+    dofs: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Thesis §2.1: modal damping ``ratio`` on the first ``modes`` modes, stiffness-proportional tail."""
+    ratio: float
+    modes: int
+
+
+@dataclass(frozen=True)
+class Root:
+    """A blade node attached to the hub: clamped except the released ``hinge`` rotations.
+
+    ``k`` and ``c`` hold, per blade, one value per released rotation (N m/rad, N m s/rad).
+    """
+    node: str
+    hinge: tuple[str, ...]
+    k: tuple[tuple[float, ...], ...]
+    c: tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """A rotor: one blade described at azimuth 0 in the rotating frame, copied ``blades`` times.
+
+    ``axis`` is the unit spin axis (right-hand rule), ``speed`` the nominal spin speed (rad/s),
+    ``nodes`` the blade's node positions (m) in the rotating frame with origin at the hub node.
+    """
+    name: str
+    hub: str
+    axis: tuple[float, float, float]
+    blades: int
+    coupling: str
+    speed: float
+    nodes: Mapping[str, tuple[float, float, float]]
+    beams: tuple[Beam, ...] = ()
+    rigid: tuple[RigidLink, ...] = ()
+    masses: tuple[PointMass, ...] = ()
+    roots: tuple[Root, ...] = ()
+
+
+@dataclass(frozen=True)
+class Strip:
+    """Aerodynamic strips along the named beam: chord (m), elastic axis (fraction of chord)."""
+    beam: str
+    chord: float
+    elastic_axis: float
+    lift_slope: float | str = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class Propeller:
+    """Propeller aerodynamic data of a rotor: blade geometry and/or derivative table."""
+    rotor: str
+    radius: float | None = None
+    chord: float | None = None
+    pitch_075: float | None = None
+    lift_slope: float = 2.0 * math.pi
+    derivatives: Mapping[str, float] | None = None
+
+
+@dataclass(frozen=True)
+class Aero:
+    """Air density (kg/m³), unit free-stream direction, strips and propellers."""
+    density: float
+    flow: tuple[float, float, float]
+    strips: tuple[Strip, ...] = ()
+    propellers: tuple[Propeller, ...] = ()
+
+
+@dataclass(frozen=True)
+class Model:
+    """A validated model file."""
+    name: str
+    path: str
+    description: str = ""
+    materials: Mapping[str, Material] = field(default_factory=lambda: MappingProxyType({}))
+    sections: Mapping[str, Section] = field(default_factory=lambda: MappingProxyType({}))
+    nodes: Mapping[str, tuple[float, float, float]] = field(default_factory=lambda: MappingProxyType({}))
+    beams: tuple[Beam, ...] = ()
+    rigid: tuple[RigidLink, ...] = ()
+    masses: tuple[PointMass, ...] = ()
+    springs: tuple[Spring, ...] = ()
+    supports: tuple[Support, ...] = ()
+    damping: Damping | None = None
+    rotors: tuple[Rotor, ...] = ()
+    aero: Aero | None = None
+
+    def rotor(self, name: str) -> Rotor:
+        return next(r for r in self.rotors if r.name == name)
+
+
+TOP_LEVEL = ("model", "materials", "sections", "nodes", "beams", "rigid", "masses", "springs",
+             "supports", "damping", "rotors", "aero")
+PROPELLER_DERIVATIVES = ("C_mq", "C_zr", "C_zpsi", "C_ztheta", "C_mpsi")
+
+
+def load_model(path) -> Model:
+    """Read and validate a model file; raise :class:`ModelError` on any bad input."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as handle:
+            data = tomllib.load(handle)
+    except FileNotFoundError:
+        raise ModelError(str(path), "", "no such file") from None
+    except IsADirectoryError:
+        raise ModelError(str(path), "", "is a directory, not a model file") from None
+    except OSError as exc:
+        raise ModelError(str(path), "", f"cannot be read ({exc.strerror})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(str(path), "", f"TOML syntax error: {exc}") from None
+    return parse_model(data, str(path))
+
+
+def parse_model(data: dict, file: str = "<model>") -> Model:
+    """Validate an already-parsed TOML document."""
+    top = TableReader(file, "", data)
+    top.check_keys(TOP_LEVEL, required=("model",))
+    head = top.table_at("model", required=True)
+    head.check_keys(("name", "description"), required=("name",))
+    materials = _materials(top)
+    sections = _sections(top, materials)
+    nodes = _nodes(top.table_at("nodes"))
+    beams = tuple(_beam(t, nodes, sections) for t in top.tables("beams"))
+    _check_unique_names(top, "beams", beams)
+    rotors = tuple(_rotor(t, nodes, sections) for t in top.tables("rotors"))
+    _check_unique_names(top, "rotors", rotors)
+    model = Model(
+        name=head.string("name"), path=file, description=head.string("description", default=""),
+        materials=MappingProxyType(materials), sections=MappingProxyType(sections),
+        nodes=MappingProxyType(nodes), beams=beams,
+        rigid=_rigid_links(top, nodes),
+        masses=tuple(_mass(t, nodes) for t in top.tables("masses")),
+        springs=tuple(_spring(t, nodes) for t in top.tables("springs")),
+        supports=tuple(_support(t, nodes) for t in top.tables("supports")),
+        damping=_damping(top.table_at("damping")),
+        rotors=rotors,
+    )
+    aero = top.table_at("aero")
+    return model if aero is None else replace(model, aero=_aero(aero, model))
+
+
+# --- materials and sections ------------------------------------------------------------
+def _materials(top: TableReader) -> dict[str, Material]:
+    table = top.table_at("materials")
+    if table is None:
+        return {}
+    out = {}
+    for name in table.table:
+        mat = table.table_at(name)
+        mat.check_keys(("E", "rho", "nu", "G"), required=("E", "rho"))
+        E = mat.number("E", positive=True)
+        rho = mat.number("rho", nonnegative=True)
+        if mat.has("nu") == mat.has("G"):
+            mat.fail(None, "give exactly one of 'nu' or 'G'")
+        if mat.has("G"):
+            G = mat.number("G", positive=True)
+        else:
+            nu = mat.number("nu")
+            if not -1.0 < nu < 0.5:
+                mat.fail("nu", f"Poisson's ratio must lie in (-1, 0.5), got {nu:g}")
+            G = E / (2.0 * (1.0 + nu))
+        out[name] = Material(name, E, rho, G)
+    return out
+
+
+def _sections(top: TableReader, materials) -> dict[str, Section]:
+    table = top.table_at("sections")
+    if table is None:
+        return {}
+    return {name: _section(table.table_at(name), name, materials) for name in table.table}
+
+
+def _section(sec: TableReader, name: str, materials) -> Section:
+    shape = sec.string("shape", choices=SHAPES)
+    optional = ("cg_offset", "mass_radius_of_gyration")
+    extra = ("mass_per_length",) if shape == "general" else ()
+    sec.check_keys(("material", "shape") + SHAPES[shape] + extra + optional,
+                   required=("material", "shape") + SHAPES[shape])
+    material = materials[sec.reference("material", materials, "material")]
+    A, Iy, Iz, J = _section_constants(sec, shape)
+    mass_per_length = sec.number("mass_per_length", nonnegative=True, default=material.rho * A)
+    cg_offset = sec.vector("cg_offset", 2, default=(0.0, 0.0))
+    default_gyration = math.sqrt((Iy + Iz) / A)
+    gyration = sec.number("mass_radius_of_gyration", nonnegative=True, default=default_gyration)
+    return Section(name, material, shape, A, Iy, Iz, J, mass_per_length, cg_offset, gyration)
+
+
+def _section_constants(sec: TableReader, shape: str) -> tuple[float, float, float, float]:
+    """Area A (m²), second moments Iy, Iz (m⁴) and torsion constant J (m⁴)."""
+    if shape == "general":
+        return tuple(sec.number(k, positive=True) for k in ("A", "Iy", "Iz", "J"))
+    if shape == "circle":
+        d = sec.number("d", positive=True)
+        I = math.pi * d ** 4 / 64.0
+        return math.pi * d ** 2 / 4.0, I, I, 2.0 * I
+    if shape == "tube":
+        d, t = sec.number("d", positive=True), sec.number("t", positive=True)
+        if 2.0 * t > d:
+            sec.fail("t", f"wall thickness {t:g} m exceeds the radius {d / 2:g} m")
+        di = d - 2.0 * t
+        I = math.pi * (d ** 4 - di ** 4) / 64.0
+        return math.pi * (d ** 2 - di ** 2) / 4.0, I, I, 2.0 * I
+    b, h = sec.number("b", positive=True), sec.number("h", positive=True)
+    long, short = max(b, h), min(b, h)
+    ratio = short / long
+    J = long * short ** 3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio ** 4 / 12.0))  # Roark
+    return b * h, b * h ** 3 / 12.0, h * b ** 3 / 12.0, J
+
+
+# --- nodes and elements ----------------------------------------------------------------
+def _nodes(table: TableReader | None) -> dict[str, tuple[float, float, float]]:
+    if table is None:
+        return {}
+    return {name: table.vector(name, 3) for name in table.table}
+
+
+def _beam(t: TableReader, nodes, sections) -> Beam:
+    t.check_keys(("from", "to", "section", "elements", "up", "name"),
+                 required=("from", "to", "section", "elements"))
+    start = t.reference("from", nodes, "node")
+    end = t.reference("to", nodes, "node")
+    length = math.dist(nodes[start], nodes[end])
+    if length == 0.0:
+        t.fail("to", f"zero-length beam: nodes '{start}' and '{end}' coincide")
+    up = t.direction("up") if t.has("up") else None
+    if up is not None:
+        axis = [(b - a) / length for a, b in zip(nodes[start], nodes[end])]
+        if abs(sum(u * x for u, x in zip(up, axis))) > 1.0 - 1e-9:
+            t.fail("up", "is parallel to the beam; it must fix the section's local y")
+    return Beam(start, end, t.reference("section", sections, "section"),
+                t.integer("elements", minimum=1), up, t.string("name", default=None))
+
+
+def _check_unique_names(top: TableReader, what: str, items):
+    seen = set()
+    for i, item in enumerate(items):
+        if item.name is None:
+            continue
+        if item.name in seen:
+            top.fail(f"{what}[{i + 1}].name", f"duplicate name '{item.name}'")
+        seen.add(item.name)
+
+
+def _rigid_links(top: TableReader, nodes, name="rigid") -> tuple[RigidLink, ...]:
+    links, slaves = [], set()
+    for t in top.tables(name):
+        t.check_keys(("from", "to"), required=("from", "to"))
+        master, slave = t.reference("from", nodes, "node"), t.reference("to", nodes, "node")
+        if master == slave:
+            t.fail("to", f"a rigid link needs two different nodes, got '{slave}' twice")
+        if slave in slaves:
+            t.fail("to", f"node '{slave}' already follows another rigid link")
+        slaves.add(slave)
+        links.append(RigidLink(master, slave))
+    _check_no_cycle(top, name, links)
+    return tuple(links)
+
+
+def _check_no_cycle(top: TableReader, name: str, links):
+    master_of = {link.slave: link.master for link in links}
+    for i, link in enumerate(links):
+        node, seen = link.slave, {link.slave}
+        while node in master_of:
+            node = master_of[node]
+            if node in seen:
+                top.fail(f"{name}[{i + 1}].to", f"rigid links form a closed loop through '{node}'")
+            seen.add(node)
+
+
+def _mass(t: TableReader, nodes) -> PointMass:
+    t.check_keys(("node", "m", "inertia"), required=("node", "m"))
+    node = t.reference("node", nodes, "node")
+    if isinstance(t.table["m"], list):
+        mass = t.vector("m", 3, nonnegative=True)
+    else:
+        mass = (t.number("m", nonnegative=True),) * 3
+    inertia = t.vector("inertia", 3, nonnegative=True, default=(0.0, 0.0, 0.0))
+    if not any(mass) and not any(inertia):
+        t.fail("m", "mass and inertia are all zero")
+    return PointMass(node, mass, inertia)
+
+
+def _spring(t: TableReader, nodes) -> Spring:
+    t.check_keys(("node", "nodes", "k", "c"), required=("k",))
+    if t.has("node") == t.has("nodes"):
+        t.fail(None, "give either 'node' (a spring to ground) or 'nodes' = [a, b]")
+    if t.has("node"):
+        a, b = t.reference("node", nodes, "node"), None
+    else:
+        pair = t.table["nodes"]
+        if not isinstance(pair, list) or len(pair) != 2:
+            t.fail("nodes", "expected a list of two node names")
+        a, b = (_node_name(t, name, nodes, i) for i, name in enumerate(pair))
+        if a == b:
+            t.fail("nodes", f"a spring between nodes needs two different nodes, got '{a}' twice")
+    k = t.vector("k", 6, nonnegative=True)
+    c = t.vector("c", 6, nonnegative=True, default=(0.0,) * 6)
+    if not any(k) and not any(c):
+        t.fail("k", "stiffness and damping are all zero")
+    return Spring(a, b, k, c)
+
+
+def _node_name(t: TableReader, value, nodes, index: int) -> str:
+    key = f"nodes[{index + 1}]"
+    if not isinstance(value, str):
+        t.fail(key, f"expected a node name, got {value!r}")
+    if value not in nodes:
+        t.fail(key, f"undefined node '{value}'")
+    return value
+
+
+def _support(t: TableReader, nodes) -> Support:
+    t.check_keys(("node", "fix"), required=("node", "fix"))
+    node = t.reference("node", nodes, "node")
+    fix = t.table["fix"]
+    if fix == "all":
+        return Support(node, DOF_NAMES)
+    return Support(node, _dof_list(t, "fix", DOF_NAMES, 'a list of DOF names or "all"'))
+
+
+def _dof_list(t: TableReader, name: str, allowed, expected: str) -> tuple[str, ...]:
+    value = t.table[name]
+    if not isinstance(value, list) or not value:
+        t.fail(name, f"expected {expected}, got {value!r}")
+    for i, dof in enumerate(value):
+        if dof not in allowed:
+            t.fail(f"{name}[{i + 1}]", f"bad DOF name {dof!r}; allowed: {', '.join(allowed)}")
+    if len(set(value)) != len(value):
+        t.fail(name, f"repeated DOF name in {value!r}")
+    return tuple(value)
+
+
+def _damping(t: TableReader | None) -> Damping | None:
+    if t is None:
+        return None
+    t.check_keys(("ratio", "modes"), required=("ratio", "modes"))
+    ratio = t.number("ratio", nonnegative=True)
+    if ratio >= 1.0:
+        t.fail("ratio", f"must be below 1 (critical damping), got {ratio:g}")
+    return Damping(ratio, t.integer("modes", minimum=1))
+
+
+# --- rotors ----------------------------------------------------------------------------
+ROTOR_KEYS = ("name", "hub", "axis", "blades", "coupling", "speed", "nodes", "beams", "rigid",
+              "masses", "roots")
+
+
+def _rotor(t: TableReader, nodes, sections) -> Rotor:
+    t.check_keys(ROTOR_KEYS, required=("name", "hub", "axis", "blades", "coupling", "nodes", "roots"))
+    blades = t.integer("blades", minimum=1)
+    rotor_nodes = _nodes(t.table_at("nodes", required=True))
+    if not rotor_nodes:
+        t.fail("nodes", "a rotor needs at least one blade node")
+    beams = tuple(_beam(b, rotor_nodes, sections) for b in t.tables("beams"))
+    _check_unique_names(t, "beams", beams)
+    roots = tuple(_root(r, rotor_nodes, blades) for r in t.tables("roots"))
+    if not roots:
+        t.fail("roots", "a rotor needs at least one [[rotors.roots]] attaching a blade node to the hub")
+    return Rotor(
+        name=t.string("name"), hub=t.reference("hub", nodes, "stationary node"),
+        axis=t.direction("axis"), blades=blades, coupling=t.string("coupling", choices=COUPLINGS),
+        speed=t.number("speed", nonnegative=True, default=0.0), nodes=MappingProxyType(rotor_nodes),
+        beams=beams, rigid=_rigid_links(t, rotor_nodes),
+        masses=tuple(_mass(m, rotor_nodes) for m in t.tables("masses")), roots=roots,
+    )
+
+
+def _root(t: TableReader, nodes, blades: int) -> Root:
+    t.check_keys(("node", "hinge", "k", "c"), required=("node",))
+    node = t.reference("node", nodes, "rotor node")
+    hinge = _dof_list(t, "hinge", ROTATION_NAMES, "a list of released rotations") if t.has("hinge") else ()
+    for name in ("k", "c"):
+        if t.has(name) and not hinge:
+            t.fail(name, "a clamped root has no hinge for a spring or damper; add 'hinge'")
+    return Root(node, hinge, _per_blade(t, "k", len(hinge), blades),
+                _per_blade(t, "c", len(hinge), blades))
+
+
+def _per_blade(t: TableReader, name: str, count: int, blades: int) -> tuple[tuple[float, ...], ...]:
+    """One value per released DOF, or one such list per blade; returned per blade."""
+    if not t.has(name):
+        return ((0.0,) * count,) * blades
+    value = t.table[name]
+    if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
+        if len(value) != blades:
+            t.fail(name, f"per-blade list has {len(value)} entries for {blades} blades")
+        return tuple(t.vector(name, count, nonnegative=True, value=v, key=f"{name}[{i + 1}]")
+                     for i, v in enumerate(value))
+    return (t.vector(name, count, nonnegative=True),) * blades
+
+
+# --- aerodynamics ----------------------------------------------------------------------
+def _aero(t: TableReader, model: Model) -> Aero:
+    t.check_keys(("density", "flow", "strips", "propellers"), required=("density", "flow"))
+    named_beams = {b.name for b in model.beams if b.name}
+    strips = []
+    for s in t.tables("strips"):
+        s.check_keys(("beam", "chord", "elastic_axis", "lift_slope"),
+                     required=("beam", "chord", "elastic_axis"))
+        axis = s.number("elastic_axis")
+        if not 0.0 <= axis <= 1.0:
+            s.fail("elastic_axis", f"must be a fraction of the chord in [0, 1], got {axis:g}")
+        if s.has("lift_slope") and isinstance(s.table["lift_slope"], str):
+            slope = s.string("lift_slope", choices=("elliptic",))
+        else:
+            slope = s.number("lift_slope", positive=True, default=2.0 * math.pi)
+        strips.append(Strip(s.reference("beam", named_beams, "beam name"),
+                            s.number("chord", positive=True), axis, slope))
+    rotor_names = {r.name for r in model.rotors}
+    propellers = tuple(_propeller(p, rotor_names) for p in t.tables("propellers"))
+    return Aero(t.number("density", positive=True), t.direction("flow"), tuple(strips), propellers)
+
+
+def _propeller(p: TableReader, rotor_names) -> Propeller:
+    geometry = ("radius", "chord", "pitch_075")
+    p.check_keys(("rotor",) + geometry + ("lift_slope", "derivatives"), required=("rotor",))
+    rotor = p.reference("rotor", rotor_names, "rotor")
+    given = [k for k in geometry if p.has(k)]
+    if given and len(given) != len(geometry):
+        missing = [k for k in geometry if k not in given]
+        p.fail(missing[0], "blade geometry needs radius, chord and pitch_075 together")
+    derivatives = None
+    table = p.table_at("derivatives")
+    if table is not None:
+        table.check_keys(PROPELLER_DERIVATIVES)
+        derivatives = MappingProxyType({k: table.number(k) for k in table.table})
+    if not given and derivatives is None:
+        p.fail(None, "give blade geometry (radius, chord, pitch_075) or a derivatives table")
+    values = {k: p.number(k, positive=(k != "pitch_075")) for k in given}
+    return Propeller(rotor, **values, lift_slope=p.number("lift_slope", positive=True,
+                                                          default=2.0 * math.pi),
+                     derivatives=derivatives)
