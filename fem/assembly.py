@@ -60,19 +60,16 @@ class BeamElements:
 class Component:
     """Assembled matrices of one component on its full nodal DOFs.
 
-    ``coriolis``, ``softening`` and ``centrifugal`` are the rotating-frame terms at unit
-    spin speed (G = Ω·coriolis, K_Ω = Ω²·softening, f_c = Ω²·centrifugal); they are zero
-    for a component with no spin ``axis``.
+    ``point_masses`` keeps each lumped mass as (node index, 6×6 mass block) for the
+    kinetic-energy forms of :mod:`fem.coupling`; ``axis`` is the spin axis of a blade.
     """
     node_names: tuple[str, ...]
     positions: np.ndarray      # (n, 3), m
     mass: sp.csr_matrix
     stiffness: sp.csr_matrix
     damping: sp.csr_matrix
-    coriolis: sp.csr_matrix
-    softening: sp.csr_matrix
-    centrifugal: np.ndarray
     elements: BeamElements
+    point_masses: tuple = ()
     axis: np.ndarray | None = None
 
     @property
@@ -176,29 +173,6 @@ def point_mass_blocks(mass, inertia, frame=None):
     return block
 
 
-def rotating_point_mass(block, position, axis):
-    """Unit-speed rotating-frame terms (G1, K1, f1) of a lumped mass (6×6 ``block``).
-
-    Translation (mass matrix Mt at position x): G1 = Mt ã + ã Mt, K1 = ãᵀ Mt ã, f1 = ãᵀ Mt ã x.
-    Rotation (inertia J, small rotation θ, body rate ω + ω̃θ + θ̇ + second-order terms, kept
-    to second order in θ): G1 = J ã + ã J − skew(J a), stiffness contribution
-    −[ãᵀ J ã + sym(J a aᵀ) − (aᵀ J a) I] (a softening K1 of that sign), static moment ãᵀ J a.
-    Checked against the free symmetric top (``docs/theory.md``).
-    """
-    a = np.asarray(axis, dtype=float)
-    spin = beam._skew(a)
-    Mt, J = block[:3, :3], block[3:, 3:]
-    G1, K1, f1 = np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)
-    G1[:3, :3] = Mt @ spin + spin @ Mt
-    K1[:3, :3] = spin.T @ Mt @ spin
-    f1[:3] = spin.T @ Mt @ spin @ np.asarray(position, dtype=float)
-    Ja = J @ a
-    G1[3:, 3:] = J @ spin + spin @ J - beam._skew(Ja)
-    K1[3:, 3:] = spin.T @ J @ spin + 0.5 * (np.outer(Ja, a) + np.outer(a, Ja)) - (a @ Ja) * np.eye(3)
-    f1[3:] = spin.T @ Ja
-    return G1, K1, f1
-
-
 def spring_blocks(k, c):
     """12×12 stiffness and damping of a six-DOF spring between two nodes (u_a − u_b)."""
     def pair(values):
@@ -213,33 +187,15 @@ def assemble_component(nodes: dict, beams, sections, masses=(), springs=(), axis
 
     ``nodes`` maps names to positions (m); ``beams``, ``masses`` and ``springs`` are the model
     dataclasses (:class:`whirlmb.model.Beam`, ``PointMass``, ``Spring``); ``axis`` (unit,
-    through the origin) makes it a rotating component with unit-speed rotating terms.
+    through the origin) marks a blade spinning about it (its rotating-frame terms come
+    from :func:`fem.coupling.rotating_frame_terms`).
     """
     names, positions, elements = mesh_beams(nodes, beams, sections, key_prefix + "beams")
     size = DOFS_PER_NODE * len(names)
     M, K = beam_matrices(elements, size)
     index = {n: i for i, n in enumerate(names)}
-    extra_M, extra_K, extra_C = [], [], []
-    G1 = sp.csr_matrix((size, size))
-    K1 = sp.csr_matrix((size, size))
-    f1 = np.zeros(size)
-    if axis is not None and elements.count:
-        e = elements
-        g, k1, f = beam.rotating_matrices(positions[e.node1], positions[e.node2], e.frames,
-                                          e.length, e.mass_per_length, e.cg_y, e.cg_z, axis)
-        dofs = e.dofs()
-        G1, K1, f1 = scatter(g, dofs, size), scatter(k1, dofs, size), scatter_vector(f, dofs, size)
-    lumped_G, lumped_K = [], []
-    for pm in masses:
-        i = index[pm.node]
-        block = point_mass_blocks(pm.mass, pm.inertia)
-        dofs = _node_dofs(i)
-        extra_M.append((block, dofs))
-        if axis is not None:
-            g, k1, f = rotating_point_mass(block, positions[i], axis)
-            lumped_G.append((g, dofs))
-            lumped_K.append((k1, dofs))
-            f1[dofs] += f
+    lumped = tuple((index[pm.node], point_mass_blocks(pm.mass, pm.inertia)) for pm in masses)
+    extra_K, extra_C = [], []
     for s in springs:
         ks, cs = spring_blocks(s.k, s.c)
         if s.node_b is None:
@@ -250,13 +206,11 @@ def assemble_component(nodes: dict, beams, sections, masses=(), springs=(), axis
             dofs = np.concatenate([_node_dofs(index[s.node_a]), _node_dofs(index[s.node_b])])
             extra_K.append((ks, dofs))
             extra_C.append((cs, dofs))
-    M = M + _sum_blocks(extra_M, size)
+    M = M + _sum_blocks([(b, _node_dofs(i)) for i, b in lumped], size)
     K = K + _sum_blocks(extra_K, size)
     C = _sum_blocks(extra_C, size)
-    G1 = G1 + _sum_blocks(lumped_G, size)
-    K1 = K1 + _sum_blocks(lumped_K, size)
-    return Component(names, positions, M.tocsr(), K.tocsr(), C.tocsr(), G1.tocsr(), K1.tocsr(),
-                     f1, elements, None if axis is None else np.asarray(axis, dtype=float))
+    return Component(names, positions, M.tocsr(), K.tocsr(), C.tocsr(), elements, lumped,
+                     None if axis is None else np.asarray(axis, dtype=float))
 
 
 def _node_dofs(i: int) -> np.ndarray:

@@ -75,14 +75,14 @@ def beam_geometric_stiffness(component: Component, displacement: np.ndarray) -> 
     return scatter(Kg, e.dofs(), component.size)
 
 
-def link_loads(component: Component, links: dict, displacement: np.ndarray):
+def link_loads(component: Component, links: dict, displacement: np.ndarray, centrifugal: np.ndarray):
     """(first unlinked master, offset from it, static load) for every rigid-link slave.
 
     The load a slave passes on is its centrifugal load minus the elastic forces of the
     elements at it; in a chain of links every slave moves with the first master's rotation,
     so its offset is taken from that master.
     """
-    net = component.centrifugal - component.stiffness @ displacement
+    net = centrifugal - component.stiffness @ displacement
     out = []
     for slave in links:
         offset, node = np.zeros(3), slave
@@ -93,11 +93,14 @@ def link_loads(component: Component, links: dict, displacement: np.ndarray):
     return out
 
 
-def geometric_stiffness(component: Component, links: dict, displacement: np.ndarray) -> sp.csr_matrix:
+def geometric_stiffness(component: Component, links: dict, displacement: np.ndarray,
+                        centrifugal: np.ndarray) -> sp.csr_matrix:
     """Unit-speed geometric stiffness ``K_g1`` of beams and rigid links (full component DOFs).
 
     ``links`` maps slave node to :class:`fem.constraints.Link` for the component's own rigid
-    links; ``displacement`` is the full-DOF prestress at unit speed."""
+    links; ``displacement`` is the full-DOF prestress under the full-DOF unit-speed
+    ``centrifugal`` load."""
     Kg = beam_geometric_stiffness(component, displacement)
-    Kg_links = link_geometric_stiffness(link_loads(component, links, displacement), component.size)
+    Kg_links = link_geometric_stiffness(link_loads(component, links, displacement, centrifugal),
+                                        component.size)
     return (Kg + Kg_links).tocsr()

@@ -13,14 +13,15 @@ import ``whirlmb``). SI units: m, kg, N, s, rad, rad/s.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
 
-from fem import modal, prestress
+from fem import coupling, modal, prestress
 from fem.assembly import DOFS_PER_NODE, Component, StructureError, assemble_component
 from fem.constraints import ConstraintBuilder, Link
+from fem.periodic import HARMONICS, PeriodicSystem
 
 DOF_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 
@@ -103,6 +104,8 @@ def _supports(builder: ConstraintBuilder, component: Component, supports):
 
 def _check_restrained(M, K, labels):
     """Every reduced DOF needs mass or stiffness; otherwise the structure is not defined."""
+    if len(labels) == 0:
+        raise StructureError("nodes", "the structure has no free DOF: nothing to analyse")
     empty = (np.abs(np.diag(M)) == 0.0) & (np.abs(np.diag(K)) == 0.0)
     if np.any(empty):
         label = labels[int(np.flatnonzero(empty)[0])]
@@ -155,6 +158,8 @@ def rest_system(model) -> StructuralSystem:
     _supports(builder, stationary, model.supports)
     for slave, link in builder_links.items():
         builder.link(slave, link)
+    if not names:
+        raise StructureError("nodes", "the model has no nodes: nothing to analyse")
     T, labels, hinges = builder.build()
     M = _project(T, sp.block_diag([b.mass for b in blocks]))
     K = _project(T, sp.block_diag([b.stiffness for b in blocks]))
@@ -166,7 +171,59 @@ def rest_system(model) -> StructuralSystem:
     return StructuralSystem(M, _apply_model_damping(model, M, K, C), K, labels)
 
 
-# --- a blade on a fixed hub, rotating frame --------------------------------------------
+# --- a blade in its hub frame ----------------------------------------------------------
+@dataclass(frozen=True)
+class BladeModel:
+    """One blade of a rotor in its hub frame: roots clamped except the released hinges.
+
+    Matrices on the blade's reduced coordinates (``transform``: reduced → full DOFs):
+    ``stiffness`` elastic plus hinge springs, ``damping`` hinge dampers plus the model's
+    modal damping, ``geometric`` the unit-speed K_g1 of the centrifugal prestress,
+    ``coriolis``/``softening``/``centrifugal`` the unit-speed rotating-frame terms.
+    """
+    component: Component
+    transform: sp.csr_matrix
+    labels: tuple[str, ...]
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    geometric: np.ndarray
+    coriolis: np.ndarray
+    softening: np.ndarray
+    centrifugal: np.ndarray
+
+
+def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
+    """Blade number ``blade`` (0-based; hinge springs and dampers may differ per blade)."""
+    rotor = model.rotors[rotor_index]
+    key = f"rotors[{rotor_index + 1}]"
+    comp = blade_component(model, rotor_index)
+    links = _internal_links(comp, rotor.rigid, f"{key}.rigid")
+    builder = ConstraintBuilder(comp.node_names)
+    K_full, C_full = comp.stiffness.tolil(), comp.damping.tolil()
+    for j, root in enumerate(rotor.roots):
+        node = comp.index(root.node)
+        released = [DOF_INDEX[h] for h in root.hinge]
+        builder.fix(node, [d for d in range(DOFS_PER_NODE) if d not in released],
+                    key=f"{key}.roots[{j + 1}].node")
+        for i, d in enumerate(released):
+            K_full[DOFS_PER_NODE * node + d, DOFS_PER_NODE * node + d] += root.k[blade][i]
+            C_full[DOFS_PER_NODE * node + d, DOFS_PER_NODE * node + d] += root.c[blade][i]
+    for slave, link in links.items():
+        builder.link(slave, link)
+    T, labels, _ = builder.build()
+    comp = replace(comp, stiffness=K_full.tocsr(), damping=C_full.tocsr())
+    _, G1, K1, f1 = coupling.rotating_frame_terms(comp)
+    K, M = _project(T, comp.stiffness), _project(T, comp.mass)
+    q0 = prestress.static_solve(K, T.T @ f1, key=key)
+    Kg = _project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1))
+    softening = _project(T, K1)
+    _check_restrained(M, K + Kg + softening, labels)
+    C = _apply_model_damping(model, M, K, _project(T, comp.damping))
+    return BladeModel(comp, T, labels, M, C, K, Kg, _project(T, G1), softening,
+                      np.asarray(T.T @ f1))
+
+
 def hub_is_fixed(model, rotor) -> bool:
     fixed = set()
     for s in model.supports:
@@ -178,39 +235,94 @@ def hub_is_fixed(model, rotor) -> bool:
 def fixed_hub_system(model, rotor_index: int = 0, blade: int = 0) -> RotatingSystem:
     """Blade number ``blade`` (0-based) of a rotor on a fully supported hub, rotating frame."""
     rotor = model.rotors[rotor_index]
-    key = f"rotors[{rotor_index + 1}].hub"
     if not hub_is_fixed(model, rotor):
-        raise StructureError(key, f"hub '{rotor.hub}' is not fully supported: a rotor on a moving "
-                                  "hub needs the coupled (periodic) system")
-    comp = blade_component(model, rotor_index)
-    links = _internal_links(comp, rotor.rigid, f"rotors[{rotor_index + 1}].rigid")
-    builder = ConstraintBuilder(comp.node_names)
-    K_full = comp.stiffness.tolil()
-    C_full = comp.damping.tolil()
-    for j, root in enumerate(rotor.roots):
-        node = comp.index(root.node)
-        released = [DOF_INDEX[h] for h in root.hinge]
-        builder.fix(node, [d for d in range(DOFS_PER_NODE) if d not in released],
-                    key=f"rotors[{rotor_index + 1}].roots[{j + 1}].node")
-        for i, d in enumerate(released):
-            K_full[DOFS_PER_NODE * node + d, DOFS_PER_NODE * node + d] += root.k[blade][i]
-            C_full[DOFS_PER_NODE * node + d, DOFS_PER_NODE * node + d] += root.c[blade][i]
-    for slave, link in links.items():
+        raise StructureError(f"rotors[{rotor_index + 1}].hub",
+                             f"hub '{rotor.hub}' is not fully supported: a rotor on a moving "
+                             "hub needs the coupled (periodic) system")
+    b = blade_model(model, rotor_index, blade)
+    return RotatingSystem(b.mass, b.damping, b.stiffness, b.coriolis, b.softening, b.geometric,
+                          b.centrifugal, b.labels)
+
+
+# --- the coupled, time-periodic system ----------------------------------------------------
+def _stationary_reduced(model):
+    """Stationary component, its constraint map and reduced (M, C, K), with the rotors' roots
+    still to attach (blades are coupled through their hub's full DOFs)."""
+    stationary = stationary_component(model)
+    builder = ConstraintBuilder(stationary.node_names)
+    _supports(builder, stationary, model.supports)
+    for slave, link in _internal_links(stationary, model.rigid, "rigid").items():
         builder.link(slave, link)
     T, labels, _ = builder.build()
-    K_full, C_full = K_full.tocsr(), C_full.tocsr()
-    K = _project(T, K_full)
-    M = _project(T, comp.mass)
-    f1 = T.T @ comp.centrifugal
-    q0 = prestress.static_solve(K, f1, key=f"rotors[{rotor_index + 1}]")
-    comp_with_springs = _with_stiffness(comp, K_full)
-    Kg = _project(T, prestress.geometric_stiffness(comp_with_springs, links, T @ q0))
-    _check_restrained(M, K + Kg + _project(T, comp.softening), labels)
-    C = _apply_model_damping(model, M, K, _project(T, C_full))
-    return RotatingSystem(M, C, K, _project(T, comp.coriolis), _project(T, comp.softening), Kg,
-                          np.asarray(f1), labels)
+    M, K = _project(T, stationary.mass), _project(T, stationary.stiffness)
+    C = _apply_model_damping(model, M, K, _project(T, stationary.damping))
+    return stationary, T, labels, M, C, K
 
 
-def _with_stiffness(component: Component, stiffness) -> Component:
-    from dataclasses import replace
-    return replace(component, stiffness=stiffness)
+def _check_common_speed(model):
+    speeds = {r.speed for r in model.rotors}
+    if len(speeds) > 1:
+        i = next(i for i, r in enumerate(model.rotors) if r.speed != model.rotors[0].speed)
+        raise StructureError(f"rotors[{i + 1}].speed",
+                             "rotors spin at different nominal speeds; a Floquet analysis needs "
+                             "one common period (use equal speeds, co- or counter-rotating)")
+
+
+def periodic_system(model, speed: float) -> PeriodicSystem:
+    """The coupled rotor–hub system at spin speed ``speed`` (rad/s, every rotor), as exact
+    harmonics; at Ω = 0 it is the time-invariant system at rest."""
+    _check_common_speed(model)
+    stationary, T_stat, labels, M_s, C_s, K_s = _stationary_reduced(model)
+    labels = list(labels)
+    blocks = []                       # (rotor index, blade index, BladeModel, first column)
+    offset = len(labels)
+    for ri, rotor in enumerate(model.rotors):
+        cache = {}
+        for k in range(rotor.blades):
+            data = tuple((root.k[k], root.c[k]) for root in rotor.roots)
+            if data not in cache:
+                cache[data] = blade_model(model, ri, k)
+            b = cache[data]
+            blocks.append((ri, k, b, offset))
+            labels += [f"{rotor.name}[{k + 1}].{label}" for label in b.labels]
+            offset += len(b.labels)
+    n = offset
+    mass, damping, stiffness = (np.zeros((HARMONICS, n, n)) for _ in range(3))
+    forcing = np.zeros((HARMONICS, n))
+    ns = M_s.shape[0]
+    mass[0, :ns, :ns], damping[0, :ns, :ns], stiffness[0, :ns, :ns] = M_s, C_s, K_s
+    forms = {}
+    for ri, k, b, first in blocks:
+        rotor = model.rotors[ri]
+        if id(b) not in forms:
+            forms[id(b)] = coupling.blade_form(b.component, speed)
+        terms = coupling.coupled_terms(forms[id(b)], np.asarray(rotor.axis),
+                                       2 * np.pi * k / rotor.blades, rotor.coupling == "full",
+                                       azimuth_frame)
+        hub = DOFS_PER_NODE * stationary.index(rotor.hub)
+        P = np.zeros((DOFS_PER_NODE + b.component.size, n))
+        P[:DOFS_PER_NODE, :ns] = _dense(T_stat[hub:hub + DOFS_PER_NODE])
+        P[DOFS_PER_NODE:, first:first + len(b.labels)] = _dense(b.transform)
+        mass += np.einsum('ia,hij,jb->hab', P, terms.mass, P)
+        damping += np.einsum('ia,hij,jb->hab', P, terms.damping, P)
+        stiffness += np.einsum('ia,hij,jb->hab', P, terms.stiffness, P)
+        forcing += terms.forcing @ P
+        block = slice(first, first + len(b.labels))
+        damping[0, block, block] += b.damping
+        stiffness[0, block, block] += b.stiffness + speed ** 2 * b.geometric
+    return PeriodicSystem(speed, mass, damping, stiffness, forcing, tuple(labels),
+                          *_blade_symmetry(model, blocks, n))
+
+
+def _blade_symmetry(model, blocks, size):
+    """(N, permutation) for the T/N reduction: all rotors with the same N identical blades."""
+    counts = {r.blades for r in model.rotors}
+    if len(counts) != 1 or any(len({id(b) for ri2, _, b, _ in blocks if ri2 == ri}) != 1
+                               for ri in range(len(model.rotors))):
+        return 1, None
+    blades = counts.pop()
+    permutation = np.arange(size)
+    for ri, k, b, first in blocks:
+        nxt = next(f for r2, k2, _, f in blocks if r2 == ri and k2 == (k + 1) % blades)
+        permutation[first:first + len(b.labels)] = np.arange(nxt, nxt + len(b.labels))
+    return blades, permutation

@@ -24,6 +24,15 @@ class UsageError(ModelError):
     """A bad command-line option (``file`` holds the option's name)."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors as one-line :class:`UsageError` (exit 2, no usage dump)."""
+
+    def error(self, message):
+        hint = " (a value starting with '-' needs '=', e.g. --speeds=-1:2:3)" \
+            if "expected one argument" in message else ""
+        raise UsageError(self.prog, "", message + hint)
+
+
 def parse_speeds(text: str, option: str = "--speeds") -> list[float]:
     """``START:STOP:COUNT`` → COUNT speeds from START to STOP inclusive (rad/s)."""
     parts = text.split(":")
@@ -54,6 +63,8 @@ def write_json_atomic(path: str, payload: dict):
     target = Path(path)
     if target.parent and not target.parent.exists():
         raise UsageError("--json", "", f"directory '{target.parent}' does not exist")
+    if target.is_dir():
+        raise UsageError("--json", "", f"'{target}' is a directory")
     handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or ".")
     try:
         with os.fdopen(handle, "w") as out:
@@ -115,7 +126,7 @@ def _not_yet(name: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="whirlmb", description=(
+    parser = _Parser(prog="whirlmb", description=(
         "Stability of structures with spinning rotors (whirl flutter, ground resonance)."))
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -164,13 +175,16 @@ def _common(p, handler):
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
     try:
+        args = build_parser().parse_args(argv)
         payload = args.handler(args)
         if args.json:
             write_json_atomic(args.json, payload)
     except ModelError as exc:
         print(f"whirlmb: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:
+        print(f"whirlmb: error: {exc.filename or ''}: {exc.strerror}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("whirlmb: interrupted", file=sys.stderr)

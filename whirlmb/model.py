@@ -215,7 +215,7 @@ def load_model(path) -> Model:
         raise ModelError(str(path), "", "is a directory, not a model file") from None
     except OSError as exc:
         raise ModelError(str(path), "", f"cannot be read ({exc.strerror})") from None
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ModelError(str(path), "", f"TOML syntax error: {exc}") from None
     return parse_model(data, str(path))
 

@@ -114,7 +114,7 @@ class TableReader:
     def direction(self, name: str) -> tuple[float, float, float]:
         """A non-zero 3-vector, returned normalised."""
         vec = self.vector(name, 3)
-        norm = math.sqrt(sum(v * v for v in vec))
+        norm = math.hypot(*vec)
         if norm == 0.0:
             self.fail(name, "must not be the zero vector")
         return tuple(v / norm for v in vec)
