@@ -218,7 +218,8 @@ def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
     q0 = prestress.static_solve(K, T.T @ f1, key=key)
     Kg = _project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1))
     softening = _project(T, K1)
-    _check_restrained(M, K + Kg + softening, labels)
+    if labels:                  # a rigid blade (all its DOFs constrained) is fine too
+        _check_restrained(M, K + Kg + softening, labels)
     C = _apply_model_damping(model, M, K, _project(T, comp.damping))
     return BladeModel(comp, T, labels, M, C, K, Kg, _project(T, G1), softening,
                       np.asarray(T.T @ f1))
