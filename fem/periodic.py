@@ -65,6 +65,10 @@ class PeriodicSystem:
     blades : int
         N for the ``T/N`` symmetry: ``A(t + T/N) = P A(t) Pᵀ`` with ``P = permutation``
         (``None`` when the blades are not identical).
+    rotor_of, blade_of : tuple of int, optional
+        Per coordinate: its rotor and blade number (0-based), −1 for stationary
+        coordinates. Blade coordinates of one rotor come blade by blade in the same order,
+        which the multi-blade (Coleman) transform relies on.
     """
     speed: float
     mass: np.ndarray
@@ -74,6 +78,8 @@ class PeriodicSystem:
     labels: tuple[str, ...]
     blades: int = 1
     permutation: np.ndarray | None = None
+    rotor_of: tuple[int, ...] | None = None
+    blade_of: tuple[int, ...] | None = None
 
     @property
     def size(self) -> int:
@@ -104,6 +110,44 @@ class PeriodicSystem:
     def averaged(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The time-averaged (harmonic 0) matrices (M₀, C₀, K₀)."""
         return self.mass[0], self.damping[0], self.stiffness[0]
+
+    def massless(self) -> np.ndarray:
+        """Indices of coordinates with no inertia and no damping at any time."""
+        scale = max(np.max(np.abs(self.mass[0])), 1e-300)
+        rows = np.max(np.abs(self.mass), axis=(0, 2)) + np.max(np.abs(self.damping), axis=(0, 2))
+        return np.flatnonzero(rows <= 1e-14 * scale)
+
+    def condensed(self) -> "PeriodicSystem":
+        """Static (Guyan) condensation of the massless coordinates — exact, since they carry
+        no inertia or damping. Their stiffness coupling must be time-invariant (it is for
+        blade DOFs, whose elastic stiffness is constant); a ValueError says otherwise."""
+        drop = self.massless()
+        if drop.size == 0:
+            return self
+        keep = np.setdiff1d(np.arange(self.size), drop)
+        if np.max(np.abs(self.stiffness[1:][:, drop, :])) > 1e-12 * np.max(np.abs(self.stiffness[0])):
+            raise ValueError("massless coordinates with time-varying stiffness cannot be condensed: "
+                             + ", ".join(self.labels[i] for i in drop[:3]))
+        K0 = self.stiffness[0]
+        recovery = -la.solve(K0[np.ix_(drop, drop)], K0[np.ix_(drop, keep)])
+        T = np.zeros((self.size, keep.size))
+        T[keep, np.arange(keep.size)] = 1.0
+        T[drop] = recovery
+
+        def project(c):
+            return np.einsum('ia,hij,jb->hab', T, c, T)
+
+        permutation = None
+        if self.permutation is not None:
+            position = {old: new for new, old in enumerate(keep)}
+            permutation = np.array([position[self.permutation[i]] for i in keep])
+        def kept(values):
+            return None if values is None else tuple(values[i] for i in keep)
+
+        return PeriodicSystem(self.speed, project(self.mass), project(self.damping),
+                              project(self.stiffness), self.forcing @ T,
+                              kept(self.labels), self.blades, permutation,
+                              kept(self.rotor_of), kept(self.blade_of))
 
     def state_matrix(self, t: float) -> np.ndarray:
         """First-order ``A(t)`` of ``x = [q, q']``: ``x' = A(t) x``."""

@@ -271,7 +271,9 @@ def _check_common_speed(model):
 
 def periodic_system(model, speed: float) -> PeriodicSystem:
     """The coupled rotor–hub system at spin speed ``speed`` (rad/s, every rotor), as exact
-    harmonics; at Ω = 0 it is the time-invariant system at rest."""
+    harmonics; at Ω = 0 it is the time-invariant system at rest. Coordinates with neither
+    inertia nor damping (e.g. rotations at the end of a massless link beam) are condensed
+    statically (:meth:`PeriodicSystem.condensed`)."""
     _check_common_speed(model)
     stationary, T_stat, labels, M_s, C_s, K_s = _stationary_reduced(model)
     labels = list(labels)
@@ -311,8 +313,16 @@ def periodic_system(model, speed: float) -> PeriodicSystem:
         block = slice(first, first + len(b.labels))
         damping[0, block, block] += b.damping
         stiffness[0, block, block] += b.stiffness + speed ** 2 * b.geometric
-    return PeriodicSystem(speed, mass, damping, stiffness, forcing, tuple(labels),
-                          *_blade_symmetry(model, blocks, n))
+    rotor_of, blade_of = [-1] * ns, [-1] * ns
+    for ri, k, b, _ in blocks:
+        rotor_of += [ri] * len(b.labels)
+        blade_of += [k] * len(b.labels)
+    full = PeriodicSystem(speed, mass, damping, stiffness, forcing, tuple(labels),
+                          *_blade_symmetry(model, blocks, n), tuple(rotor_of), tuple(blade_of))
+    try:
+        return full.condensed()
+    except ValueError as exc:
+        raise StructureError("", str(exc)) from None
 
 
 def _blade_symmetry(model, blocks, size):

@@ -1,0 +1,171 @@
+"""Floquet analysis (whirlmb.stability.floquet) against analytic references.
+
+References
+----------
+* Constant coefficients: Φ(T) = expm(A T) exactly (the state transition matrix of an LTI
+  system); Floquet exponents = eigenvalues of A once the principal harmonic is chosen.
+* Mathieu equation q'' + (δ + ε cos t) q = 0 (Ω = 1, T = 2π): transition curves of the
+  first tongue δ = 1/4 ± ε/2 + O(ε²), of the second δ = 1 − ε²/12 and δ = 1 + 5ε²/12
+  + O(ε⁴) (Nayfeh & Mook, *Nonlinear Oscillations*, 1979, §5.2; Kovacic, Rand & Sah,
+  "Mathieu's equation and its generalizations", Appl. Mech. Rev. 70, 2018). At δ = 1/4 the
+  growth rate is ε/2 + O(ε²) (half the tongue's width in δ).
+* Damped Mathieu q'' + 2ζq' + (δ + ε cos t) q = 0: q = e^{−ζt} u turns it into the undamped
+  equation with δ − ζ², so its multipliers are exactly e^{−ζT} times those of the undamped
+  one, and det Φ(T) = e^{−2ζT} (Liouville).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+
+from fem.periodic import HARMONICS, PeriodicSystem
+from whirlmb.stability.floquet import floquet, monodromy
+
+LIOUVILLE_TOL = 1e-8       # 1/s, |log det Φ − ∫tr A| / T at rtol 1e-10
+
+
+def constant_system(speed: float, seed: int = 3) -> PeriodicSystem:
+    """Random stable 3-DOF system with only harmonic 0 (SPD M, K; PSD C)."""
+    rng = np.random.default_rng(seed)
+    n = 3
+    coefficients = []
+    for shift, scale in ((1.0, 1.0), (0.1, 0.2), (5.0, 20.0)):
+        a = rng.normal(size=(n, n))
+        c = np.zeros((HARMONICS, n, n))
+        c[0] = scale * (a @ a.T) + shift * np.eye(n)
+        coefficients.append(c)
+    return PeriodicSystem(speed=speed, mass=coefficients[0], damping=coefficients[1],
+                          stiffness=coefficients[2], forcing=np.zeros((HARMONICS, n)),
+                          labels=("a", "b", "c"))
+
+
+def mathieu(delta: float, epsilon: float, zeta: float = 0.0) -> PeriodicSystem:
+    """q'' + 2ζ q' + (δ + ε cos t) q = 0 as a periodic system with Ω = 1 rad/s."""
+    mass, damping, stiffness = (np.zeros((HARMONICS, 1, 1)) for _ in range(3))
+    mass[0] = 1.0
+    damping[0] = 2 * zeta
+    stiffness[0], stiffness[1] = delta, epsilon       # slot 1 = cos Ωt
+    return PeriodicSystem(speed=1.0, mass=mass, damping=damping, stiffness=stiffness,
+                          forcing=np.zeros((HARMONICS, 1)), labels=("q",))
+
+
+def sorted_complex(values: np.ndarray) -> np.ndarray:
+    return values[np.lexsort((values.imag, values.real))]
+
+
+# ---------------------------------------------------------------- constant coefficients
+
+def test_constant_system_monodromy_is_matrix_exponential():
+    """Φ(T) = expm(A T) to 1e-10 relative (2-norm)."""
+    system = constant_system(speed=5.0)
+    result = monodromy(system)
+    exact = la.expm(system.state_matrix(0.0) * system.period)
+    assert la.norm(result.matrix - exact, 2) / la.norm(exact, 2) < 1e-10
+    assert result.method == "DOP853" and result.nfev > 0
+    assert result.samples.shape == (32, 6, 6)
+
+
+def test_constant_system_exponents_recover_lti_eigenvalues():
+    """With the principal harmonic chosen, γ = eig A even where |Im λ| > Ω/2 (1e-8 rel)."""
+    system = constant_system(speed=5.0)
+    eigenvalues = la.eigvals(system.state_matrix(0.0))
+    assert np.max(np.abs(eigenvalues.imag)) > system.speed / 2    # the shift is exercised
+    result = floquet(system)
+    assert result.method == "floquet"
+    np.testing.assert_allclose(sorted_complex(result.exponents), sorted_complex(eigenvalues),
+                               rtol=1e-8, atol=1e-10)
+    # constant periodic parts: all participation in harmonic 0
+    assert np.all(result.participation[:, result.harmonics == 0] > 1 - 1e-8)
+    assert result.liouville_error < LIOUVILLE_TOL
+
+
+def test_speed_zero_falls_back_to_lti():
+    """Ω = 0: monodromy refuses; floquet returns eig A with method 'lti-fallback'."""
+    system = dataclasses.replace(constant_system(speed=5.0), speed=0.0)
+    with pytest.raises(ValueError):
+        monodromy(system)
+    result = floquet(system)
+    assert result.method == "lti-fallback"
+    assert result.multipliers is None and result.monodromy is None
+    eigenvalues = la.eigvals(system.state_matrix(0.0))
+    np.testing.assert_allclose(sorted_complex(result.exponents), sorted_complex(eigenvalues),
+                               rtol=1e-12)
+    magnitude = np.abs(eigenvalues)
+    np.testing.assert_allclose(sorted(result.damping_ratio),
+                               sorted(-eigenvalues.real / magnitude), rtol=1e-12)
+
+
+# ---------------------------------------------------------------- Mathieu
+
+@pytest.mark.parametrize("delta, epsilon, unstable", [
+    (0.25, 0.1, True),     # inside the first tongue 1/4 ± ε/2
+    (0.15, 0.1, False),
+    (0.35, 0.1, False),
+    (1.0, 0.5, True),      # inside the second tongue [1 − ε²/12, 1 + 5ε²/12]
+    (0.9, 0.5, False),
+    (1.2, 0.5, False),
+])
+def test_mathieu_classification(delta, epsilon, unstable):
+    result = floquet(mathieu(delta, epsilon))
+    assert result.liouville_error < LIOUVILLE_TOL
+    if unstable:
+        assert result.max_growth > 1e-3
+    else:
+        # undamped and stable: on the unit circle (1e-8)
+        np.testing.assert_allclose(np.abs(result.multipliers), 1.0, atol=1e-8)
+        assert abs(result.max_growth) < 1e-8
+
+
+def test_mathieu_first_tongue_growth_rate():
+    """Growth at δ = 1/4 is ε/2 + O(ε²) (tolerance ε²/10); multipliers are real, negative."""
+    epsilon = 0.1
+    result = floquet(mathieu(0.25, epsilon))
+    assert abs(result.max_growth - epsilon / 2) < epsilon ** 2 / 10
+    assert np.all(result.multipliers.real < 0)
+    np.testing.assert_allclose(np.abs(result.multipliers.imag), 0.0, atol=1e-10)
+    # ρ < 0: the response is 2T-periodic × growth, frequency Ω/2
+    np.testing.assert_allclose(result.frequency_hz * 2 * np.pi, 0.5, rtol=1e-10)
+    np.testing.assert_allclose(np.prod(result.multipliers).real, 1.0, rtol=1e-9)
+
+
+def test_mathieu_principal_harmonic():
+    """δ = 2, ε = 0.1: frequency √δ (1e-3 rel, O(ε²) shift), not √δ − Ω from the log."""
+    result = floquet(mathieu(2.0, 0.1))
+    np.testing.assert_allclose(result.frequency_hz * 2 * np.pi, np.sqrt(2.0), rtol=1e-3)
+    np.testing.assert_allclose(result.participation.sum(axis=1), 1.0, rtol=1e-12)
+    assert np.all(result.participation[:, result.harmonics == 0] > 0.99)
+
+
+def test_damped_mathieu_stable_and_multipliers_scale_exactly():
+    """ζ = 0.1 > ε/2 at δ = 1/4, ε = 0.1: stable; ρ_damped = e^{−ζT} ρ(δ − ζ²) to 1e-9."""
+    delta, epsilon, zeta = 0.25, 0.1, 0.1
+    damped = floquet(mathieu(delta, epsilon, zeta))
+    assert damped.is_stable
+    undamped = floquet(mathieu(delta - zeta ** 2, epsilon))
+    period = 2 * np.pi
+    np.testing.assert_allclose(sorted_complex(damped.multipliers),
+                               sorted_complex(np.exp(-zeta * period) * undamped.multipliers),
+                               rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(la.det(damped.monodromy.matrix), np.exp(-2 * zeta * period),
+                               rtol=1e-9)
+    assert damped.liouville_error < LIOUVILLE_TOL
+
+
+def test_damped_mathieu_inside_tongue_still_unstable_when_damping_small():
+    """ζ = 0.02 < ε/2 = 0.05: growth ≈ ε/2 − ζ stays positive (tolerance ε²/10)."""
+    result = floquet(mathieu(0.25, 0.1, 0.02))
+    undamped = floquet(mathieu(0.25 - 0.02 ** 2, 0.1))
+    np.testing.assert_allclose(result.max_growth, undamped.max_growth - 0.02, atol=1e-9)
+    assert abs(result.max_growth - (0.05 - 0.02)) < 0.1 ** 2 / 10
+
+
+def test_results_are_frozen():
+    result = floquet(mathieu(0.15, 0.1))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.method = "x"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.monodromy.period = 1.0

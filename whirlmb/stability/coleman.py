@@ -1,0 +1,182 @@
+"""Time-varying coordinate changes that make a rotor system time-invariant.
+
+* :func:`coleman` — multi-blade coordinates (Coleman / MBC, thesis eq. 1.7): the blade
+  coordinates of each rotor with N ≥ 3 blades become collective, cyclic (cos/sin nψ) and,
+  for even N, differential ones. Exact for an isotropic support (the transformed system is
+  time-invariant); otherwise the residual periodicity is averaged away and the result is
+  flagged ``exact=False``.
+* :func:`rotating_frame` — the stationary coordinates turned into the rotating frame of a
+  rotor (``x = H(Ωt) x_r`` on every node's translation and rotation triplet); with the
+  blades already rotating this is an all-rotating-frame model, time-invariant for an
+  isotropic support. A check on Floquet and Coleman, not a general tool.
+
+Both substitute ``x = B(t) y`` into ``M ẍ + C ẋ + K x = 0`` and premultiply by ``Bᵀ``:
+
+    Bᵀ M B ÿ + Bᵀ (2 M Ḃ + C B) ẏ + Bᵀ (M B̈ + C Ḃ + K B) y = 0,
+
+sampled at enough equispaced phases that the average over a period is exact (the
+products are trigonometric polynomials of known degree). Exponents in 1/s and rad/s; the
+imaginary parts refer to the new coordinates (multiples of Ω apart from Floquet's).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fem import modal
+from fem.periodic import PeriodicSystem
+
+EXACT_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class TransformedResult:
+    """Eigenvalues of the (averaged) transformed system.
+
+    ``periodicity`` is the largest deviation of the transformed matrices from their
+    average over a period, relative to their size: 0 (to round-off) means the transform
+    made the system time-invariant and the exponents are exact (``exact``).
+    """
+    method: str
+    exponents: np.ndarray
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    periodicity: float
+
+    @property
+    def exact(self) -> bool:
+        return self.periodicity < EXACT_TOLERANCE
+
+    @property
+    def max_growth(self) -> float:
+        return float(np.max(self.exponents.real))
+
+
+def _transform(system: PeriodicSystem, basis, max_harmonic: int, method: str) -> TransformedResult:
+    """Average the transformed matrices; ``basis(phase)`` returns (B, dB/dφ, d²B/dφ²)."""
+    speed = system.speed
+    count = 2 * (2 + 2 * max_harmonic) + 1
+    samples = []
+    for phase in 2 * np.pi * np.arange(count) / count:
+        M, C, K = system.matrices(phase / speed if speed > 0 else 0.0)
+        B, dB, ddB = basis(phase)
+        dB, ddB = speed * dB, speed ** 2 * ddB
+        samples.append((B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)))
+    averaged = [np.mean(s, axis=0) for s in zip(*samples)]
+    periodicity = max(np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
+                      for s, a in zip(zip(*samples), averaged))
+    poles = modal.poles(*averaged)
+    return TransformedResult(method, poles.values, *averaged, periodicity)
+
+
+def _blade_groups(system: PeriodicSystem):
+    """{rotor: [indices of blade 0, blade 1, …]} from the system's coordinate metadata."""
+    if system.rotor_of is None:
+        raise ValueError("the system carries no blade metadata (rotor_of/blade_of)")
+    groups = {}
+    for i, (r, b) in enumerate(zip(system.rotor_of, system.blade_of)):
+        if r >= 0:
+            groups.setdefault(r, {}).setdefault(b, []).append(i)
+    out = {}
+    for r, blades in groups.items():
+        sizes = {len(v) for v in blades.values()}
+        if len(sizes) != 1:
+            raise ValueError(f"rotor {r}: blades with different coordinate counts")
+        out[r] = [blades[b] for b in sorted(blades)]
+    return out
+
+
+def coleman(system: PeriodicSystem) -> TransformedResult:
+    """Multi-blade (Coleman) coordinates for every rotor (N ≥ 3 blades), then LTI."""
+    groups = _blade_groups(system)
+    n = system.size
+    columns = {}
+    max_harmonic = 0
+    for r, blades in groups.items():
+        N = len(blades)
+        if N < 3:
+            raise ValueError(f"Coleman coordinates need N ≥ 3 blades; rotor {r} has {N}")
+        max_harmonic = max(max_harmonic, (N - 1) // 2)
+        columns[r] = blades
+
+    def basis(phase):
+        B, dB, ddB = (np.zeros((n, n)) for _ in range(3))
+        blade_rows = {i for blades in groups.values() for b in blades for i in b}
+        for i in range(n):
+            if i not in blade_rows:
+                B[i, i] = 1.0
+        for blades in columns.values():
+            N = len(blades)
+            slots = _multiblade_slots(N)
+            for k, rows in enumerate(blades):
+                psi = phase + 2 * np.pi * k / N
+                for j, (harmonic, kind) in enumerate(slots):
+                    w, dw, ddw = _weight(harmonic, kind, psi, k)
+                    cols = blades[j]            # reuse blade j's indices for slot j
+                    B[rows, cols], dB[rows, cols], ddB[rows, cols] = w, dw, ddw
+        return B, dB, ddB
+
+    return _transform(system, basis, max_harmonic, "coleman")
+
+
+def _multiblade_slots(N: int):
+    """(harmonic, kind) of the N multi-blade coordinates: collective, cyclic, differential."""
+    slots = [(0, "collective")]
+    for h in range(1, (N - 1) // 2 + 1):
+        slots += [(h, "cos"), (h, "sin")]
+    if N % 2 == 0:
+        slots.append((N // 2, "differential"))
+    return slots
+
+
+def _weight(harmonic: int, kind: str, psi: float, blade: int):
+    """Weight of a multi-blade coordinate on a blade and its first two φ-derivatives."""
+    if kind == "collective":
+        return 1.0, 0.0, 0.0
+    if kind == "differential":
+        return float((-1) ** blade), 0.0, 0.0
+    h = harmonic
+    if kind == "cos":
+        return np.cos(h * psi), -h * np.sin(h * psi), -h * h * np.cos(h * psi)
+    return np.sin(h * psi), h * np.cos(h * psi), -h * h * np.sin(h * psi)
+
+
+def rotating_frame(system: PeriodicSystem, axis) -> TransformedResult:
+    """Stationary coordinates turned into the frame spinning at Ω about ``axis`` (unit).
+
+    Every stationary node's translation and rotation triplets (labels ``node.x`` … ``node.rz``)
+    must be either complete in the rotor plane or absent, so that ``H`` maps them onto
+    themselves; blade coordinates are left as they are (already rotating).
+    """
+    a = np.asarray(axis, dtype=float)
+    A = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    triplets = _stationary_triplets(system)
+    n = system.size
+
+    def basis(phase):
+        H = np.eye(3) + np.sin(phase) * A + (1 - np.cos(phase)) * A @ A
+        dH, ddH = A @ H, A @ A @ H
+        B, dB, ddB = np.eye(n), np.zeros((n, n)), np.zeros((n, n))
+        for rows, present in triplets:
+            sub = np.ix_(present, present)
+            for target, matrix in ((B, H), (dB, dH), (ddB, ddH)):
+                target[np.ix_(rows, rows)] = matrix[sub]
+        return B, dB, ddB
+
+    return _transform(system, basis, 1, "rotating-frame")
+
+
+def _stationary_triplets(system: PeriodicSystem):
+    """[(coordinate indices, which of the 3 components they are)] per node and kind."""
+    found = {}
+    for i, label in enumerate(system.labels):
+        if system.rotor_of is not None and system.rotor_of[i] >= 0:
+            continue
+        node, dof = label.rsplit(".", 1)
+        names = ("x", "y", "z") if dof in ("x", "y", "z") else ("rx", "ry", "rz")
+        if dof in names:
+            found.setdefault((node, names), {})[names.index(dof)] = i
+    return [([entry[c] for c in sorted(entry)], sorted(entry)) for entry in found.values()]
