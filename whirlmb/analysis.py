@@ -15,6 +15,9 @@ from whirlmb.errors import ModelError
 from whirlmb.model import Model
 
 
+UNSTABLE_TOLERANCE = 1e-9
+
+
 def structure_error(model: Model, exc: StructureError) -> ModelError:
     """The model-file error for a structure that cannot be analysed."""
     return ModelError(model.path, exc.key, exc.reason)
@@ -35,9 +38,14 @@ class ModesResult:
 
 @dataclass(frozen=True)
 class StabilityPoint:
-    """Characteristic exponents (1/s, rad/s) at one spin speed (rad/s)."""
+    """Characteristic exponents (1/s, rad/s) at one spin speed (rad/s).
+
+    ``checks`` holds the method's self-checks for the JSON (e.g. ``liouville_error`` of a
+    Floquet result, ``exact`` of an averaged LTI or Coleman result).
+    """
     speed: float
     exponents: np.ndarray
+    checks: tuple = ()
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -51,12 +59,18 @@ class StabilityPoint:
     def max_growth(self) -> float:
         return float(np.max(self.exponents.real))
 
+    @property
+    def unstable(self) -> bool:
+        """Largest growth rate positive beyond round-off (1e-9 of the largest |γ|)."""
+        scale = max(float(np.max(np.abs(self.exponents))), 1.0)
+        return self.max_growth > UNSTABLE_TOLERANCE * scale
+
     def to_dict(self) -> dict:
         return {"speed": self.speed,
                 "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
                 "frequency_hz": [float(f) for f in self.frequency_hz],
                 "damping_ratio": [float(z) for z in self.damping_ratio],
-                "max_growth": self.max_growth}
+                "max_growth": self.max_growth, **dict(self.checks)}
 
 
 @dataclass(frozen=True)
@@ -75,6 +89,16 @@ class StabilityResult:
     def max_growth(self) -> np.ndarray:
         return np.array([p.max_growth for p in self.points])
 
+    @property
+    def unstable(self) -> np.ndarray:
+        """Per speed: unstable beyond round-off (see :attr:`StabilityPoint.unstable`)."""
+        return np.array([p.unstable for p in self.points], dtype=bool)
+
+    def plot(self, path=None, **options):
+        """Growth rates and frequencies against speed (:func:`whirlmb.plots.stability_plot`)."""
+        from whirlmb.plots import stability_plot
+        return stability_plot(self, path, **options)
+
     def to_dict(self) -> dict:
         return {"model": self.model, "command": "stability", "method": self.method,
                 "integrator": self.integrator, "speeds": [float(s) for s in self.speeds],
@@ -91,25 +115,83 @@ def run_modes(model: Model, count: int | None = None) -> ModesResult:
     return ModesResult(model.name, modes.frequency_hz, modes.shapes, rest.labels)
 
 
-def run_lti(model: Model, speeds, progress=None) -> StabilityResult:
-    """Time-invariant stability over ``speeds`` (rad/s).
+METHODS = ("floquet", "lti", "coleman")
 
-    A model without rotors: the poles of the structure (speed-independent). A rotor on a
-    fully supported hub: its blade in the rotating frame with Coriolis, centrifugal
-    softening and geometric stiffness (exact, the system is time-invariant). A rotor on a
-    moving hub needs the coupled periodic system and is refused with a clear message.
+
+def run_stability(model: Model, speeds, method: str = "floquet", integrator: str | None = None,
+                  progress=None, **options) -> StabilityResult:
+    """Stability over ``speeds`` (rad/s) by ``method``:
+
+    * ``lti`` — a rotor on a fully supported hub: its blades in the rotating frame (exact);
+      otherwise the time-averaged coupled system, with ``exact`` false when the system is
+      really periodic (a first look, not a verdict).
+    * ``coleman`` — multi-blade coordinates, then LTI (exact for identical blades, N ≥ 3;
+      averaged and flagged otherwise).
+    * ``floquet`` — monodromy of the coupled periodic system (``integrator`` and its
+      ``options`` passed on), with the Liouville self-check.
     """
+    if method not in METHODS:
+        raise ModelError(model.path, "", f"unknown method '{method}'")
     progress = progress or (lambda iterable: iterable)
     try:
-        if not model.rotors:
-            rest = system.rest_system(model)
-            points = [StabilityPoint(float(s), rest.poles().values) for s in progress(speeds)]
+        if method == "lti" and all(system.hub_is_fixed(model, r) for r in model.rotors):
+            points = _fixed_hub_points(model, speeds, progress)
         else:
-            blades = [system.fixed_hub_system(model, i, b) for i, b in _distinct_blades(model)]
-            points = [StabilityPoint(float(s), _all_poles(blades, s)) for s in progress(speeds)]
+            analyse = {"lti": _averaged_point, "coleman": _coleman_point,
+                       "floquet": _floquet_point}[method]
+            points = [analyse(system.periodic_system(model, float(s)), float(s), integrator, options)
+                      for s in progress(speeds)]
     except StructureError as exc:
         raise structure_error(model, exc) from None
-    return StabilityResult(model.name, "lti", tuple(points))
+    return StabilityResult(model.name, method, tuple(points),
+                           integrator if method == "floquet" else None)
+
+
+def run_lti(model: Model, speeds, progress=None) -> StabilityResult:
+    """Time-invariant stability over ``speeds`` (rad/s); see :func:`run_stability`."""
+    return run_stability(model, speeds, "lti", progress=progress)
+
+
+def _fixed_hub_points(model, speeds, progress):
+    if not model.rotors:
+        rest = system.rest_system(model)
+        return [StabilityPoint(float(s), rest.poles().values, (("exact", True),))
+                for s in progress(speeds)]
+    blades = [system.fixed_hub_system(model, i, b) for i, b in _distinct_blades(model)]
+    return [StabilityPoint(float(s), _all_poles(blades, s), (("exact", True),))
+            for s in progress(speeds)]
+
+
+def _averaged_point(ps, speed, integrator, options):
+    poles = modal.poles(*ps.averaged())
+    return StabilityPoint(speed, poles.values, (("exact", bool(ps.is_time_invariant(1e-12))),))
+
+
+def _coleman_point(ps, speed, integrator, options):
+    from whirlmb.stability.coleman import coleman
+    try:
+        result = coleman(ps)
+    except ValueError as exc:
+        raise StructureError("rotors", str(exc)) from None
+    return StabilityPoint(speed, _sorted(result.exponents), (("exact", result.exact),
+                                                             ("periodicity", result.periodicity)))
+
+
+def _floquet_point(ps, speed, integrator, options):
+    from whirlmb.stability.floquet import floquet
+    if integrator is not None:
+        options = dict(options, integrator=integrator)
+    result = floquet(ps, **options)
+    checks = [("liouville_error", float(result.liouville_error))]
+    for name in ("step_error", "converged"):
+        if hasattr(result, name) and getattr(result, name) is not None:
+            value = getattr(result, name)
+            checks.append((name, bool(value) if isinstance(value, (bool, np.bool_)) else float(value)))
+    return StabilityPoint(speed, _sorted(result.exponents), tuple(checks))
+
+
+def _sorted(values: np.ndarray) -> np.ndarray:
+    return values[np.lexsort((values.real, np.round(np.abs(values.imag), 9)))]
 
 
 def _distinct_blades(model: Model):
@@ -124,5 +206,4 @@ def _distinct_blades(model: Model):
 
 
 def _all_poles(blade_systems, speed) -> np.ndarray:
-    values = np.concatenate([b.poles(speed).values for b in blade_systems])
-    return values[np.lexsort((values.real, np.round(np.abs(values.imag), 9)))]
+    return _sorted(np.concatenate([b.poles(speed).values for b in blade_systems]))

@@ -100,23 +100,50 @@ def cmd_modes(args) -> dict:
 
 
 def cmd_stability(args) -> dict:
-    from whirlmb.analysis import run_lti
+    from whirlmb.analysis import run_stability
     from whirlmb.model import load_model
     speeds = parse_speeds(args.speeds)
+    _check_plot_path(args.plot)
     model = load_model(args.model)
-    if args.method != "lti":
-        raise UsageError("--method", "", f"'{args.method}' is not available in this version "
-                                         "(only 'lti', for a rotor on a fixed hub)")
-    result = run_lti(model, speeds, progress=lambda s: _progress(s, "lti"))
+    options = {} if args.steps is None else {"steps": args.steps}
+    result = run_stability(model, speeds, args.method, args.integrator,
+                           progress=lambda s: _progress(s, args.method), **options)
     if args.plot:
-        raise UsageError("--plot", "", "plots are not available in this version")
+        result.plot(args.plot)
     if not args.quiet:
         print(f"{result.model}: method {result.method}, {len(speeds)} speeds")
         print(f"  {'speed rad/s':>12} {'max growth 1/s':>15}  lowest frequencies Hz")
         for p in result.points:
             freqs = " ".join(f"{f:9.4f}" for f in sorted(set(round(x, 6) for x in p.frequency_hz))[:4])
             print(f"  {p.speed:12.4f} {p.max_growth:15.6g}  {freqs}")
+        unstable = [p.speed for p in result.points if p.unstable]
+        print(f"  unstable at {len(unstable)} of {len(speeds)} speeds"
+              + (f": {unstable[0]:g} … {unstable[-1]:g} rad/s" if unstable else ""))
     return result.to_dict()
+
+
+def cmd_campbell(args) -> dict:
+    from whirlmb.campbell import run_campbell
+    from whirlmb.model import load_model
+    speeds = parse_speeds(args.speeds)
+    _check_plot_path(args.plot)
+    model = load_model(args.model)
+    result = run_campbell(model, speeds, args.method, args.count,
+                          progress=lambda s: _progress(s, "campbell"))
+    if args.plot:
+        result.plot(args.plot)
+    if not args.quiet:
+        print(f"{result.model}: Campbell diagram ({result.method}), {len(speeds)} speeds, "
+              f"{result.frequency_hz.shape[1]} modes tracked")
+        for m in range(result.frequency_hz.shape[1]):
+            print(f"  mode {m + 1:2d}: {result.frequency_hz[0, m]:9.4f} → "
+                  f"{result.frequency_hz[-1, m]:9.4f} Hz {result.whirl[-1][m]}")
+    return result.to_dict()
+
+
+def _check_plot_path(path):
+    if path is not None and not Path(path).resolve().parent.is_dir():
+        raise UsageError("--plot", "", f"directory of '{path}' does not exist")
 
 
 def _not_yet(name: str):
@@ -139,15 +166,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("model")
     p.add_argument("--speeds", required=True, help="START:STOP:COUNT in rad/s, e.g. 2:40:39")
     p.add_argument("--method", choices=METHODS, default="floquet")
-    p.add_argument("--integrator", default=None)
+    p.add_argument("--integrator", default=None,
+                   help="Floquet integrator (default dop853; see docs/integrators.md)")
+    p.add_argument("--steps", type=int, default=None, help="steps per period (fixed-step integrators)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _common(p, cmd_stability)
 
     p = sub.add_parser("campbell", help="Campbell diagram over a speed sweep")
     p.add_argument("model")
     p.add_argument("--speeds", required=True)
-    p.add_argument("--plot", default=None)
-    _common(p, _not_yet("campbell"))
+    p.add_argument("--method", choices=("lti", "floquet"), default="lti")
+    p.add_argument("--count", type=int, default=None, help="modes to track (default 8)")
+    p.add_argument("--plot", default=None, metavar="OUT.png")
+    _common(p, cmd_campbell)
 
     p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
     p.add_argument("model")

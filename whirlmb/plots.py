@@ -1,0 +1,103 @@
+"""Figures of stability sweeps. matplotlib is imported here only, lazily, with the Agg
+backend when no figure is given (no window ever opens). Speeds in rad/s, growth rates in
+1/s, frequencies in Hz.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+UNSTABLE_COLOUR = "#d62728"
+STABLE_COLOUR = "#1f77b4"
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _unstable_spans(speeds, unstable):
+    """(start, stop) speed intervals where the system is unstable."""
+    spans, start = [], None
+    for s, g in zip(speeds, unstable):
+        if g and start is None:
+            start = s
+        if not g and start is not None:
+            spans.append((start, s))
+            start = None
+    if start is not None:
+        spans.append((start, speeds[-1]))
+    return spans
+
+
+def stability_plot(result, path=None, title=None):
+    """Growth rates and frequencies against speed; unstable speed ranges shaded.
+
+    ``result`` is a :class:`whirlmb.analysis.StabilityResult`. Returns the figure; saves
+    a PNG to ``path`` when given.
+    """
+    plt = _pyplot()
+    figure, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 7))
+    speeds = result.speeds
+    from whirlmb.analysis import UNSTABLE_TOLERANCE
+    for point in result.points:
+        threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(point.exponents))), 1.0)
+        colours = np.where(point.exponents.real > threshold, UNSTABLE_COLOUR, STABLE_COLOUR)
+        top.scatter(np.full(point.exponents.size, point.speed), point.exponents.real, s=6,
+                    c=colours, alpha=0.5, linewidths=0)
+        upper = point.exponents.imag >= 0
+        bottom.scatter(np.full(upper.sum(), point.speed), point.frequency_hz[upper], s=6,
+                       c=colours[upper], alpha=0.6, linewidths=0)
+    top.plot(speeds, result.max_growth, color="k", lw=1.2, label="largest growth rate")
+    top.axhline(0.0, color="0.4", lw=0.8)
+    for start, stop in _unstable_spans(speeds, result.unstable):
+        for ax in (top, bottom):
+            ax.axvspan(start, stop, color=UNSTABLE_COLOUR, alpha=0.12, lw=0)
+    top.set_ylabel("growth rate Re γ (1/s)")
+    top.legend(loc="best", fontsize=8)
+    bottom.set_ylabel("frequency |Im γ|/2π (Hz)")
+    bottom.set_xlabel("rotor speed Ω (rad/s)")
+    top.set_title(title or f"{result.model}: {result.method} (shaded: unstable)")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+    figure.tight_layout()
+    if path is not None:
+        figure.savefig(path, dpi=120)
+        plt.close(figure)
+    return figure
+
+
+def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
+    """Campbell diagram: tracked frequencies (Hz) against speed, with ``nΩ`` lines.
+
+    ``result`` is a :class:`whirlmb.analysis.CampbellResult`; lines join MAC-tracked
+    modes, markers are red where the mode is unstable.
+    """
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(8, 6))
+    from whirlmb.analysis import UNSTABLE_TOLERANCE
+    speeds = result.speeds
+    threshold = UNSTABLE_TOLERANCE * max(2 * np.pi * np.nanmax(result.frequency_hz, initial=0.0), 1.0)
+    for mode in range(result.frequency_hz.shape[1]):
+        ax.plot(speeds, result.frequency_hz[:, mode], lw=1.0, color="0.3")
+        unstable = result.growth[:, mode] > threshold
+        ax.scatter(speeds[unstable], result.frequency_hz[unstable, mode], s=12,
+                   color=UNSTABLE_COLOUR, zorder=3)
+    top = np.nanmax(result.frequency_hz) * 1.05 if result.frequency_hz.size else 1.0
+    for n in orders:
+        ax.plot(speeds, n * speeds / (2 * np.pi), ls="--", lw=0.8, color="0.6")
+        x = speeds[-1]
+        if n * x / (2 * np.pi) < top:
+            ax.annotate(f"{n}Ω", (x, n * x / (2 * np.pi)), fontsize=8, color="0.4")
+    ax.set_ylim(0, top)
+    ax.set_xlabel("rotor speed Ω (rad/s)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_title(title or f"{result.model}: Campbell diagram ({result.method})")
+    ax.grid(True, alpha=0.3)
+    figure.tight_layout()
+    if path is not None:
+        figure.savefig(path, dpi=120)
+        plt.close(figure)
+    return figure
