@@ -118,3 +118,18 @@ def test_cli_campbell(tmp_path, capsys):
     payload = json.loads(out.read_text())
     assert payload["command"] == "campbell" and len(payload["modes"]) == 8
     assert figure.exists()
+
+
+def test_periodic_campbell_and_multiplier_figures(tmp_path):
+    """The periodic Campbell diagram sizes every harmonic by its participation (rows of a
+    Floquet point's participation sum to 1: a property of the Fourier energy split), and
+    the multiplier figure draws the unit circle; both write PNGs."""
+    from whirlmb.plots import multipliers_plot, periodic_campbell_plot
+    result = run_stability(load_model(HAMMOND), [15.0, 26.0, 35.0], "floquet")
+    for point in result.points:
+        np.testing.assert_allclose(point.participation.sum(axis=1), 1.0, rtol=1e-12)
+        np.testing.assert_allclose(np.log(np.abs(point.multipliers)) * point.speed / (2 * np.pi),
+                                   point.exponents.real, atol=1e-12)
+    periodic_campbell_plot(result, tmp_path / "pc.png")
+    multipliers_plot(result, tmp_path / "mu.png")
+    assert (tmp_path / "pc.png").stat().st_size > 10_000 and (tmp_path / "mu.png").exists()

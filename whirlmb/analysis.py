@@ -46,6 +46,9 @@ class StabilityPoint:
     speed: float
     exponents: np.ndarray
     checks: tuple = ()
+    multipliers: np.ndarray | None = None      # Floquet only, aligned with exponents
+    harmonics: np.ndarray | None = None        # Floquet only: harmonic numbers k
+    participation: np.ndarray | None = None    # Floquet only: (exponents, harmonics)
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -187,11 +190,19 @@ def _floquet_point(ps, speed, integrator, options):
         if hasattr(result, name) and getattr(result, name) is not None:
             value = getattr(result, name)
             checks.append((name, bool(value) if isinstance(value, (bool, np.bool_)) else float(value)))
-    return StabilityPoint(speed, _sorted(result.exponents), tuple(checks))
+    order = _order(result.exponents)
+    multipliers = None if result.multipliers is None else result.multipliers[order]
+    return StabilityPoint(speed, result.exponents[order], tuple(checks), multipliers,
+                          result.harmonics, result.participation[order])
+
+
+def _order(values: np.ndarray) -> np.ndarray:
+    """Ascending |Im|, then Re."""
+    return np.lexsort((values.real, np.round(np.abs(values.imag), 9)))
 
 
 def _sorted(values: np.ndarray) -> np.ndarray:
-    return values[np.lexsort((values.real, np.round(np.abs(values.imag), 9)))]
+    return values[_order(values)]
 
 
 def _distinct_blades(model: Model):

@@ -130,7 +130,12 @@ def cmd_campbell(args) -> dict:
     model = load_model(args.model)
     result = run_campbell(model, speeds, args.method, args.count,
                           progress=lambda s: _progress(s, "campbell"))
-    if args.plot:
+    if args.plot and args.method == "floquet":
+        from whirlmb.analysis import run_stability
+        from whirlmb.plots import periodic_campbell_plot
+        sweep = run_stability(model, speeds, "floquet", progress=lambda s: _progress(s, "floquet"))
+        periodic_campbell_plot(sweep, args.plot)
+    elif args.plot:
         result.plot(args.plot)
     if not args.quiet:
         print(f"{result.model}: Campbell diagram ({result.method}), {len(speeds)} speeds, "

@@ -101,3 +101,65 @@ def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
         figure.savefig(path, dpi=120)
         plt.close(figure)
     return figure
+
+
+def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
+                           min_participation=0.02):
+    """Periodic Campbell diagram (Riva / Bottasso; thesis Fig. 1.4) of a Floquet sweep:
+    every harmonic ``|Im γ + kΩ|/2π`` of every mode, marker area proportional to its
+    participation (harmonics below ``min_participation`` left out); red where unstable."""
+    from whirlmb.analysis import UNSTABLE_TOLERANCE
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(8, 6))
+    top = 0.0
+    for point in result.points:
+        if point.participation is None:
+            raise ValueError("a periodic Campbell diagram needs a Floquet result")
+        threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(point.exponents))), 1.0)
+        upper = point.exponents.imag >= 0
+        for gamma, weights in zip(point.exponents[upper], point.participation[upper]):
+            keep = weights >= min_participation
+            frequency = np.abs(gamma.imag + point.harmonics[keep] * point.speed) / (2 * np.pi)
+            colour = UNSTABLE_COLOUR if gamma.real > threshold else STABLE_COLOUR
+            ax.scatter(np.full(frequency.size, point.speed), frequency, s=60 * weights[keep],
+                       color=colour, alpha=0.6, linewidths=0)
+            top = max(top, float(frequency.max(initial=0.0)))
+    speeds = result.speeds
+    for n in orders:
+        ax.plot(speeds, n * speeds / (2 * np.pi), ls="--", lw=0.8, color="0.6")
+    ax.set_ylim(0, 1.05 * top if top > 0 else 1.0)
+    ax.set_xlabel("rotor speed Ω (rad/s)")
+    ax.set_ylabel("frequency |Im γ + kΩ|/2π (Hz)")
+    ax.set_title(title or f"{result.model}: periodic Campbell diagram (size: participation)")
+    ax.grid(True, alpha=0.3)
+    figure.tight_layout()
+    if path is not None:
+        figure.savefig(path, dpi=120)
+        plt.close(figure)
+    return figure
+
+
+def multipliers_plot(result, path=None, title=None):
+    """Floquet multipliers of every speed against the unit circle (|ρ| > 1: unstable)."""
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(6, 6))
+    phase = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(phase), np.sin(phase), color="k", lw=1.0, label="|ρ| = 1")
+    colours = plt.cm.viridis(np.linspace(0, 1, len(result.points)))
+    for point, colour in zip(result.points, colours):
+        if point.multipliers is None:
+            continue
+        ax.scatter(point.multipliers.real, point.multipliers.imag, s=10, color=colour)
+    mappable = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(result.speeds.min(),
+                                                                        result.speeds.max()))
+    figure.colorbar(mappable, ax=ax, label="rotor speed Ω (rad/s)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re ρ")
+    ax.set_ylabel("Im ρ")
+    ax.set_title(title or f"{result.model}: Floquet multipliers")
+    ax.grid(True, alpha=0.3)
+    figure.tight_layout()
+    if path is not None:
+        figure.savefig(path, dpi=120)
+        plt.close(figure)
+    return figure
