@@ -135,7 +135,7 @@ class PeriodicSystem:
         T[drop] = recovery
 
         def project(c):
-            return np.einsum('ia,hij,jb->hab', T, c, T)
+            return T.T @ c @ T
 
         permutation = None
         if self.permutation is not None:

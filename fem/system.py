@@ -306,9 +306,9 @@ def periodic_system(model, speed: float) -> PeriodicSystem:
         P = np.zeros((DOFS_PER_NODE + b.component.size, n))
         P[:DOFS_PER_NODE, :ns] = _dense(T_stat[hub:hub + DOFS_PER_NODE])
         P[DOFS_PER_NODE:, first:first + len(b.labels)] = _dense(b.transform)
-        mass += np.einsum('ia,hij,jb->hab', P, terms.mass, P)
-        damping += np.einsum('ia,hij,jb->hab', P, terms.damping, P)
-        stiffness += np.einsum('ia,hij,jb->hab', P, terms.stiffness, P)
+        mass += P.T @ terms.mass @ P
+        damping += P.T @ terms.damping @ P
+        stiffness += P.T @ terms.stiffness @ P
         forcing += terms.forcing @ P
         block = slice(first, first + len(b.labels))
         damping[0, block, block] += b.damping

@@ -151,6 +151,20 @@ def _check_plot_path(path):
         raise UsageError("--plot", "", f"directory of '{path}' does not exist")
 
 
+def cmd_study(args):
+    from studies import STUDIES, load
+    if args.name not in STUDIES:
+        raise UsageError("study", "", f"unknown study '{args.name}'; choose one of "
+                                      + ", ".join(sorted(STUDIES)))
+    out = args.out or f"out/{args.name}"
+    if not args.quiet:
+        print(f"study {args.name}: running, results into {out}/", flush=True)
+    report = load(args.name).main(out)
+    if not args.quiet:
+        print(f"study {args.name}: report {report}")
+    return None
+
+
 def _not_yet(name: str):
     def command(args):
         raise UsageError(name, "", "this command is not available in this version of whirlmb")
@@ -196,11 +210,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=float, default=None)
     _common(p, _not_yet("flutter"))
 
-    p = sub.add_parser("study", help="run a study script")
+    p = sub.add_parser("study", help="run a study: figures and report.md into --out")
     p.add_argument("name")
-    p.add_argument("--out", default=None)
-    p.add_argument("--quiet", action="store_true", help=argparse.SUPPRESS)
-    p.set_defaults(handler=_not_yet("study"), json=None)
+    p.add_argument("--out", default=None, help="output folder (default out/NAME)")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(handler=cmd_study, json=None)
     return parser
 
 

@@ -1,0 +1,26 @@
+"""Studies that reproduce the thesis chapters and go past them.
+
+Each study is a module with compute functions, a separate ``figures(result, out)``, a
+``report(result) -> str`` (Markdown) and ``main(out)``; ``whirlmb study NAME --out DIR``
+runs it. Models are read from ``studies/models/``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+MODELS = Path(__file__).resolve().parent / "models"
+
+STUDIES = {
+    "cantilever": "studies.cantilever",
+    "centrifugal": "studies.centrifugal",
+    "rotating-blade": "studies.rotating_blade",
+    "unbalance": "studies.unbalance",
+    "ground-resonance": "studies.ground_resonance",
+}
+
+
+def load(name: str):
+    """The study module called ``name`` (KeyError when there is none)."""
+    return importlib.import_module(STUDIES[name])
