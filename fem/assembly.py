@@ -218,8 +218,9 @@ def _node_dofs(i: int) -> np.ndarray:
 
 
 def _sum_blocks(blocks, size) -> sp.csr_matrix:
-    if not blocks:
-        return sp.csr_matrix((size, size))
-    mats = np.array([b for b, _ in blocks])
-    dofs = np.array([d for _, d in blocks])
-    return scatter(mats, dofs, size)
+    """Sparse sum of (matrix, DOF indices) blocks of any sizes (6×6 and 12×12 mix)."""
+    total = sp.csr_matrix((size, size))
+    for width in sorted({len(d) for _, d in blocks}):
+        group = [(b, d) for b, d in blocks if len(d) == width]
+        total = total + scatter(np.array([b for b, _ in group]), np.array([d for _, d in group]), size)
+    return total

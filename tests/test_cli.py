@@ -286,3 +286,18 @@ def test_program_missing_model():
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert proc.stderr.strip() == "whirlmb: error: missing.toml: no such file"
+
+
+def test_springs_to_ground_and_between_nodes_together():
+    """A spring to ground and a two-node spring in one model (6×6 and 12×12 blocks):
+    two unit masses in series on unit springs, ω² = (3 ∓ √5)/2 per direction."""
+    from whirlmb.analysis import run_modes
+    from whirlmb.model import parse_model
+    model = parse_model({"model": {"name": "chain"}, "nodes": {"a": [0, 0, 0], "b": [1, 0, 0]},
+                         "masses": [{"node": n, "m": 1.0, "inertia": [1.0] * 3} for n in "ab"],
+                         "springs": [{"node": "a", "k": [1.0] * 6},
+                                     {"nodes": ["a", "b"], "k": [1.0] * 6}]}, "chain")
+    f = run_modes(model, 12).frequency_hz * 2 * 3.141592653589793
+    import numpy as np
+    np.testing.assert_allclose(f, np.repeat(np.sqrt([(3 - 5 ** 0.5) / 2, (3 + 5 ** 0.5) / 2]), 6),
+                               rtol=1e-10)

@@ -165,6 +165,23 @@ def cmd_study(args):
     return None
 
 
+def cmd_crosscheck(args) -> dict:
+    from whirlmb.model import load_model
+    _check_plot_path(args.plot)
+    model = load_model(args.model)
+    if not math.isfinite(args.speed) or args.speed <= 0:
+        raise UsageError("--speed", "", f"must be a positive rotor speed in rad/s, got {args.speed}")
+    from crosscheck import plot_crosscheck, run_crosscheck
+    result = run_crosscheck(model, args.speed)
+    if args.plot:
+        plot_crosscheck(result, args.plot)
+    if not args.quiet:
+        print(f"{model.name} at {args.speed:g} rad/s (Exudyn {result.exudyn_version}): "
+              f"Floquet growth {result.floquet_max_growth:.6g} 1/s, simulated "
+              f"{result.simulated_growth:.6g} ± {result.uncertainty:.2g} 1/s")
+    return result.to_dict()
+
+
 def _not_yet(name: str):
     def command(args):
         raise UsageError(name, "", "this command is not available in this version of whirlmb")
@@ -201,8 +218,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
     p.add_argument("model")
-    p.add_argument("--speed", type=float, required=True)
-    _common(p, _not_yet("crosscheck"))
+    p.add_argument("--speed", type=float, required=True, help="rotor speed Ω (rad/s)")
+    p.add_argument("--plot", default=None, metavar="OUT.png")
+    _common(p, cmd_crosscheck)
 
     p = sub.add_parser("flutter", help="aeroelastic stability over airspeed")
     p.add_argument("model")
