@@ -159,12 +159,13 @@ def test_negative_speeds_as_separate_argument(tmp_path, capsys):
     assert_one_error_line(status, err, "--speeds")
 
 
-def test_floquet_not_available(tmp_path, capsys):
-    """--method floquet is not implemented yet: status 2, one line mentioning 'floquet', no JSON."""
+def test_unknown_integrator(tmp_path, capsys):
+    """--integrator with a name the registry does not know: one line naming it, status 2,
+    no JSON."""
     out = tmp_path / "out.json"
-    status, _, err = run(["stability", ROTATING_BLADE, "--speeds", "0:40:3", "--method", "floquet",
-                          "--json", out], capsys)
-    assert_one_error_line(status, err, "floquet")
+    status, _, err = run(["stability", HAMMOND, "--speeds", "20:30:2", "--method", "floquet",
+                          "--integrator", "eulerish", "--json", out], capsys)
+    assert_one_error_line(status, err, "eulerish")
     assert not out.exists()
 
 

@@ -178,3 +178,41 @@ def test_zero_speed_is_the_structure_at_rest(name):
     coupled = modal.undamped_modes(ps.mass[0], ps.stiffness[0], 12).frequency_hz
     rest = system.rest_system(model).modes(12).frequency_hz
     np.testing.assert_allclose(coupled, rest, rtol=1e-6, atol=1e-8)
+
+
+def test_mass_matrix_by_brute_force_quadrature():
+    """M(t) of a flexible, offset, fully coupled blade from its exact harmonics equals a
+    brute-force quadrature at random times, done the thesis's way in the inertial frame:
+    every mass point's velocity Jacobian ∂ẋ/∂[ṡ, β̇, q̇] = [I, −(H r)~, H N] at time t
+    (and [0, I, H N_r] for rotational inertia), summed as Jᵀ (H W Hᵀ) J — 1e-10 relative."""
+    from fem import inertia
+    data = model_data("rotating-blade.toml")
+    rotor = data["rotors"][0]
+    rotor["nodes"]["root"] = [0.2, 0.0, 0.0]
+    rotor["axis"] = [0.2, 0.1, 1.0]
+    model = model_from(data)
+    comp = system.blade_model(model, 0).component
+    speed, azimuth = 30.0, 0.4
+    axis = np.asarray(model.rotors[0].axis)
+    terms = coupling.coupled_terms(coupling.blade_form(comp, speed), axis, azimuth, True,
+                                   system.azimuth_frame)
+    translational, rotational = inertia.mass_points(comp)
+    n = comp.size
+    for t in np.random.default_rng(9).uniform(0, 1, 3):
+        H = system.azimuth_frame(axis, speed * t + azimuth)
+        M = np.zeros((6 + n, 6 + n))
+        for group in translational:
+            for W, r, N, dofs in zip(group.weight, group.position, group.maps, group.dofs):
+                J = np.zeros((3, 6 + n))
+                J[:, :3] = np.eye(3)
+                J[:, 3:6] = -beam._skew(H @ r)
+                J[:, 6 + dofs] = H @ N
+                M += J.T @ (H @ W @ H.T) @ J
+        for group in rotational:
+            for Jm, _, N, dofs in zip(group.weight, group.position, group.maps, group.dofs):
+                J = np.zeros((3, 6 + n))
+                J[:, 3:6] = np.eye(3)
+                J[:, 6 + dofs] = H @ N
+                M += J.T @ (H @ Jm @ H.T) @ J
+        harmonic = np.tensordot(harmonic_weights(speed * t), terms.mass, 1)
+        np.testing.assert_allclose(harmonic, M, atol=1e-10 * np.max(np.abs(M)))

@@ -85,10 +85,10 @@ def test_three_bladed_variant():
 
 def test_stiff_massless_beam_instead_of_rigid_link():
     """The same rotor with a stiff massless beam for the link (geometric stiffness of a
-    beam instead of a rigid link): FE = equations at 7 speeds across both bands (fewer
+    beam instead of a rigid link): FE = equations at 8 speeds from 5 to 40 rad/s across both bands (fewer
     speeds: the link's stiff modes make each Floquet integration ~100× longer)."""
     assert_growth_matches(hammond_fe(link="beam"), lambda s: hammond_equations(s),
-                          [10.0, 15.0, 21.0, 26.0, 31.42, 35.0, 40.0])
+                          [5.0, 10.0, 15.0, 21.0, 26.0, 31.42, 35.0, 40.0])
 
 
 @pytest.mark.parametrize("speed", [10.0, 38.0])

@@ -106,6 +106,14 @@ def cmd_stability(args) -> dict:
     _check_plot_path(args.plot)
     model = load_model(args.model)
     options = {} if args.steps is None else {"steps": args.steps}
+    if args.steps is not None and args.steps < 1:
+        raise UsageError("--steps", "", f"must be at least 1, got {args.steps}")
+    if args.integrator is not None:
+        from whirlmb.stability.integrators import get_integrator
+        try:
+            get_integrator(args.integrator)
+        except ValueError as exc:
+            raise UsageError("--integrator", "", str(exc)) from None
     result = run_stability(model, speeds, args.method, args.integrator,
                            progress=lambda s: _progress(s, args.method), **options)
     if args.plot:

@@ -75,10 +75,16 @@ def hammond_equations(speed: float, *, blades: int = 4, m_b: float = 94.9,
     k_x, k_y, c_x, c_y : hub springs (N/m) and dampers (N s/m).
     k_b, c_b : lag spring (N m/rad) and damper (N m s/rad), scalar or one per blade.
 
-    ``blades`` of the result is N but ``permutation`` is always ``None``: with an
-    anisotropic hub (``M_x ≠ M_y`` …) or dissimilar blades ``A(t + T/N) = P A(t) Pᵀ`` does
-    not hold, and even for an isotropic hub with identical blades the hub coordinates
-    rotate by 2π/N under a T/N shift, which a pure permutation cannot express.
+    ``blades`` of the result is N. With identical blades (equal ``k_b`` and ``c_b`` on every
+    blade) ``permutation`` is set for the T/N reduction: advancing t by T/N turns the
+    azimuth of blade i into that of blade i+1, and the hub coordinates x, y are inertial —
+    the hub equations hold only sums over the blades, invariant under relabelling — so
+    ``A(t + T/N) = P A(t) Pᵀ`` with ``(P q)_i = q[permutation[i]]``, ``permutation =
+    [0, 1, 3, 4, …, N+1, 2]`` (hub fixed, blade i takes blade i+1's value), whether the hub
+    is isotropic or not (``M_x ≠ M_y``, ``k_x ≠ k_y`` only enter the fixed hub rows).
+    (Hub coordinates would rotate by 2π/N under the shift only if they were expressed in a
+    frame turning with the rotor; x, y here are not.) Dissimilar blades give
+    ``permutation = None``.
     """
     lag_spring = _per_blade(k_b, blades, "k_b")
     lag_damper = _per_blade(c_b, blades, "c_b")
@@ -105,8 +111,11 @@ def hammond_equations(speed: float, *, blades: int = 4, m_b: float = 94.9,
     stiffness[:, hub_x, lag] = speed ** 2 * S_b * sine
     stiffness[:, hub_y, lag] = -speed ** 2 * S_b * cosine
 
+    identical = np.all(lag_spring == lag_spring[0]) and np.all(lag_damper == lag_damper[0])
+    permutation = (np.concatenate([[hub_x, hub_y], np.roll(lag, -1)]) if identical and blades > 1
+                   else None)
     labels = ("hub.x", "hub.y") + tuple(f"blade{i + 1}.lag" for i in range(blades))
     return PeriodicSystem(speed=float(speed), mass=mass, damping=damping, stiffness=stiffness,
                           forcing=np.zeros((HARMONICS, size)), labels=labels,
-                          blades=blades, permutation=None,
+                          blades=blades, permutation=permutation,
                           rotor_of=(-1, -1) + (0,) * blades, blade_of=(-1, -1) + tuple(range(blades)))

@@ -1,9 +1,18 @@
 """Floquet analysis of a time-periodic linear system ``x' = A(t) x``, ``A(t + T) = A(t)``.
 
 The monodromy matrix ``Φ(T)`` is integrated from ``Φ' = A(t) Φ``, ``Φ(0) = I``, over one
-period ``T = 2π/Ω`` with :func:`scipy.integrate.solve_ivp` acting on the flattened matrix
-(all 2n columns in one solve). Its eigenvalues are the Floquet multipliers ``ρ``, the
-characteristic exponents are ``γ = ln ρ / T`` (1/s).
+period ``T = 2π/Ω`` by an integrator of the registry
+:data:`whirlmb.stability.integrators.INTEGRATORS` (default ``"dop853"``; all 2n columns in
+one recursion). Its eigenvalues are the Floquet multipliers ``ρ``, the characteristic
+exponents are ``γ = ln ρ / T`` (1/s).
+
+**T/N reduction.** With N identical, equally spaced blades (``system.blades = N > 1`` and
+``system.permutation`` set), ``A(t + τ) = P A(t) Pᵀ``, ``τ = T/N``, where ``(P x)_i =
+x[perm_i]`` on both halves of the state ``[q, q']``. Then ``Φ(t + τ) = P Φ(t) Pᵀ Φ(τ)``, so
+``Φ(kτ) = Pᵏ Ψᵏ`` with ``Ψ = Pᵀ Φ(τ)`` and, since ``Pᴺ = I``, ``Φ(T) = Ψᴺ``: one N-th of
+the period is integrated. The eigenvectors of Ψ are those of Φ(T), ``ρ = μᴺ`` for the
+eigenvalues μ of Ψ and ``γ = ln μ / τ``. Samples over ``[0, T)`` are rebuilt as
+``Φ(s + kτ) = Pᵏ Φ(s) Ψᵏ``. The symmetry is verified numerically at one time before use.
 
 ``Im γ`` is only defined modulo ``Ω``: ``e^{γt} p(t)`` with a T-periodic ``p`` is also
 ``e^{(γ + ikΩ)t} (p(t) e^{−ikΩt})``. Following the periodic Campbell diagram of Riva and of
@@ -13,7 +22,12 @@ analysed, and ``Im γ`` is shifted by ``kΩ`` so that the harmonic carrying the 
 of ``Σ|p_q|²`` (displacement components) becomes harmonic 0. The share of every harmonic
 (the participation) is kept in the result.
 
-Self-check: Liouville's formula ``det Φ(T) = exp ∫₀ᵀ tr A(t) dt``.
+**Self-checks.** Liouville's formula ``det Φ(T) = exp ∫₀ᵀ tr A(t) dt``; and an estimate of
+the exponent error: fixed-step integrators are rerun with half the steps and the
+difference of the exponents (modes matched by nearest multiplier) is Richardson-scaled by
+``1/(r^p − 1)`` (p the order, r the step ratio); adaptive ones are rerun with ``rtol`` and
+``atol`` × 100 and the difference is taken as it is (a conservative bound: it is the
+error of the looser run). ``converged`` and ``warnings`` of the result report both checks.
 
 At ``Ω = 0`` the system is time-invariant (infinite period); :func:`floquet` then returns
 the eigenvalues of ``A`` (``method="lti-fallback"``). Units: s, rad/s, 1/s, Hz.
@@ -21,17 +35,22 @@ the eigenvalues of ``A`` (``method="lti-fallback"``). Units: s, rad/s, 1/s, Hz.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as la
 from numpy.polynomial.legendre import leggauss
-from scipy.integrate import solve_ivp
+from scipy.optimize import linear_sum_assignment
 
 from fem.periodic import PeriodicSystem
+from whirlmb.stability.integrators import (DEFAULT_ATOL, DEFAULT_RTOL, DEFAULT_STEPS,
+                                           MonodromyIntegrator, get_integrator, state_matrix)
 
 DEFAULT_SAMPLES = 32        # samples of the periodic eigenvector over one period
 LIOUVILLE_POINTS = 64       # Gauss–Legendre points for ∫₀ᵀ tr A dt (tr A: ratio of trig polys)
+CHECK_TOLERANCE = 1e-5      # converged: estimated error / max(|γ|, Ω) below this, per mode
+LOOSE_FACTOR = 100.0        # adaptive self-check: rerun with rtol, atol × this
+SYMMETRY_TOLERANCE = 1e-9   # relative residual of A(t + T/N) = P A(t) Pᵀ accepted
 
 
 @dataclass(frozen=True)
@@ -41,17 +60,30 @@ class MonodromyResult:
     Attributes
     ----------
     matrix : ndarray (2n, 2n)
-        Φ(T), the monodromy matrix.
+        Φ(T), the monodromy matrix (``Ψᴺ`` with the T/N reduction).
     period : float
         T = 2π/Ω (s).
     nfev : int
-        Evaluations of the right-hand side (each one is one ``A(t) Φ`` product).
+        Coefficient evaluations of the integration (see
+        :mod:`whirlmb.stability.integrators`; for ``solve_ivp`` schemes, right-hand sides).
     method : str
-        The ``solve_ivp`` integrator used (e.g. ``"DOP853"``).
+        Display name of the integrator (``"DOP853"``, ``"RK45"``, ``"newmark"`` …).
     sample_times : ndarray (m,)
         Equispaced times ``t_j = jT/m`` in ``[0, T)`` (s).
     samples : ndarray (m, 2n, 2n)
-        Φ(t_j), from the dense output of the same integration.
+        Φ(t_j), from the same integration.
+    integrator : str
+        Registry name (``"dop853"`` …).
+    nsteps : int
+        Accepted steps.
+    steps : int or None
+        Fixed steps per period actually used (``N·⌈steps/N⌉`` with the reduction).
+    rtol, atol : float or None
+        Tolerances of adaptive schemes.
+    reduction : int
+        N when only ``[0, T/N]`` was integrated, else 1.
+    reduced_matrix : ndarray (2n, 2n) or None
+        ``Ψ = Pᵀ Φ(T/N)`` (``Φ(T) = Ψᴺ``), ``None`` without the reduction.
     """
     matrix: np.ndarray
     period: float
@@ -59,6 +91,23 @@ class MonodromyResult:
     method: str
     sample_times: np.ndarray
     samples: np.ndarray
+    integrator: str = "dop853"
+    nsteps: int = 0
+    steps: int | None = None
+    rtol: float | None = None
+    atol: float | None = None
+    reduction: int = 1
+    reduced_matrix: np.ndarray | None = None
+
+    @property
+    def base_period(self) -> float:
+        """The integrated interval: T/N with the reduction, else T (s)."""
+        return self.period / self.reduction
+
+    @property
+    def base_matrix(self) -> np.ndarray:
+        """Ψ with the reduction, else Φ(T): the matrix whose eigenvalues are computed."""
+        return self.matrix if self.reduced_matrix is None else self.reduced_matrix
 
 
 @dataclass(frozen=True)
@@ -70,7 +119,7 @@ class FloquetResult:
     exponents : ndarray (2n,) complex
         γ (1/s), with ``Im γ`` shifted to the principal harmonic (see module docstring).
     multipliers : ndarray (2n,) complex or None
-        ρ = eig Φ(T) (``None`` for the LTI fallback, where T is infinite).
+        ρ = eig Φ(T) (``μᴺ`` with the reduction; ``None`` for the LTI fallback).
     eigenvectors : ndarray (2n, 2n) complex
         Columns: eigenvectors of Φ(T) (of A for the LTI fallback), i.e. the Floquet
         solutions' initial states ``x(0) = p(0)``.
@@ -91,6 +140,19 @@ class FloquetResult:
         ``"floquet"`` or ``"lti-fallback"``.
     monodromy : MonodromyResult or None
         The integration behind the result (``None`` for the LTI fallback).
+    step_error : float or None
+        Estimated error of the exponents, max over modes (1/s; see module docstring);
+        ``None`` when the check was not run.
+    growth_error : float or None
+        The same estimate for ``max Re γ`` alone (1/s).
+    converged : bool
+        Every mode's estimated error and the Liouville error are within ``tolerance``
+        relative to ``max(|γ_k|, Ω)`` (summed over modes for Liouville); True for the LTI
+        fallback. Without the step check only the Liouville error is judged.
+    warnings : tuple of str
+        Why ``converged`` is False, and notes (e.g. a T/N reduction that was refused).
+    check_nfev : int
+        Evaluations spent by the step-error rerun.
     """
     exponents: np.ndarray
     multipliers: np.ndarray | None
@@ -102,6 +164,11 @@ class FloquetResult:
     liouville_error: float
     method: str
     monodromy: MonodromyResult | None = None
+    step_error: float | None = None
+    growth_error: float | None = None
+    converged: bool = True
+    warnings: tuple[str, ...] = field(default_factory=tuple)
+    check_nfev: int = 0
 
     @property
     def growth_rates(self) -> np.ndarray:
@@ -130,8 +197,13 @@ class FloquetResult:
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(magnitude > 0, -self.exponents.real / magnitude, np.nan)
 
+    @property
+    def nfev(self) -> int:
+        """All coefficient evaluations: the integration plus the self-check rerun."""
+        return (self.monodromy.nfev if self.monodromy is not None else 0) + self.check_nfev
 
-# --------------------------------------------------------------------------- monodromy
+
+# --------------------------------------------------------------------------- symmetry
 
 def _require_periodic(system: PeriodicSystem) -> float:
     """The finite period T (s), or ValueError for a time-invariant (Ω ≤ 0) system."""
@@ -142,18 +214,49 @@ def _require_periodic(system: PeriodicSystem) -> float:
     return system.period
 
 
-def _flattened_rhs(system: PeriodicSystem):
-    """Right-hand side of ``vec(Φ)' = vec(A(t) Φ)`` for solve_ivp."""
-    size = 2 * system.size
+def state_permutation(system: PeriodicSystem) -> np.ndarray | None:
+    """The 2n × 2n matrix ``P``, ``(P x)_i = x[perm_i]`` on q and on q' (``None`` without
+    a permutation)."""
+    if system.permutation is None:
+        return None
+    perm = np.asarray(system.permutation, dtype=int)
+    n = system.size
+    if perm.shape != (n,) or sorted(perm.tolist()) != list(range(n)):
+        raise ValueError(f"system.permutation is not a permutation of {n} coordinates")
+    index = np.concatenate([perm, perm + n])
+    P = np.zeros((2 * n, 2 * n))
+    P[np.arange(2 * n), index] = 1.0
+    return P
 
-    def rhs(t: float, y: np.ndarray) -> np.ndarray:
-        return (system.state_matrix(t) @ y.reshape(size, size)).ravel()
 
-    return rhs
+def symmetry_residual(system: PeriodicSystem, P: np.ndarray, t: float | None = None) -> float:
+    """``‖A(t + T/N) − P A(t) Pᵀ‖ / ‖A(t)‖`` (max norm) at ``t`` (default 0.37 T/N)."""
+    tau = system.period / system.blades
+    t = 0.37 * tau if t is None else t
+    A, shifted = state_matrix(system, t), state_matrix(system, t + tau)
+    return float(np.max(np.abs(shifted - P @ A @ P.T)) / np.max(np.abs(A)))
 
 
-def monodromy(system: PeriodicSystem, *, rtol: float = 1e-10, atol: float = 1e-12,
-              method: str = "DOP853", samples: int = DEFAULT_SAMPLES) -> MonodromyResult:
+def _reduction(system: PeriodicSystem, reduced: bool) -> tuple[int, np.ndarray | None, str]:
+    """(N, P, note): N > 1 and P when the T/N reduction applies, else (1, None, why)."""
+    if not reduced or system.permutation is None or system.blades <= 1:
+        return 1, None, ""
+    N, P = system.blades, state_permutation(system)
+    if not np.array_equal(np.linalg.matrix_power(P, N), np.eye(P.shape[0])):
+        return 1, None, f"T/N reduction skipped: the permutation has no period {N}"
+    residual = symmetry_residual(system, P)
+    if residual > SYMMETRY_TOLERANCE:
+        return 1, None, (f"T/N reduction skipped: A(t + T/N) ≠ P A(t) Pᵀ "
+                         f"(relative residual {residual:.1e})")
+    return N, P, ""
+
+
+# --------------------------------------------------------------------------- monodromy
+
+def monodromy(system: PeriodicSystem, *, integrator: str | MonodromyIntegrator | None = None,
+              steps: int | None = None, rtol: float | None = None, atol: float | None = None,
+              method: str | None = None, samples: int = DEFAULT_SAMPLES,
+              reduced: bool = True) -> MonodromyResult:
     """Integrate ``Φ' = A(t) Φ``, ``Φ(0) = I`` over one period T = 2π/Ω.
 
     Parameters
@@ -161,28 +264,65 @@ def monodromy(system: PeriodicSystem, *, rtol: float = 1e-10, atol: float = 1e-1
     system : PeriodicSystem
         Must have ``speed > 0``; at ``speed == 0`` (time-invariant, infinite period) a
         ValueError is raised — use the LTI analysis instead.
+    integrator : str or MonodromyIntegrator
+        A registry name (``"dop853"`` default, ``"rk45"``, ``"newmark"``, ``"newmark-v2"``,
+        ``"generalized-alpha"``, ``"magnus"``), another ``scipy.integrate`` solver name, or
+        an instance. ``method`` is an older alias (``method="DOP853"``).
+    steps : int
+        Fixed-step schemes: steps per period (default 200); with the reduction
+        ``⌈steps/N⌉`` steps over T/N (the same step length).
     rtol, atol : float
-        Tolerances of :func:`scipy.integrate.solve_ivp` (on the entries of Φ).
-    method : str
-        A ``solve_ivp`` method name; an explicit Runge–Kutta scheme (``"DOP853"``,
-        ``"RK45"``) suits these non-stiff problems.
+        Adaptive schemes: tolerances on the entries of Φ (default 1e-10, 1e-12).
     samples : int
         Number m ≥ 1 of equispaced times ``jT/m`` in ``[0, T)`` at which Φ(t) is also
-        returned (from the same integration's dense output).
+        returned (from the same integration).
+    reduced : bool
+        Use the T/N reduction when the system's symmetry allows (module docstring).
     """
-    period = _require_periodic(system)
     if samples < 1:
         raise ValueError(f"samples = {samples}: need at least 1")
-    size = 2 * system.size
+    return _monodromy(system, integrator, steps, rtol, atol, method, samples, reduced)[0]
+
+
+def _monodromy(system, integrator, steps, rtol, atol, method, samples, reduced):
+    period = _require_periodic(system)
+    if samples < 0:
+        raise ValueError(f"samples = {samples}: cannot be negative")
+    scheme = get_integrator(integrator if integrator is not None else (method or "dop853"))
+    N, P, note = _reduction(system, reduced)
+    tau = period / N
     sample_times = period * np.arange(samples) / samples
-    t_eval = np.append(sample_times, period)
-    solution = solve_ivp(_flattened_rhs(system), (0.0, period), np.eye(size).ravel(),
-                         method=method, t_eval=t_eval, rtol=rtol, atol=atol)
-    if not solution.success:
-        raise RuntimeError(f"monodromy integration failed ({method}): {solution.message}")
-    states = solution.y.T.reshape(-1, size, size)
-    return MonodromyResult(matrix=states[-1], period=period, nfev=int(solution.nfev),
-                           method=method, sample_times=sample_times, samples=states[:-1])
+    sector = np.minimum(np.floor(sample_times / tau + 1e-12).astype(int), N - 1)
+    offsets = np.maximum(sample_times - sector * tau, 0.0)
+    unique, where = np.unique(np.round(offsets / tau, 12), return_inverse=True)
+    if scheme.adaptive:
+        options = dict(rtol=DEFAULT_RTOL if rtol is None else rtol,
+                       atol=DEFAULT_ATOL if atol is None else atol)
+        per_period = None
+    else:
+        per_sector = max(1, -(-int(DEFAULT_STEPS if steps is None else steps) // N))
+        options = dict(steps=per_sector)
+        per_period = per_sector * N
+    transition = scheme.monodromy(system, 0.0, tau, sample_times=unique * tau, **options)
+    if N == 1:
+        matrix, reduced_matrix = transition.matrix, None
+        values = transition.samples[where] if samples else transition.samples[:0]
+    else:
+        reduced_matrix = P.T @ transition.matrix
+        powers = [np.eye(P.shape[0])]
+        for _ in range(N):
+            powers.append(reduced_matrix @ powers[-1])
+        matrix = powers[N]
+        perm_powers = [np.linalg.matrix_power(P, k) for k in range(N)]
+        values = np.array([perm_powers[k] @ transition.samples[w] @ powers[k]
+                           for k, w in zip(sector, where)]).reshape(
+                               samples, *matrix.shape)
+    result = MonodromyResult(matrix=matrix, period=period, nfev=transition.nfev,
+                             method=scheme.label or scheme.name, sample_times=sample_times,
+                             samples=values, integrator=scheme.name, nsteps=transition.nsteps,
+                             steps=per_period, rtol=transition.rtol, atol=transition.atol,
+                             reduction=N, reduced_matrix=reduced_matrix)
+    return result, scheme, note
 
 
 # --------------------------------------------------------------------------- checks
@@ -196,15 +336,39 @@ def trace_integral(system: PeriodicSystem, points: int = LIOUVILLE_POINTS) -> fl
     period = system.period
     nodes, weights = leggauss(points)
     times = 0.5 * period * (nodes + 1.0)
-    traces = np.array([np.trace(system.state_matrix(t)) for t in times])
+    traces = np.array([np.trace(state_matrix(system, t)) for t in times])
     return float(0.5 * period * weights @ traces)
 
 
+def log_det(result: MonodromyResult) -> complex:
+    """``log det Φ(T)`` (``N log det Ψ`` with the reduction: det P = 1); a negative
+    determinant counts as ``iπ``."""
+    sign, logabsdet = np.linalg.slogdet(result.base_matrix)
+    if sign == 0:
+        return complex(-np.inf)
+    return result.reduction * (logabsdet + np.log(complex(sign)))
+
+
 def liouville_error(result: MonodromyResult, system: PeriodicSystem) -> float:
-    """``|log det Φ(T) − ∫₀ᵀ tr A dt| / T`` (1/s); a negative det Φ counts as ``iπ``."""
-    sign, logabsdet = np.linalg.slogdet(result.matrix)
-    log_det = logabsdet + np.log(complex(sign)) if sign != 0 else -np.inf
-    return float(abs(log_det - trace_integral(system)) / result.period)
+    """``|log det Φ(T) − ∫₀ᵀ tr A dt| / T`` (1/s)."""
+    return float(abs(log_det(result) - trace_integral(system)) / result.period)
+
+
+def _base_eigenvalues(result: MonodromyResult):
+    """Eigenvalues and eigenvectors of Ψ (reduced) or Φ(T), and the interval they span."""
+    values, vectors = np.linalg.eig(result.base_matrix)
+    return values.astype(complex), vectors
+
+
+def exponent_differences(fine: np.ndarray, coarse: np.ndarray, interval: float) -> np.ndarray:
+    """``|ln(μ_f / μ_c)| / interval`` per mode, coarse values matched to fine ones by
+    nearest multiplier (optimal assignment); the ratio avoids the branch of the log."""
+    cost = np.abs(fine[:, None] - coarse[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    out = np.empty(fine.size)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out[rows] = np.abs(np.log(fine[rows] / coarse[cols])) / interval
+    return np.where(np.isfinite(out), out, np.inf)
 
 
 # --------------------------------------------------------------------------- harmonics
@@ -260,27 +424,74 @@ def lti_fallback(system: PeriodicSystem) -> FloquetResult:
         speed=float(system.speed), harmonics=np.zeros(1, dtype=int),
         participation=np.ones((modes, 1)),
         liouville_error=float(abs(eigenvalues.sum() - np.trace(matrix))),
-        method="lti-fallback", monodromy=None)
+        method="lti-fallback", monodromy=None, step_error=0.0, growth_error=0.0)
 
 
-def floquet(system: PeriodicSystem, **options) -> FloquetResult:
+def floquet(system: PeriodicSystem, integrator: str | MonodromyIntegrator | None = None,
+            steps: int | None = None, rtol: float | None = None, atol: float | None = None,
+            *, reduced: bool = True, samples: int = DEFAULT_SAMPLES, check: bool = True,
+            tolerance: float = CHECK_TOLERANCE, method: str | None = None) -> FloquetResult:
     """Floquet multipliers and exponents of ``system`` (see module docstring).
 
-    ``options`` go to :func:`monodromy` (``rtol``, ``atol``, ``method``, ``samples``). At
+    ``integrator``, ``steps``, ``rtol``, ``atol``, ``samples``, ``reduced``, ``method`` as
+    for :func:`monodromy`. ``check`` runs the step-error self-check (one more integration:
+    half the steps, or tolerances × 100); ``tolerance`` sets ``converged``. At
     ``speed == 0`` the eigenvalues of the time-invariant ``A`` are returned instead, with
     ``method="lti-fallback"``.
     """
     if system.speed == 0:
         return lti_fallback(system)
-    result = monodromy(system, **options)
-    multipliers, vectors = la.eig(result.matrix)
-    exponents = np.log(multipliers.astype(complex)) / result.period
+    result, scheme, note = _monodromy(system, integrator, steps, rtol, atol, method, samples,
+                                      reduced)
+    interval = result.base_period
+    base, vectors = _base_eigenvalues(result)
+    multipliers = base ** result.reduction
+    exponents = np.log(base) / interval
     parts = periodic_parts(result, vectors, exponents)
     harmonics, participation = harmonic_participation(parts, system.size)
     shifted, participation = principal_harmonic_shift(exponents, system.speed, harmonics,
                                                       participation)
+    liouville = liouville_error(result, system)
+    warnings = [note] if note else []
+
+    scale = np.maximum(np.abs(shifted), system.speed)
+    step_error = growth_error = None
+    check_nfev = 0
+    converged = liouville <= tolerance * scale.sum()
+    if not converged:
+        warnings.append(f"Liouville error {liouville:.1e} 1/s exceeds {tolerance:g} × Σ max(|γ|, Ω)")
+    if check and not scheme.adaptive and result.steps // result.reduction < 2:
+        converged = False
+        step_error = growth_error = float("inf")
+        warnings.append("one step per integrated interval: no step-halving check possible")
+    elif check:
+        if scheme.adaptive:
+            loose = dict(rtol=result.rtol * LOOSE_FACTOR, atol=result.atol * LOOSE_FACTOR)
+            coarse, _, _ = _monodromy(system, scheme, None, loose["rtol"], loose["atol"],
+                                      None, 0, reduced)
+            factor = 1.0
+        else:
+            per_sector = result.steps // result.reduction
+            coarse_sector = max(1, per_sector // 2)
+            coarse, _, _ = _monodromy(system, scheme, coarse_sector * result.reduction, None,
+                                      None, None, 0, reduced)
+            ratio = per_sector / coarse_sector
+            factor = 1.0 / (ratio ** scheme.order - 1.0) if ratio > 1 else 1.0
+        check_nfev = coarse.nfev
+        coarse_base, _ = _base_eigenvalues(coarse)
+        per_mode = factor * exponent_differences(base, coarse_base, interval)
+        step_error = float(np.max(per_mode))
+        coarse_growth = np.max(np.log(np.abs(coarse_base))) / interval
+        growth_error = float(factor * abs(np.max(exponents.real) - coarse_growth))
+        worst = float(np.max(per_mode / scale))
+        if not worst <= tolerance:
+            converged = False
+            advice = ("increase steps" if not scheme.adaptive else "tighten rtol/atol")
+            warnings.append(f"estimated exponent error {step_error:.1e} 1/s is {worst:.1e} of "
+                            f"max(|γ|, Ω) (tolerance {tolerance:g}): {advice}")
     return FloquetResult(
         exponents=shifted, multipliers=multipliers, eigenvectors=vectors,
         period=result.period, speed=float(system.speed), harmonics=harmonics,
-        participation=participation, liouville_error=liouville_error(result, system),
-        method="floquet", monodromy=result)
+        participation=participation, liouville_error=liouville, method="floquet",
+        monodromy=result, step_error=step_error, growth_error=growth_error,
+        converged=bool(converged), warnings=tuple(warnings), check_nfev=check_nfev)
