@@ -133,3 +133,17 @@ def test_periodic_campbell_and_multiplier_figures(tmp_path):
     periodic_campbell_plot(result, tmp_path / "pc.png")
     multipliers_plot(result, tmp_path / "mu.png")
     assert (tmp_path / "pc.png").stat().st_size > 10_000 and (tmp_path / "mu.png").exists()
+
+
+def test_coleman_campbell_matches_floquet_frequencies():
+    """Identical blades on Hammond's hub: Coleman coordinates are exact, so the Coleman
+    Campbell diagram's tracked growth rates equal Floquet's (sorted, 1e-6) — and the
+    stability figure has a damping-ratio panel in %."""
+    model = load_model(HAMMOND)
+    speeds = [15.0, 26.0]
+    coleman_result = run_campbell(model, speeds, "coleman", count=6)
+    for row, speed in zip(coleman_result.growth, speeds):
+        floquet_growth = np.sort(floquet(system.periodic_system(model, speed)).exponents.real)
+        assert np.min(np.abs(floquet_growth - row.max())) < 1e-6
+    fig = run_stability(model, speeds, "floquet").plot()
+    assert "damping ratio −Re γ/|γ| (%)" in [ax.get_ylabel() for ax in fig.axes]

@@ -71,8 +71,18 @@ def _modes_at(model: Model, speed: float, method: str):
         ps = system.periodic_system(model, speed)
         result = floquet(ps)
         values, shapes, labels = result.exponents, result.eigenvectors[:ps.size], _stationary_labels(ps)
+    elif method == "coleman":
+        from whirlmb.stability.coleman import coleman
+        ps = system.periodic_system(model, speed)
+        try:
+            transformed = coleman(ps)
+        except ValueError as exc:
+            raise StructureError("rotors", str(exc)) from None
+        p = modal.poles(transformed.mass, transformed.damping, transformed.stiffness)
+        values, shapes, labels = p.values, p.shapes, _stationary_labels(ps)
     else:
-        raise StructureError("", f"Campbell diagrams support methods 'lti' and 'floquet', not '{method}'")
+        raise StructureError("", f"Campbell diagrams support methods 'lti', 'coleman' and "
+                                 f"'floquet', not '{method}'")
     upper = values.imag > 1e-9 * max(np.max(np.abs(values)), 1.0)
     return values[upper], shapes[:, upper], labels
 

@@ -219,7 +219,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("campbell", help="Campbell diagram over a speed sweep")
     p.add_argument("model")
     p.add_argument("--speeds", required=True)
-    p.add_argument("--method", choices=("lti", "floquet"), default="lti")
+    p.add_argument("--method", choices=("lti", "coleman", "floquet"), default="lti",
+                   help="floquet draws the periodic diagram (every harmonic, sized by participation)")
     p.add_argument("--count", type=int, default=None, help="modes to track (default 8)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _common(p, cmd_campbell)

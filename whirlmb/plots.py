@@ -39,7 +39,7 @@ def stability_plot(result, path=None, title=None):
     a PNG to ``path`` when given.
     """
     plt = _pyplot()
-    figure, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 7))
+    figure, (top, middle, bottom) = plt.subplots(3, 1, sharex=True, figsize=(8, 9.5))
     speeds = result.speeds
     from whirlmb.analysis import UNSTABLE_TOLERANCE
     for point in result.points:
@@ -50,17 +50,22 @@ def stability_plot(result, path=None, title=None):
         upper = point.exponents.imag >= 0
         bottom.scatter(np.full(upper.sum(), point.speed), point.frequency_hz[upper], s=6,
                        c=colours[upper], alpha=0.6, linewidths=0)
+        middle.scatter(np.full(upper.sum(), point.speed), 100 * point.damping_ratio[upper], s=6,
+                       c=colours[upper], alpha=0.6, linewidths=0)
     top.plot(speeds, result.max_growth, color="k", lw=1.2, label="largest growth rate")
     top.axhline(0.0, color="0.4", lw=0.8)
+    middle.axhline(0.0, color="0.4", lw=0.8)
+    middle.set_ylabel("damping ratio −Re γ/|γ| (%)")
+    middle.set_ylim(-10, 10)
     for start, stop in _unstable_spans(speeds, result.unstable):
-        for ax in (top, bottom):
+        for ax in (top, middle, bottom):
             ax.axvspan(start, stop, color=UNSTABLE_COLOUR, alpha=0.12, lw=0)
     top.set_ylabel("growth rate Re γ (1/s)")
     top.legend(loc="best", fontsize=8)
     bottom.set_ylabel("frequency |Im γ|/2π (Hz)")
     bottom.set_xlabel("rotor speed Ω (rad/s)")
     top.set_title(title or f"{result.model}: {result.method} (shaded: unstable)")
-    for ax in (top, bottom):
+    for ax in (top, middle, bottom):
         ax.grid(True, alpha=0.3)
     figure.tight_layout()
     if path is not None:
