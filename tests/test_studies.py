@@ -51,3 +51,24 @@ def test_study_command(tmp_path, capsys):
     assert (tmp_path / "centrifugal-displacement.png").exists()
     assert main(["study", "nope"]) == 2
     assert "unknown study" in capsys.readouterr().err
+
+
+def test_ground_resonance_study_quick(tmp_path):
+    """The ground-resonance study on a coarse grid: every integrator within 1 % (or 0.005
+    1/s) of the equations-level model; Hammond's one-damper case unstable near 26 rad/s
+    while averaged Coleman is not; the flexible-blade model stable with every scheme
+    undamped (the thesis's Newmark instability does not appear) and unstable with hub
+    dampers but no blade damping, the same with every scheme (converged, 1e-4 1/s). The
+    full study is the README's main job."""
+    from studies import ground_resonance
+    result = ground_resonance.compute(quick=True)
+    for name, growth in result.rigid.items():
+        assert np.all(np.abs(growth - result.equations) <= np.maximum(0.01 * np.abs(result.equations), 0.005)), name
+    assert result.hammond_floquet[result.hammond_speeds == 25.0][0] > 0.1
+    assert np.all(result.hammond_coleman < 0.0)
+    undamped = [g for (case, _, _), g in result.flexible.items() if case == "undamped"]
+    damped = [g for (case, _, _), g in result.flexible.items() if case == "damped"]
+    assert all(np.max(np.abs(g)) < 1e-3 for g in undamped)
+    assert all(abs(g[0] - damped[0][0]) < 1e-4 for g in damped) and damped[0][0] > 0.05
+    report = ground_resonance.report(result, ground_resonance.figures(result, tmp_path))
+    assert "Newmark" in report and (tmp_path / "rigid-integrators.png").exists()
