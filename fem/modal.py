@@ -18,6 +18,47 @@ def _dense(a) -> np.ndarray:
     return np.asarray(a.toarray() if hasattr(a, "toarray") else a, dtype=float)
 
 
+def frequency_hz(values: np.ndarray) -> np.ndarray:
+    """|Im s| / 2π (Hz) of eigenvalues or exponents s (1/s, rad/s)."""
+    return np.abs(np.asarray(values).imag) / (2.0 * np.pi)
+
+
+def damping_ratio(values: np.ndarray, at_zero: float = 0.0) -> np.ndarray:
+    """−Re s / |s| (thesis eqs. 1.4–1.5); ``at_zero`` where s = 0."""
+    values = np.asarray(values)
+    magnitude = np.abs(values)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(magnitude > 0.0, -values.real / magnitude, at_zero)
+
+
+class ExponentSummary:
+    """Growth rates, stability, frequencies and damping ratios of ``self.exponents``."""
+    damping_at_zero = 0.0
+
+    @property
+    def growth_rates(self) -> np.ndarray:
+        """Re γ (1/s); positive means unstable."""
+        return self.exponents.real
+
+    @property
+    def max_growth(self) -> float:
+        """max Re γ (1/s)."""
+        return float(np.max(self.exponents.real))
+
+    @property
+    def is_stable(self) -> bool:
+        """True when every Re γ < 0 (asymptotic stability)."""
+        return self.max_growth < 0.0
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return frequency_hz(self.exponents)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        return damping_ratio(self.exponents, self.damping_at_zero)
+
+
 @dataclass(frozen=True)
 class Modes:
     """Undamped modes: natural frequencies (Hz, ascending) and mass-normalised shapes (columns)."""

@@ -56,10 +56,10 @@ def test_study_command(tmp_path, capsys):
 def test_ground_resonance_study_quick(tmp_path):
     """The ground-resonance study on a coarse grid: every integrator within 1 % (or 0.005
     1/s) of the equations-level model; Hammond's one-damper case unstable near 26 rad/s
-    while averaged Coleman is not; the flexible-blade model stable with every scheme
-    undamped (the thesis's Newmark instability does not appear) and unstable with hub
-    dampers but no blade damping, the same with every scheme (converged, 1e-4 1/s). The
-    full study is the README's main job."""
+    while averaged Coleman is not; at 27 rad/s the flexible-blade model is neutral undamped
+    with every scheme and unstable with hub dampers but no blade damping (0.0727 1/s, as
+    Hill's method gives), the same with every scheme (converged, 1e-4 1/s). The full study
+    is the README's main job."""
     from studies import ground_resonance
     result = ground_resonance.compute(quick=True)
     for name, growth in result.rigid.items():

@@ -37,7 +37,7 @@ class ModesResult:
 
 
 @dataclass(frozen=True)
-class StabilityPoint:
+class StabilityPoint(modal.ExponentSummary):
     """Characteristic exponents (1/s, rad/s) at one spin speed (rad/s).
 
     ``checks`` holds the method's self-checks for the JSON (e.g. ``liouville_error`` of a
@@ -49,18 +49,6 @@ class StabilityPoint:
     multipliers: np.ndarray | None = None      # Floquet only, aligned with exponents
     harmonics: np.ndarray | None = None        # Floquet only: harmonic numbers k
     participation: np.ndarray | None = None    # Floquet only: (exponents, harmonics)
-
-    @property
-    def frequency_hz(self) -> np.ndarray:
-        return np.abs(self.exponents.imag) / (2.0 * np.pi)
-
-    @property
-    def damping_ratio(self) -> np.ndarray:
-        return modal.Poles(self.exponents, np.zeros((0, self.exponents.size))).damping_ratio
-
-    @property
-    def max_growth(self) -> float:
-        return float(np.max(self.exponents.real))
 
     @property
     def unstable(self) -> bool:

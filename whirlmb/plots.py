@@ -18,6 +18,15 @@ def _pyplot():
     return plt
 
 
+def _finish(figure, path):
+    """Save to ``path`` (PNG) and close, or hand the open figure back."""
+    figure.tight_layout()
+    if path is not None:
+        figure.savefig(path, dpi=120)
+        _pyplot().close(figure)
+    return figure
+
+
 def _unstable_spans(speeds, unstable):
     """(start, stop) speed intervals where the system is unstable."""
     spans, start = [], None
@@ -67,11 +76,7 @@ def stability_plot(result, path=None, title=None):
     top.set_title(title or f"{result.model}: {result.method} (shaded: unstable)")
     for ax in (top, middle, bottom):
         ax.grid(True, alpha=0.3)
-    figure.tight_layout()
-    if path is not None:
-        figure.savefig(path, dpi=120)
-        plt.close(figure)
-    return figure
+    return _finish(figure, path)
 
 
 def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
@@ -101,11 +106,7 @@ def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
     ax.set_ylabel("frequency (Hz)")
     ax.set_title(title or f"{result.model}: Campbell diagram ({result.method})")
     ax.grid(True, alpha=0.3)
-    figure.tight_layout()
-    if path is not None:
-        figure.savefig(path, dpi=120)
-        plt.close(figure)
-    return figure
+    return _finish(figure, path)
 
 
 def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
@@ -137,11 +138,7 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
     ax.set_ylabel("frequency |Im γ + kΩ|/2π (Hz)")
     ax.set_title(title or f"{result.model}: periodic Campbell diagram (size: participation)")
     ax.grid(True, alpha=0.3)
-    figure.tight_layout()
-    if path is not None:
-        figure.savefig(path, dpi=120)
-        plt.close(figure)
-    return figure
+    return _finish(figure, path)
 
 
 def multipliers_plot(result, path=None, title=None):
@@ -163,8 +160,4 @@ def multipliers_plot(result, path=None, title=None):
     ax.set_ylabel("Im ρ")
     ax.set_title(title or f"{result.model}: Floquet multipliers")
     ax.grid(True, alpha=0.3)
-    figure.tight_layout()
-    if path is not None:
-        figure.savefig(path, dpi=120)
-        plt.close(figure)
-    return figure
+    return _finish(figure, path)

@@ -2,7 +2,11 @@
 
 * :mod:`whirlmb.stability.floquet` — monodromy matrix, Floquet multipliers and exponents
   with the principal harmonic of ``Im γ`` chosen from the Fourier content of the periodic
-  eigenvector, Liouville self-check, LTI fallback at Ω = 0.
+  eigenvector, T/N reduction, Liouville and step-error self-checks, LTI fallback at Ω = 0.
+* :mod:`whirlmb.stability.integrators` — the registry ``INTEGRATORS`` (newmark,
+  newmark-v2, generalized-alpha, rk45, dop853, magnus) and its base class.
+* :mod:`whirlmb.stability.hill` — Hill's method, an independent Floquet engine.
+* :mod:`whirlmb.stability.coleman` — multi-blade (Coleman) and rotating-frame transforms.
 
 Import the functions from their modules (``from whirlmb.stability.floquet import floquet``):
 this package deliberately does not re-export a function named like its submodule, which

@@ -42,6 +42,7 @@ import scipy.linalg as la
 from numpy.polynomial.legendre import leggauss
 from scipy.optimize import linear_sum_assignment
 
+from fem.modal import ExponentSummary
 from fem.periodic import PeriodicSystem
 from whirlmb.stability.integrators import (DEFAULT_ATOL, DEFAULT_RTOL, DEFAULT_STEPS,
                                            MonodromyIntegrator, get_integrator, state_matrix)
@@ -111,7 +112,7 @@ class MonodromyResult:
 
 
 @dataclass(frozen=True)
-class FloquetResult:
+class FloquetResult(ExponentSummary):
     """Floquet multipliers, exponents and their harmonic content, one entry per state mode.
 
     Attributes
@@ -170,32 +171,7 @@ class FloquetResult:
     warnings: tuple[str, ...] = field(default_factory=tuple)
     check_nfev: int = 0
 
-    @property
-    def growth_rates(self) -> np.ndarray:
-        """Re γ (1/s); positive means unstable."""
-        return self.exponents.real
-
-    @property
-    def max_growth(self) -> float:
-        """max Re γ (1/s)."""
-        return float(np.max(self.exponents.real))
-
-    @property
-    def is_stable(self) -> bool:
-        """True when every Re γ < 0 (asymptotic stability)."""
-        return self.max_growth < 0.0
-
-    @property
-    def frequency_hz(self) -> np.ndarray:
-        """|Im γ| / 2π (Hz) of the principal harmonic."""
-        return np.abs(self.exponents.imag) / (2 * np.pi)
-
-    @property
-    def damping_ratio(self) -> np.ndarray:
-        """−Re γ / |γ| (thesis eqs. 1.4–1.5); NaN where γ = 0."""
-        magnitude = np.abs(self.exponents)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(magnitude > 0, -self.exponents.real / magnitude, np.nan)
+    damping_at_zero = np.nan      # damping_ratio: NaN where γ = 0 (ExponentSummary)
 
     @property
     def nfev(self) -> int:

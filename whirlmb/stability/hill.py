@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.modal import ExponentSummary
 from fem.periodic import PeriodicSystem
 from whirlmb.stability.integrators import state_matrix
 
@@ -40,7 +41,7 @@ DEFAULT_HARMONICS = 12
 
 
 @dataclass(frozen=True)
-class HillResult:
+class HillResult(ExponentSummary):
     """Exponents from the truncated Hill matrix, one per state mode (2n).
 
     Attributes
@@ -72,18 +73,6 @@ class HillResult:
     eigenvalues: np.ndarray
     samples: int
 
-    @property
-    def growth_rates(self) -> np.ndarray:
-        return self.exponents.real
-
-    @property
-    def max_growth(self) -> float:
-        """max Re λ (1/s)."""
-        return float(np.max(self.exponents.real))
-
-    @property
-    def is_stable(self) -> bool:
-        return self.max_growth < 0.0
 
     @property
     def exponents_modulo(self) -> np.ndarray:
