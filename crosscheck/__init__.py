@@ -19,6 +19,8 @@ See ``docs/crosscheck.md``.
 
 from __future__ import annotations
 
+import fem  # noqa: F401  (first: one BLAS thread, set before numpy loads)
+
 _EXPORTS = {
     "run_crosscheck": "crosscheck.compare",
     "CrosscheckResult": "crosscheck.compare",
