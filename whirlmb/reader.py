@@ -50,16 +50,24 @@ class TableReader:
         return name in self.table
 
     # --- scalars ----------------------------------------------------------------------
+    def _raw(self, name: str, key: str, default, value):
+        """(value, is_default): an explicit ``value``, the table's entry, or ``default``
+        (a missing key without a default is an error)."""
+        if value is not _MISSING:
+            return value, False
+        if name not in self.table:
+            if default is _MISSING:
+                self.fail(key, "missing required key")
+            return default, True
+        return self.table[name], False
+
     def number(self, name: str, *, positive=False, nonnegative=False, default=_MISSING,
                value=_MISSING, key=None) -> float:
         """A finite real number; ``positive`` means > 0, ``nonnegative`` means >= 0."""
         key = key or name
-        if value is _MISSING:
-            if name not in self.table:
-                if default is _MISSING:
-                    self.fail(key, "missing required key")
-                return default
-            value = self.table[name]
+        value, defaulted = self._raw(name, key, default, value)
+        if defaulted:
+            return value
         if not _is_number(value):
             self.fail(key, f"expected a number, got {_describe(value)}")
         value = float(value)
@@ -100,12 +108,9 @@ class TableReader:
                value=_MISSING, key=None) -> tuple[float, ...]:
         """A list of ``length`` finite numbers."""
         key = key or name
-        if value is _MISSING:
-            if name not in self.table:
-                if default is _MISSING:
-                    self.fail(key, "missing required key")
-                return default
-            value = self.table[name]
+        value, defaulted = self._raw(name, key, default, value)
+        if defaulted:
+            return value
         if not isinstance(value, list) or len(value) != length:
             self.fail(key, f"expected a list of {length} numbers, got {_describe(value)}")
         return tuple(self.number(name, nonnegative=nonnegative, value=v, key=f"{key}[{i + 1}]")
