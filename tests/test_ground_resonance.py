@@ -52,8 +52,8 @@ def hammond_fe(S_b=281.1, blades=4, c_b=None, c_x=0.0, c_y=0.0, M=(8026.6, 3283.
 
 def assert_growth_matches(fe_model, equations, speeds):
     for speed in speeds:
-        fe = floquet(system.periodic_system(fe_model, speed)).max_growth
-        reference = floquet(equations(speed)).max_growth
+        fe = floquet(system.periodic_system(fe_model, speed), check=False).max_growth
+        reference = floquet(equations(speed), check=False).max_growth
         assert abs(fe - reference) <= max(0.01 * abs(reference), 0.005), \
             f"Ω = {speed}: FE {fe:.6f} vs equations {reference:.6f} 1/s (1 % or 0.005)"
 
@@ -85,10 +85,9 @@ def test_three_bladed_variant():
 
 def test_stiff_massless_beam_instead_of_rigid_link():
     """The same rotor with a stiff massless beam for the link (geometric stiffness of a
-    beam instead of a rigid link): FE = equations at 8 speeds from 5 to 40 rad/s across both bands (fewer
-    speeds: the link's stiff modes make each Floquet integration ~100× longer)."""
-    assert_growth_matches(hammond_fe(link="beam"), lambda s: hammond_equations(s),
-                          [5.0, 10.0, 15.0, 21.0, 26.0, 31.42, 35.0, 40.0])
+    beam instead of a rigid link): FE = equations at all 36 speeds (each integration is
+    longer: the link's own stiff modes, ~3000 rad/s, set DOP853's step)."""
+    assert_growth_matches(hammond_fe(link="beam"), lambda s: hammond_equations(s), SWEEP)
 
 
 @pytest.mark.parametrize("speed", [10.0, 38.0])
