@@ -337,9 +337,10 @@ def _flexible_verdict(result: GroundResonanceResult) -> str:
     for (case, speed), growth in result.flexible_reference.items():
         sentences.append(f"Magnus (4th order) at {speed:g} rad/s, {case}: {growth:.4f} 1/s.")
     sentences.append(
-        "The flexible blades do have a ground-resonance band: their regressing lag mode meets "
-        "the hub modes near 30–35 rad/s. With hub dampers and only 0.01 % blade damping the "
-        "band widens — a dissipation-induced instability: the regressing lag mode carries "
+        "The flexible blades do have ground-resonance bands: their regressing lag mode meets "
+        "the hub modes at the unstable speeds above (narrow bands on this 4 rad/s grid; "
+        "`whirlmb stability` sweeps finer at a few seconds a speed). With hub dampers and "
+        "only 0.01 % blade damping the instability spreads — a dissipation-induced instability: the regressing lag mode carries "
         "negative energy in the fixed frame, and hub damping without blade lag damping "
         "destabilises it (Coleman's classical requirement of damping on both). Hill's method, "
         "which integrates nothing, gave the same 0.07265 1/s at 27 rad/s damped when run "
