@@ -56,14 +56,18 @@ class GroundResonanceResult:
     seconds: dict = field(default_factory=dict)
 
 
-def _sweep(model, speeds, integrator, steps):
-    return np.array([floquet(system.periodic_system(model, s), integrator=integrator,
-                             steps=steps, check=False).max_growth for s in speeds])
+def _sweeps(model, speeds, schemes):
+    """Largest growth rate per speed for every (integrator, steps) of ``schemes``; the
+    periodic system of each speed is built once and shared by all schemes."""
+    systems = [system.periodic_system(model, s) for s in speeds]
+    return {(name, steps): np.array([floquet(ps, integrator=name, steps=steps,
+                                             check=False).max_growth for ps in systems])
+            for name, steps in schemes}
 
 
 def rigid_sweeps(speeds):
-    model = load_model(RIGID)
-    return ({name: _sweep(model, speeds, name, steps) for name, steps in INTEGRATOR_STEPS.items()},
+    growth = _sweeps(load_model(RIGID), speeds, INTEGRATOR_STEPS.items())
+    return ({name: g for (name, _), g in growth.items()},
             np.array([floquet(hammond_equations(s), check=False).max_growth for s in speeds]))
 
 
@@ -122,10 +126,8 @@ def flexible_sweeps(speeds, reference_speeds):
     out, reference = {}, {}
     for damped in (False, True):
         model, case = flexible_model(damped), "damped" if damped else "undamped"
-        systems = [system.periodic_system(model, s) for s in speeds]     # built once per speed
-        for name, steps in FLEXIBLE_SCHEMES:
-            out[(case, name, steps)] = np.array([
-                floquet(ps, integrator=name, steps=steps, check=False).max_growth for ps in systems])
+        for (name, steps), growth in _sweeps(model, speeds, FLEXIBLE_SCHEMES).items():
+            out[(case, name, steps)] = growth
         for s in reference_speeds:
             reference[(case, s)] = floquet(system.periodic_system(model, s), integrator="magnus",
                                            steps=400, check=False).max_growth
