@@ -269,13 +269,22 @@ def _check_common_speed(model):
                              "one common period (use equal speeds, co- or counter-rotating)")
 
 
-def periodic_system(model, speed: float) -> PeriodicSystem:
+def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
     """The coupled rotor–hub system at spin speed ``speed`` (rad/s, every rotor), as exact
     harmonics; at Ω = 0 it is the time-invariant system at rest. Coordinates with neither
     inertia nor damping (e.g. rotations at the end of a massless link beam) are condensed
-    statically (:meth:`PeriodicSystem.condensed`)."""
+    statically (:meth:`PeriodicSystem.condensed`).
+
+    ``added`` — optional ``(M_a, C_a, K_a)``, constant matrices on the *unreduced* DOFs of the
+    stationary component (:func:`stationary_component`: 6 per stationary node, in the order of
+    ``model.nodes``; inertial frame, SI units) added to the left-hand side
+    ``M q'' + C q' + K q`` before the supports and links are applied, e.g. quasi-steady
+    aerodynamic terms (minus the aerodynamic load derivatives) at one airspeed.
+    """
     _check_common_speed(model)
     stationary, T_stat, labels, M_s, C_s, K_s = _stationary_reduced(model)
+    if added is not None:
+        M_s, C_s, K_s = (X + _project(T_stat, A) for X, A in zip((M_s, C_s, K_s), added))
     labels = list(labels)
     blocks = []                       # (rotor index, blade index, BladeModel, first column)
     offset = len(labels)
