@@ -20,6 +20,8 @@ STUDIES = {
     "rotating-blade": "studies.rotating_blade",
     "unbalance": "studies.unbalance",
     "ground-resonance": "studies.ground_resonance",
+    "rotating-shaft": "studies.rotating_shaft",
+    "wing-propeller": "studies.wing_propeller",
 }
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from fem import modal, system
 from fem.assembly import StructureError
-from whirlmb.analysis import _distinct_blades, structure_error
+from whirlmb.analysis import UNSTABLE_TOLERANCE, _distinct_blades, structure_error
 from whirlmb.model import Model
 
 
@@ -30,6 +30,8 @@ class CampbellResult:
     growth: np.ndarray
     damping_ratio: np.ndarray
     whirl: tuple
+    unstable: np.ndarray | None = None     # speeds × modes: growth beyond round-off
+
 
     def to_dict(self) -> dict:
         return {"model": self.model, "command": "campbell", "method": self.method,
@@ -117,16 +119,21 @@ def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = 
     progress = progress or (lambda iterable: iterable)
     count = count or 8
     axis = model.rotors[0].axis if model.rotors else (0.0, 0.0, 1.0)
-    frequency, growth, damping, whirl = [], [], [], []
+    frequency, growth, damping, whirl, unstable = [], [], [], [], []
     previous = None
     try:
         for speed in progress(list(speeds)):
             values, shapes, labels = _modes_at(model, float(speed), method)
+            threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(values), initial=0.0)), 1.0)
+            # candidates: the lowest modes only, so that tracking cannot jump to a stiff one
+            candidates = np.argsort(np.abs(values.imag))[:max(3 * count, count + 8)]
+            values, shapes = values[candidates], shapes[:, candidates]
             if previous is None:
-                order = np.argsort(np.abs(values.imag))[:count]
+                order = np.arange(min(count, values.size))
             else:
                 order = modal.track(previous, shapes)
             values, shapes = values[order], shapes[:, order]
+            unstable.append(values.real > threshold)
             previous = shapes
             poles = modal.Poles(values, shapes)
             frequency.append(poles.frequency_hz)
@@ -136,4 +143,4 @@ def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = 
     except StructureError as exc:
         raise structure_error(model, exc) from None
     return CampbellResult(model.name, method, np.asarray(speeds, dtype=float), np.array(frequency),
-                          np.array(growth), np.array(damping), tuple(whirl))
+                          np.array(growth), np.array(damping), tuple(whirl), np.array(unstable))

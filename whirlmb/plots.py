@@ -92,7 +92,8 @@ def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
     threshold = UNSTABLE_TOLERANCE * max(2 * np.pi * np.nanmax(result.frequency_hz, initial=0.0), 1.0)
     for mode in range(result.frequency_hz.shape[1]):
         ax.plot(speeds, result.frequency_hz[:, mode], lw=1.0, color="0.3")
-        unstable = result.growth[:, mode] > threshold
+        unstable = (result.growth[:, mode] > threshold if result.unstable is None
+                    else result.unstable[:, mode])
         ax.scatter(speeds[unstable], result.frequency_hz[unstable, mode], s=12,
                    color=UNSTABLE_COLOUR, zorder=3)
     top = np.nanmax(result.frequency_hz) * 1.05 if result.frequency_hz.size else 1.0

@@ -45,6 +45,7 @@ class TransformedResult:
     damping: np.ndarray
     stiffness: np.ndarray
     periodicity: float
+    state_basis: np.ndarray | None = None   # S(0): y-state [y, ẏ] → x-state [x, ẋ] at t = 0
 
     @property
     def exact(self) -> bool:
@@ -69,7 +70,10 @@ def _transform(system: PeriodicSystem, basis, max_harmonic: int, method: str) ->
     periodicity = max(np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
                       for s, a in zip(zip(*samples), averaged))
     poles = modal.poles(*averaged)
-    return TransformedResult(method, poles.values, *averaged, periodicity)
+    B, dB, _ = basis(0.0)
+    n = B.shape[0]
+    state_basis = np.block([[B, np.zeros((n, n))], [speed * dB, B]])
+    return TransformedResult(method, poles.values, *averaged, periodicity, state_basis)
 
 
 def _blade_groups(system: PeriodicSystem):

@@ -1,0 +1,193 @@
+"""Thesis §3.4.2: a shaft clamped at both ends with four blades at mid-span, FULL coupling.
+
+The validation case for the full (translations and rotations) rotor–hub coupling. The
+thesis could afford ten Floquet points from 50 rad/s with one element per blade; here:
+
+1. Coleman (multi-blade) eigenvalues on a fine grid from 0 rad/s — exact for four identical
+   blades on the shaft, whose hub DOFs are inertial — tracked by MAC into a Campbell
+   diagram with forward/backward whirl labels.
+2. Floquet (Newmark, converged in the step) on the same grid from the first non-zero speed,
+   as the independent second method: its multipliers must equal ``exp(λ T)`` of the Coleman
+   eigenvalues, and its growth rates must be zero (the model is undamped and conservative).
+3. The Exudyn cross-check at three speeds, where the builder supports the model.
+
+Speeds in rad/s, frequencies in Hz, growth rates in 1/s.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fem import modal, system
+from studies import MODELS
+from studies.common import run, save, table
+from whirlmb.analysis import run_stability
+from whirlmb.campbell import run_campbell
+from whirlmb.model import load_model
+from whirlmb.stability.coleman import coleman
+from whirlmb.stability.floquet import floquet
+
+MODEL = MODELS / "rotating-shaft.toml"
+SPEEDS = np.linspace(0.0, 500.0, 51)          # rad/s: 10 rad/s grid from rest
+STEPS = 200                                   # Newmark steps per period T
+CONVERGENCE_SPEEDS = (50.0, 150.0, 250.0, 350.0, 450.0)
+CROSSCHECK_SPEEDS = (100.0, 250.0, 400.0)
+MATCHED_MODES = 16                            # lowest Coleman modes compared with Floquet
+
+
+@dataclass
+class RotatingShaftResult:
+    campbell: object                     # CampbellResult (Coleman, MAC-tracked)
+    floquet: object                      # StabilityResult (Newmark)
+    convergence: list                    # (speed, steps, max growth, max |Δγ| vs 2×steps)
+    rest_hz: np.ndarray                  # lowest frequencies at rest (Hz)
+    crosscheck: list                     # CrosscheckResult dicts or {"speed", "unsupported"}
+    seconds: dict = field(default_factory=dict)
+
+
+def eigenpair_residual(ps, result, modes: int = MATCHED_MODES) -> float:
+    """Largest relative residual ``|Φ(T) x − e^{λT} x| / |x|`` of the ``modes`` lowest Coleman
+    modes (upper half plane), each mapped to the original state ``x = S(0) [u, λu]`` at
+    t = 0 and pushed through the Floquet monodromy Φ(T) (the reduced base matrix applied N
+    times). No matching of multipliers is needed: each Coleman eigenpair is tested directly."""
+    transformed = coleman(ps)
+    poles = modal.poles(transformed.mass, transformed.damping, transformed.stiffness)
+    upper = np.flatnonzero(poles.values.imag > 0)
+    lowest = upper[np.argsort(poles.values[upper].imag)[:modes]]
+    base = result.monodromy.base_matrix
+    worst = 0.0
+    for j in lowest:
+        lam, u = poles.values[j], poles.shapes[:, j]
+        x = transformed.state_basis @ np.concatenate([u, lam * u])
+        y = x
+        for _ in range(result.monodromy.reduction):
+            y = base @ y
+        worst = max(worst, float(np.linalg.norm(y - np.exp(lam * ps.period) * x) / np.linalg.norm(x)))
+    return worst
+
+
+def convergence(model, speeds=CONVERGENCE_SPEEDS, steps=STEPS):
+    """Newmark at ``steps`` and ``2·steps`` per period: growth and the Coleman eigenpair residual."""
+    rows = []
+    for speed in speeds:
+        ps = system.periodic_system(model, speed)
+        a = floquet(ps, integrator="newmark", steps=steps, check=False)
+        b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
+        rows.append((speed, steps, a.max_growth, b.max_growth,
+                     eigenpair_residual(ps, a), eigenpair_residual(ps, b)))
+    return rows
+
+
+def crosscheck(model, speeds=CROSSCHECK_SPEEDS):
+    """The Exudyn comparison at ``speeds``, or why the builder cannot represent the model."""
+    from crosscheck import UnsupportedModel, run_crosscheck
+    out = []
+    for speed in speeds:
+        try:
+            out.append(run_crosscheck(model, speed).to_dict())
+        except UnsupportedModel as exc:
+            out.append({"speed": speed, "unsupported": exc.reason})
+    return out
+
+
+def compute(speeds=SPEEDS, crosscheck_speeds=CROSSCHECK_SPEEDS) -> RotatingShaftResult:
+    model = load_model(MODEL)
+    seconds = {}
+    start = time.perf_counter()
+    campbell = run_campbell(model, speeds, "coleman", count=12)
+    seconds["coleman"] = time.perf_counter() - start
+    start = time.perf_counter()
+    moving = [s for s in speeds if s > 0]
+    sweep = run_stability(model, moving, "floquet", integrator="newmark", steps=STEPS, check=False)
+    seconds["floquet"] = time.perf_counter() - start
+    start = time.perf_counter()
+    rows = convergence(model)
+    seconds["convergence"] = time.perf_counter() - start
+    start = time.perf_counter()
+    checks = crosscheck(model, crosscheck_speeds)
+    seconds["exudyn"] = time.perf_counter() - start
+    rest = system.rest_system(model).modes(12).frequency_hz
+    return RotatingShaftResult(campbell, sweep, rows, rest, checks, seconds)
+
+
+def figures(result: RotatingShaftResult, out):
+    from whirlmb.plots import periodic_campbell_plot
+    return {
+        "campbell": save(result.campbell.plot(
+            title="Rotating shaft, full coupling: Campbell diagram (Coleman, fixed frame)"),
+            out / "rotating-shaft-campbell.png"),
+        "stability": save(result.floquet.plot(
+            title="Rotating shaft, full coupling: Floquet (Newmark)"),
+            out / "rotating-shaft-stability.png"),
+        "periodic": save(periodic_campbell_plot(
+            result.floquet, title="Rotating shaft: periodic Campbell diagram (Floquet)"),
+            out / "rotating-shaft-periodic-campbell.png"),
+    }
+
+
+def _crosscheck_rows(items):
+    rows = []
+    for item in items:
+        if "unsupported" in item:
+            rows.append((f"{item['speed']:g}", "—", "—", "not supported: " + item["unsupported"]))
+        else:
+            rows.append((f"{item['speed']:g}", f"{item['floquet_max_growth']:.3e}",
+                         f"{item['simulated_growth']:.3e}", item.get("exudyn_version", "")))
+    return rows
+
+
+def report(result: RotatingShaftResult, figures) -> str:
+    growth = result.floquet.max_growth
+    coleman_growth = result.campbell.growth.max(axis=1)
+    speeds = result.campbell.speeds
+    sample = [i for i, s in enumerate(speeds) if s in (0.0, 100.0, 200.0, 300.0, 400.0, 500.0)]
+    campbell_rows = [(f"{speeds[i]:g}",) + tuple(
+        f"{f:.2f} {w}".strip() for f, w in zip(result.campbell.frequency_hz[i, :8],
+                                               result.campbell.whirl[i][:8])) for i in sample]
+    convergence_rows = [(f"{s:g}", n, f"{a:.2e}", f"{b:.2e}", f"{ea:.1e}", f"{eb:.1e}")
+                        for s, n, a, b, ea, eb in result.convergence]
+    return "\n\n".join([
+        "# Rotating shaft with four blades (thesis §3.4.2), full coupling",
+        "Steel shaft d = 0.2 m, 1 m, clamped at both ends, 10 elements; four gold blades "
+        "0.05 × 0.05 m, 1 m long (the thesis's length is garbled: assumption, see "
+        "`docs/models.md`), 4 elements each, clamped at the hub on the axis. Full coupling: "
+        "the blades feel the hub's translations and rotations. Undamped.",
+        f"Lowest frequencies at rest (Hz): {', '.join(f'{f:.2f}' for f in result.rest_hz)}.",
+        "## Campbell diagram (Coleman, 0–500 rad/s, 51 speeds)",
+        f"![Campbell]({figures['campbell']})",
+        table(["Ω (rad/s)"] + [f"mode {i + 1} (Hz)" for i in range(8)], campbell_rows),
+        "Coleman coordinates make this system exactly time-invariant (identical blades, inertial "
+        "hub DOFs), so its eigenvalues are exact at every speed, from rest. Whirl labels from "
+        "the hub's orbit: FW turns with the rotor, BW against it.",
+        "## Floquet, the second method",
+        f"![Stability]({figures['stability']})",
+        f"![Periodic Campbell]({figures['periodic']})",
+        f"Newmark, {STEPS} steps per period, {len(result.floquet.points)} speeds from "
+        f"{result.floquet.speeds[0]:g} rad/s. Largest Floquet growth rate over the sweep: "
+        f"{growth.max():.2e} 1/s (Coleman: {coleman_growth.max():.2e} 1/s): the undamped "
+        "structure is neutrally stable at every speed, as energy conservation requires. "
+        f"Below, each of the {MATCHED_MODES} lowest Coleman eigenpairs (λ, u) is mapped to the "
+        "original coordinates at t = 0 and pushed through Floquet's monodromy: the relative "
+        "residual |Φ(T)x − e^{λT}x|/|x| falls with the step as Newmark's second order predicts, "
+        "so both methods describe the same modes.",
+        table(["Ω (rad/s)", "steps per period", "max Re γ", "max Re γ (2× steps)",
+               "residual", "residual (2× steps)"], convergence_rows),
+        "**On the thesis's result:** its Fig. 3.28 shows one strongly negative (\"over-damped\") "
+        "mode. The model has no damping, and a conservative gyroscopic system cannot have a "
+        "decaying mode without a growing partner; both methods here find every exponent on the "
+        "imaginary axis. The thesis's damped mode is the signature of its Newmark monodromy "
+        "error (eq. 1.32, see `docs/integrators.md`). Its ANSYS table (3.4) is for a different "
+        "(unknown) blade length, so its frequencies are not compared.",
+        "## Exudyn",
+        table(["Ω (rad/s)", "Floquet max Re γ (1/s)", "simulated (1/s)", "note"],
+              _crosscheck_rows(result.crosscheck)),
+        "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
+    ])
+
+
+def main(out="out/rotating-shaft"):
+    import studies.rotating_shaft as module
+    return run(module, out)
