@@ -149,12 +149,18 @@ def mac(shapes_a: np.ndarray, shapes_b: np.ndarray) -> np.ndarray:
     return cross / np.where(norms > 0, norms, 1.0)
 
 
-def track(previous_shapes: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+def track(previous_shapes: np.ndarray, shapes: np.ndarray, conjugate: bool = False) -> np.ndarray:
     """Order of ``shapes`` columns that best continues ``previous_shapes`` (max total MAC).
 
     Returns index array ``p`` so that ``shapes[:, p[i]]`` continues ``previous_shapes[:, i]``.
+    ``conjugate``: a shape may also continue as its complex conjugate (a mode whose
+    frequency passes through zero, e.g. in multi-blade coordinates, reappears as the
+    conjugate of an upper-half-plane pole).
     """
-    cost = -mac(previous_shapes, shapes)
+    similarity = mac(previous_shapes, shapes)
+    if conjugate:
+        similarity = np.maximum(similarity, mac(previous_shapes, shapes.conj()))
+    cost = -similarity
     rows, cols = linear_sum_assignment(cost)
     order = np.empty(len(rows), dtype=int)
     order[rows] = cols

@@ -131,7 +131,7 @@ def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = 
             if previous is None:
                 order = np.arange(min(count, values.size))
             else:
-                order = modal.track(previous, shapes)
+                order = modal.track(previous, shapes, conjugate=True)
             values, shapes = values[order], shapes[:, order]
             unstable.append(values.real > threshold)
             previous = shapes
