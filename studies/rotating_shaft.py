@@ -21,13 +21,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fem import modal, system
+from fem import system
 from studies import MODELS
 from studies.common import run, save, table
 from whirlmb.analysis import run_stability
 from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model
-from whirlmb.stability.coleman import coleman
+from whirlmb.stability.coleman import floquet_residual
 from whirlmb.stability.floquet import floquet
 
 MODEL = MODELS / "rotating-shaft.toml"
@@ -48,27 +48,6 @@ class RotatingShaftResult:
     seconds: dict = field(default_factory=dict)
 
 
-def eigenpair_residual(ps, result, modes: int = MATCHED_MODES) -> float:
-    """Largest relative residual ``|Φ(T) x − e^{λT} x| / |x|`` of the ``modes`` lowest Coleman
-    modes (upper half plane), each mapped to the original state ``x = S(0) [u, λu]`` at
-    t = 0 and pushed through the Floquet monodromy Φ(T) (the reduced base matrix applied N
-    times). No matching of multipliers is needed: each Coleman eigenpair is tested directly."""
-    transformed = coleman(ps)
-    poles = modal.poles(transformed.mass, transformed.damping, transformed.stiffness)
-    upper = np.flatnonzero(poles.values.imag > 0)
-    lowest = upper[np.argsort(poles.values[upper].imag)[:modes]]
-    base = result.monodromy.base_matrix
-    worst = 0.0
-    for j in lowest:
-        lam, u = poles.values[j], poles.shapes[:, j]
-        x = transformed.state_basis @ np.concatenate([u, lam * u])
-        y = x
-        for _ in range(result.monodromy.reduction):
-            y = base @ y
-        worst = max(worst, float(np.linalg.norm(y - np.exp(lam * ps.period) * x) / np.linalg.norm(x)))
-    return worst
-
-
 def convergence(model, speeds=CONVERGENCE_SPEEDS, steps=STEPS):
     """Newmark at ``steps`` and ``2·steps`` per period: growth and the Coleman eigenpair residual."""
     rows = []
@@ -77,7 +56,7 @@ def convergence(model, speeds=CONVERGENCE_SPEEDS, steps=STEPS):
         a = floquet(ps, integrator="newmark", steps=steps, check=False)
         b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
         rows.append((speed, steps, a.max_growth, b.max_growth,
-                     eigenpair_residual(ps, a), eigenpair_residual(ps, b)))
+                     floquet_residual(ps, a, MATCHED_MODES), floquet_residual(ps, b, MATCHED_MODES)))
     return rows
 
 

@@ -94,23 +94,28 @@ def _stationary_labels(ps) -> list[str]:
 
 
 def _whirl(shapes, labels, axis) -> list[str]:
-    """FW/BW from the orbit of the first stationary node with both in-plane translations."""
+    """FW/BW from the orbits of the stationary coordinates about the spin axis: for every
+    stationary node, its translation triplet and its rotation triplet each trace an orbit
+    ``Re(u e^{iωt})``; the sense of ``Re(u) × Im(u)`` along the axis, summed over all of
+    them, is forward (turning with the rotor) or backward. A tilting hub whirls through its
+    rotations, a translating one through its translations."""
     a = np.asarray(axis, dtype=float)
-    index = {label: i for i, label in enumerate(labels)}
-    for label in labels:
-        if not label:
-            continue
-        node, dof = label.rsplit(".", 1)
-        if dof == "x" and f"{node}.y" in index:
-            x, y = shapes[index[label]], shapes[index[f"{node}.y"]]
-            z = shapes[index[f"{node}.z"]] if f"{node}.z" in index else np.zeros_like(x)
-            u = np.stack([x, y, z])
-            # orbit normal of Re(u e^{iωt}): Re(u) × Im(u) · axis, with ω > 0
-            normal = np.cross(u.real.T, u.imag.T) @ a
-            size = np.sum(np.abs(u) ** 2, axis=0)
-            return ["" if s < 1e-12 * np.max(size) else ("BW" if n > 0 else "FW")
-                    for n, s in zip(normal, size)]
-    return [""] * shapes.shape[1]
+    index = {label: i for i, label in enumerate(labels) if label}
+    nodes = list(dict.fromkeys(label.rsplit(".", 1)[0] for label in index))
+    normal = np.zeros(shapes.shape[1])
+    size = np.zeros(shapes.shape[1])
+    for node in nodes:
+        for triplet in (("x", "y", "z"), ("rx", "ry", "rz")):
+            rows = [index.get(f"{node}.{d}") for d in triplet]
+            if sum(r is not None for r in rows) < 2:
+                continue
+            u = np.stack([shapes[r] if r is not None else np.zeros(shapes.shape[1]) for r in rows])
+            normal += np.cross(u.real.T, u.imag.T) @ a
+            size += np.sum(np.abs(u) ** 2, axis=0)
+    if not np.any(size):
+        return [""] * shapes.shape[1]
+    return ["" if s < 1e-12 * np.max(size) or abs(n) < 1e-6 * s else ("BW" if n > 0 else "FW")
+            for n, s in zip(normal, size)]
 
 
 def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = None,

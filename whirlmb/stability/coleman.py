@@ -126,6 +126,29 @@ def coleman(system: PeriodicSystem) -> TransformedResult:
     return _transform(system, basis, max_harmonic, "coleman")
 
 
+def floquet_residual(system: PeriodicSystem, result, modes: int = 16) -> float:
+    """Check a Floquet result against the Coleman eigenpairs of the same system.
+
+    Largest relative residual ``|Φ(T) x − e^{λT} x| / |x|`` of the ``modes`` lowest Coleman
+    modes (upper half plane), each mapped to the original state ``x = S(0) [u, λu]`` at
+    t = 0 and pushed through the Floquet monodromy Φ(T) (the reduced base matrix applied N
+    times). No matching of multipliers is needed: each Coleman eigenpair is tested directly."""
+    transformed = coleman(system)
+    poles = modal.poles(transformed.mass, transformed.damping, transformed.stiffness)
+    upper = np.flatnonzero(poles.values.imag > 0)
+    lowest = upper[np.argsort(poles.values[upper].imag)[:modes]]
+    base = result.monodromy.base_matrix
+    worst = 0.0
+    for j in lowest:
+        lam, u = poles.values[j], poles.shapes[:, j]
+        x = transformed.state_basis @ np.concatenate([u, lam * u])
+        y = x
+        for _ in range(result.monodromy.reduction):
+            y = base @ y
+        worst = max(worst, float(np.linalg.norm(y - np.exp(lam * system.period) * x) / np.linalg.norm(x)))
+    return worst
+
+
 def _multiblade_slots(N: int):
     """(harmonic, kind) of the N multi-blade coordinates: collective, cyclic, differential."""
     slots = [(0, "collective")]

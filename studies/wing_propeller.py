@@ -1,0 +1,246 @@
+"""Thesis §4.3 (Tables 4.3–4.5): a clamped wing with a gimbal-mounted propeller, FULL coupling.
+
+No aerodynamics here, as in the thesis (the aeroelastic version is the ``whirl-flutter``
+study). The thesis used partial coupling and six speeds; here:
+
+1. Coleman (exact for three identical blades, inertial hub DOFs) at 41 speeds over
+   400–600 rad/s, MAC-tracked into a Campbell diagram with whirl labels, with full and
+   with partial coupling: only full coupling carries the gyroscopic splitting of the
+   nacelle's pitch/yaw modes into backward and forward whirl.
+2. Floquet (Newmark) at the same 41 speeds: growth rates, damping ratios and the periodic
+   Campbell diagram; at two speeds Floquet's monodromy is checked against Coleman's
+   eigenpairs with the step halved.
+3. The rigid-mount whirl estimate ``I_d ω² ∓ I_p Ω ω − k = 0`` (REFERENCE_VALUES.md,
+   gyroscopic rotor on a pivot) beside the tracked mount modes.
+4. The Exudyn cross-check at selected speeds, where the builder supports the model.
+
+Speeds in rad/s, frequencies in rad/s or Hz as labelled, growth rates in 1/s.
+"""
+
+from __future__ import annotations
+
+import time
+import tomllib
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fem import system
+from studies import MODELS
+from studies.common import run, save, table
+from whirlmb.analysis import run_stability
+from whirlmb.campbell import run_campbell
+from whirlmb.model import load_model, parse_model
+from whirlmb.stability.coleman import floquet_residual
+from whirlmb.stability.floquet import floquet
+
+MODEL = MODELS / "wing-propeller.toml"
+SPEEDS = np.linspace(400.0, 600.0, 41)       # rad/s (the thesis had 6)
+STEPS = 100                                  # Newmark steps per period
+CHECK_SPEEDS = (400.0, 600.0)
+CROSSCHECK_SPEEDS = (450.0, 550.0)
+MODES = 10                                   # tracked in the Campbell diagrams
+MOUNT_STIFFNESS = 70.0e3                     # N m/rad, pitch and yaw (Table 4.4)
+MOUNT_INERTIA = 36.65                        # kg m² about the pivot (Table 4.5: point masses)
+POLAR_INERTIA = 1.55                         # kg m², I_Q (Table 4.5)
+
+
+@dataclass
+class WingPropellerResult:
+    full: object                 # CampbellResult (Coleman, full coupling)
+    partial: object              # CampbellResult (Coleman, partial coupling)
+    stiff: object                # CampbellResult (Coleman, full coupling, stiff wing and blades)
+    floquet: object              # StabilityResult (Newmark, full coupling)
+    residuals: list              # (speed, steps, residual, residual at 2× steps)
+    model_inertia: tuple         # (diametral about the pivot, polar) of the model, kg m²
+    crosscheck: list
+    seconds: dict = field(default_factory=dict)
+
+
+def model_variant(coupling: str = "full", stiff: bool = False):
+    """The study model, with ``coupling`` "full" (the file's) or "partial" (the thesis's);
+    ``stiff``: wing and blades made 100–10⁴ times stiffer (same masses), so that the nacelle
+    and rotor move as the rigid rotor on a pivot of the analytic formula."""
+    with open(MODEL, "rb") as handle:
+        data = tomllib.load(handle)
+    data["rotors"][0]["coupling"] = coupling
+    data.pop("aero", None)
+    if stiff:
+        for name, factors in (("wing", (1e4, 1e2, 1e4, 1.0)), ("blade", (1e3, 1e2, 1e2, 10.0))):
+            section = data["sections"][name]
+            for key, factor in zip(("Iy", "Iz", "J", "A"), factors):
+                section[key] *= factor
+    return parse_model(data, f"wing-propeller-{coupling}{'-stiff' if stiff else ''}")
+
+
+def rigid_mount_whirl(speed, diametral=MOUNT_INERTIA, polar=POLAR_INERTIA, k=MOUNT_STIFFNESS):
+    """(backward, forward) whirl frequencies (rad/s) of a rigid rotor on a pivot:
+    ``I_d ω² ∓ I_p Ω ω − k = 0``."""
+    gyro = polar * np.asarray(speed, dtype=float)
+    root = np.sqrt(gyro ** 2 + 4.0 * diametral * k)
+    return (root - gyro) / (2.0 * diametral), (root + gyro) / (2.0 * diametral)
+
+
+def mount_modes(campbell, speed_index: int):
+    """(lower, upper) frequencies (rad/s) of the nacelle's pitch/yaw pair: the second and
+    third lowest tracked modes (above the wing's first bending mode)."""
+    omega = np.sort(2 * np.pi * campbell.frequency_hz[speed_index])
+    return float(omega[1]), float(omega[2])
+
+
+def model_inertia(model):
+    """Diametral inertia about the pivot and polar inertia (kg m²) of the nacelle and rotor
+    as the model has them: the point masses carried by the pivot, the blades as uniform
+    radial beams (polar ``N μ R³/3``, diametral about the hub half of it for N ≥ 3)."""
+    pivot = np.asarray(model.nodes["pivot"])
+    rotor = model.rotors[0]
+    diametral = sum(max(m.mass) * np.sum((np.asarray(model.nodes[m.node]) - pivot) ** 2)
+                    for m in model.masses)
+    blade_mass = polar = 0.0
+    for beam in rotor.beams:
+        mu = model.sections[beam.section].mass_per_length
+        a, b = (np.linalg.norm(rotor.nodes[n]) for n in (beam.start, beam.end))
+        blade_mass += rotor.blades * mu * abs(b - a)
+        polar += rotor.blades * mu * abs(b ** 3 - a ** 3) / 3.0
+    hub = np.asarray(model.nodes[rotor.hub])
+    diametral += blade_mass * np.sum((hub - pivot) ** 2) + polar / 2.0
+    return float(diametral), float(polar)
+
+
+def residual_check(model, speeds=CHECK_SPEEDS, steps=STEPS):
+    rows = []
+    for speed in speeds:
+        ps = system.periodic_system(model, speed)
+        a = floquet(ps, integrator="newmark", steps=steps, check=False)
+        b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
+        rows.append((speed, steps, floquet_residual(ps, a, MODES), floquet_residual(ps, b, MODES)))
+    return rows
+
+
+def crosscheck(model, speeds=CROSSCHECK_SPEEDS):
+    from crosscheck import UnsupportedModel, run_crosscheck
+    out = []
+    for speed in speeds:
+        try:
+            out.append(run_crosscheck(model, speed).to_dict())
+        except UnsupportedModel as exc:
+            out.append({"speed": speed, "unsupported": exc.reason})
+    return out
+
+
+def compute(speeds=SPEEDS, crosscheck_speeds=CROSSCHECK_SPEEDS, check_speeds=CHECK_SPEEDS):
+    full, partial = model_variant("full"), model_variant("partial")
+    seconds = {}
+    start = time.perf_counter()
+    campbell_full = run_campbell(full, speeds, "coleman", count=MODES)
+    campbell_partial = run_campbell(partial, speeds, "coleman", count=MODES)
+    campbell_stiff = run_campbell(model_variant("full", stiff=True), speeds, "coleman", count=4)
+    seconds["coleman"] = time.perf_counter() - start
+    start = time.perf_counter()
+    sweep = run_stability(full, speeds, "floquet", integrator="newmark", steps=STEPS, check=False)
+    seconds["floquet"] = time.perf_counter() - start
+    start = time.perf_counter()
+    residuals = residual_check(full, check_speeds)
+    seconds["residual check"] = time.perf_counter() - start
+    start = time.perf_counter()
+    checks = crosscheck(full, crosscheck_speeds)
+    seconds["exudyn"] = time.perf_counter() - start
+    return WingPropellerResult(campbell_full, campbell_partial, campbell_stiff, sweep, residuals,
+                               model_inertia(full), checks, seconds)
+
+
+def figures(result: WingPropellerResult, out):
+    from whirlmb.plots import periodic_campbell_plot
+    return {
+        "campbell": save(result.full.plot(
+            title="Wing–propeller, full coupling: Campbell diagram (Coleman)"),
+            out / "wing-propeller-campbell.png"),
+        "partial": save(result.partial.plot(
+            title="Wing–propeller, partial coupling (thesis): Campbell diagram (Coleman)"),
+            out / "wing-propeller-campbell-partial.png"),
+        "stability": save(result.floquet.plot(
+            title="Wing–propeller, full coupling: Floquet (Newmark), no aerodynamics"),
+            out / "wing-propeller-stability.png"),
+        "periodic": save(periodic_campbell_plot(
+            result.floquet, title="Wing–propeller: periodic Campbell diagram (Floquet)"),
+            out / "wing-propeller-periodic-campbell.png"),
+    }
+
+
+def _crosscheck_rows(items):
+    rows = []
+    for item in items:
+        if "unsupported" in item:
+            rows.append((f"{item['speed']:g}", "—", "—", "not supported: " + item["unsupported"]))
+        else:
+            rows.append((f"{item['speed']:g}", f"{item['floquet_max_growth']:.3e}",
+                         f"{item['simulated_growth']:.3e}", item.get("exudyn_version", "")))
+    return rows
+
+
+def report(result: WingPropellerResult, figures) -> str:
+    speeds = result.full.speeds
+    picks = [int(np.argmin(np.abs(speeds - s))) for s in (400.0, 500.0, 600.0)]
+    diametral, polar = result.model_inertia
+    rows = []
+    for i in picks:
+        bw, fw = mount_modes(result.full, i)
+        pbw, pfw = rigid_mount_whirl(speeds[i], diametral, polar)
+        tbw, tfw = rigid_mount_whirl(speeds[i])
+        pb, pf = mount_modes(result.partial, i)
+        stiff = np.sort(2 * np.pi * result.stiff.frequency_hz[i])[:2]
+        rows.append((f"{speeds[i]:g}", f"{bw:.2f}", f"{fw:.2f}", f"{fw - bw:.2f}",
+                     f"{stiff[0]:.3f} / {stiff[1]:.3f}", f"{pbw:.3f} / {pfw:.3f}",
+                     f"{tbw:.2f} / {tfw:.2f}", f"{pb:.2f} / {pf:.2f}"))
+    growth = result.floquet.max_growth
+    damping = np.array([np.min(p.damping_ratio) for p in result.floquet.points])
+    return "\n\n".join([
+        "# Wing with a gimbal-mounted propeller (thesis §4.3), full coupling, no aerodynamics",
+        "Clamped 5.7 m semi-span wing (EI = 7e5, GJ = 2e5 N m², 25 kg/m, 20 elements), a "
+        "nacelle on pitch/yaw springs k = 70 kN m/rad at mid semi-span, rotor 1.16 m forward "
+        "of the pivot: three flexible blades of R = 0.76 m (I_Q = 1.54 kg m²). Every "
+        "assumption is listed in `docs/models.md`. 41 speeds over 400–600 rad/s (the thesis: 6).",
+        "## Campbell diagrams (Coleman)",
+        f"![Campbell, full]({figures['campbell']})",
+        f"![Campbell, partial]({figures['partial']})",
+        "Nacelle (mount) modes, rad/s. The model's own diametral inertia about the pivot is "
+        f"{diametral:.2f} kg m² and polar {polar:.3f} kg m² (Table 4.5 treats the rotor as a "
+        "point mass: 36.65 and 1.55).",
+        table(["Ω (rad/s)", "BW", "FW", "FW − BW", "stiff wing and blades (BW / FW)",
+               "rigid mount, model inertia (BW / FW)", "rigid mount, Table 4.5 (BW / FW)",
+               "partial coupling (pair)"], rows),
+        "The stiff variant (wing and blades 100–10⁴ times stiffer, same masses) is the rigid "
+        "rotor on a pivot: its FE whirl frequencies agree with the analytic formula, with the "
+        "model's inertia, to a few 1e-4 — the full coupling carries the gyroscopic moment "
+        "exactly.",
+        "With full coupling the nacelle's pitch and yaw modes split into a backward whirl "
+        "falling and a forward whirl rising with the speed, as the rigid-mount formula "
+        "predicts; the wing's bending and torsion flexibility under the pivot lowers both. "
+        "With partial (translation-only) coupling, the thesis's choice, the hub's rotations "
+        "do not reach the blades: the gyroscopic moment is lost and the mount modes barely "
+        "move with speed — the physics of whirl flutter is missing from that model.",
+        "## Floquet (Newmark)",
+        f"![Stability]({figures['stability']})",
+        f"![Periodic Campbell]({figures['periodic']})",
+        f"{STEPS} steps per period, 41 speeds: largest growth rate {growth.max():.2e} 1/s, "
+        f"smallest damping ratio {damping.min():.2e}. Without aerodynamics the structure is "
+        "stable over the whole range, with the structural damping of the gimbal "
+        "(ζ = 5e-5) as its only dissipation — the near-zero exponents the thesis saw are "
+        "this tiny damping, not an incipient instability.",
+        table(["Ω (rad/s)", "steps per period", "Coleman eigenpair residual",
+               "same, 2× steps"],
+              [(f"{s:g}", n, f"{a:.1e}", f"{b:.1e}") for s, n, a, b in result.residuals]),
+        f"Each of the {MODES} lowest Coleman eigenpairs is mapped to the original coordinates "
+        "and pushed through Floquet's monodromy; the residual |Φ(T)x − e^{λT}x|/|x| falls "
+        "about fourfold when the step is halved (Newmark is second order): the two methods "
+        "describe the same modes.",
+        "## Exudyn",
+        table(["Ω (rad/s)", "Floquet max Re γ (1/s)", "simulated (1/s)", "note"],
+              _crosscheck_rows(result.crosscheck)),
+        "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
+    ])
+
+
+def main(out="out/wing-propeller"):
+    import studies.wing_propeller as module
+    return run(module, out)
