@@ -102,7 +102,8 @@ def figures(result: RotatingShaftResult, out):
             title="Rotating shaft, full coupling: Floquet (Newmark)"),
             out / "rotating-shaft-stability.png"),
         "periodic": save(periodic_campbell_plot(
-            result.floquet, title="Rotating shaft: periodic Campbell diagram (Floquet)"),
+            result.floquet, max_frequency_hz=250.0,
+            title="Rotating shaft: periodic Campbell diagram (Floquet)"),
             out / "rotating-shaft-periodic-campbell.png"),
     }
 

@@ -162,7 +162,8 @@ def figures(result: WingPropellerResult, out):
             title="Wing–propeller, full coupling: Floquet (Newmark), no aerodynamics"),
             out / "wing-propeller-stability.png"),
         "periodic": save(periodic_campbell_plot(
-            result.floquet, title="Wing–propeller: periodic Campbell diagram (Floquet)"),
+            result.floquet, max_frequency_hz=60.0,
+            title="Wing–propeller: periodic Campbell diagram (Floquet)"),
             out / "wing-propeller-periodic-campbell.png"),
     }
 

@@ -142,7 +142,8 @@ def cmd_campbell(args) -> dict:
         from whirlmb.analysis import run_stability
         from whirlmb.plots import periodic_campbell_plot
         sweep = run_stability(model, speeds, "floquet", progress=lambda s: _progress(s, "floquet"))
-        periodic_campbell_plot(sweep, args.plot)
+        periodic_campbell_plot(sweep, args.plot,
+                               max_frequency_hz=1.2 * float(result.frequency_hz.max()))
     elif args.plot:
         result.plot(args.plot)
     if not args.quiet:

@@ -111,10 +111,13 @@ def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
 
 
 def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
-                           min_participation=0.02):
+                           min_participation=0.02, max_frequency_hz=None):
     """Periodic Campbell diagram (Riva / Bottasso; thesis Fig. 1.4) of a Floquet sweep:
     every harmonic ``|Im γ + kΩ|/2π`` of every mode, marker area proportional to its
-    participation (harmonics below ``min_participation`` left out); red where unstable."""
+    participation (harmonics below ``min_participation`` left out); red where unstable.
+    ``max_frequency_hz``: only modes whose principal frequency is below it, and the
+    frequency axis up to it (a fine FE model has hundreds of modes, most of them far above
+    the range of interest and aliased by the fixed-step integration)."""
     from whirlmb.analysis import UNSTABLE_TOLERANCE
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(8, 6))
@@ -124,6 +127,8 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
             raise ValueError("a periodic Campbell diagram needs a Floquet result")
         threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(point.exponents))), 1.0)
         upper = point.exponents.imag >= 0
+        if max_frequency_hz is not None:
+            upper &= point.exponents.imag <= 2 * np.pi * max_frequency_hz
         for gamma, weights in zip(point.exponents[upper], point.participation[upper]):
             keep = weights >= min_participation
             frequency = np.abs(gamma.imag + point.harmonics[keep] * point.speed) / (2 * np.pi)
@@ -134,6 +139,8 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
     speeds = result.speeds
     for n in orders:
         ax.plot(speeds, n * speeds / (2 * np.pi), ls="--", lw=0.8, color="0.6")
+    if max_frequency_hz is not None:
+        top = min(top, max_frequency_hz)
     ax.set_ylim(0, 1.05 * top if top > 0 else 1.0)
     ax.set_xlabel("rotor speed Ω (rad/s)")
     ax.set_ylabel("frequency |Im γ + kΩ|/2π (Hz)")
