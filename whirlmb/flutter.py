@@ -1,0 +1,352 @@
+"""Flutter: aeroelastic stability of the structure over a sweep of airspeeds.
+
+* ``method="pk"`` — p-k iteration (Hassig 1971; thesis §4.1.2) on the undamped modes of
+  the reduced stationary structure with Theodorsen strip aerodynamics
+  (:mod:`whirlmb.aero.strips`). For each tracked mode the real system
+  ``(M + M_a) p² + (C + C_eff) p + (K + K_eff) = 0`` with
+  ``C_eff = Re C_a(k) + Im K_a(k)/ω``, ``K_eff = Re K_a(k) − ω Im C_a(k)``, which equals
+  the exact harmonic aerodynamics at ``p = iω``, is solved and ``ω = |Im p|``,
+  ``k = ω b_ref/V`` updated until converged; modes are followed from one airspeed to the
+  next by the modal assurance criterion.
+* ``method="k"`` — the k (V-g) method: artificial structural damping g makes harmonic
+  motion possible at any k; ``(K(1 + ig) − ω² (M − Â(k))) q = 0`` with
+  ``ω² Â(k) = Q(iω)``. The flutter point is g = 0 on a branch, found in k and mapped to
+  V = ω b_ref/k. The growth reported is ``g ω / 2`` (g = 2ζ), exact only at g = 0.
+* A model WITH rotors: at each airspeed the time-periodic system
+  ``periodic_system(model, speed, added=aero_terms(model, V, speed))`` with quasi-steady
+  strips (C = 1) and the propeller terms, by Floquet (LTI at speed 0).
+
+Units: airspeed ``velocity`` m/s, ``frequency`` rad/s, exponents ``[Re, Im]`` in 1/s, rad/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+from scipy.optimize import brentq
+
+from fem import modal, system
+from fem.assembly import StructureError
+from whirlmb.aero.strips import project, strip_parts
+from whirlmb.errors import ModelError
+
+METHODS = ("pk", "k")
+PK_TOLERANCE = 1e-8          # relative change of ω that ends the p-k iteration
+PK_ITERATIONS = 200
+DEFAULT_MODES = 10           # structural modes kept in the p-k / k bases
+K_POINTS = 400               # reduced frequencies of the k-method sweep
+GROWTH_TOLERANCE = 1e-8      # growth below this × max(|p|, 1) counts as neutral (round-off)
+
+
+@dataclass(frozen=True)
+class FlutterPoint:
+    """Exponents (1/s, rad/s) of the aeroelastic system at airspeed ``velocity`` (m/s)."""
+    velocity: float
+    exponents: np.ndarray
+
+    @property
+    def max_growth(self) -> float:
+        return float(np.max(self.exponents.real)) if self.exponents.size else float("-inf")
+
+    def to_dict(self) -> dict:
+        return {"velocity": float(self.velocity),
+                "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
+                "max_growth": self.max_growth}
+
+
+@dataclass(frozen=True)
+class FlutterResult:
+    """Flutter sweep: points per airspeed, the flutter speed (m/s) and frequency (rad/s) of
+    the first zero crossing of a tracked growth rate (None if none in the range)."""
+    model: str
+    method: str
+    points: tuple[FlutterPoint, ...]
+    flutter_speed: float | None
+    flutter_frequency: float | None
+    speed: float | None = None
+    modes: int | None = None
+
+    @property
+    def velocities(self) -> np.ndarray:
+        return np.array([p.velocity for p in self.points])
+
+    @property
+    def max_growth(self) -> np.ndarray:
+        return np.array([p.max_growth for p in self.points])
+
+    def plot(self, path=None, **options):
+        """Growth rate and frequency against airspeed (:func:`whirlmb.plots.flutter_plot`)."""
+        from whirlmb.plots import flutter_plot
+        return flutter_plot(self, path, **options)
+
+    def to_dict(self) -> dict:
+        return {"model": self.model, "command": "flutter", "method": self.method,
+                "speed": self.speed, "modes": self.modes,
+                "velocities": [float(v) for v in self.velocities],
+                "flutter_speed": self.flutter_speed,
+                "flutter_frequency": self.flutter_frequency,
+                "points": [p.to_dict() for p in self.points]}
+
+
+# --- the structure in modal coordinates ----------------------------------------------------
+@dataclass(frozen=True)
+class ModalAeroelastic:
+    """Reduced stationary structure on ``count`` undamped modes, with the strip parts
+    projected on the same basis (modal mass 1, stiffness diag ω²)."""
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    aero_mass: np.ndarray
+    aero_damping: np.ndarray           # non-circulatory, per unit V
+    circulatory: tuple                 # per strip (b, D per V, K per V²) in modal coordinates
+    reference_semichord: float
+
+    def aero(self, velocity: float, frequency: float):
+        """Complex (M_a, C_a, K_a) at airspeed (m/s) and frequency ω (rad/s)."""
+        from whirlmb.aero.theodorsen import theodorsen
+        damping = velocity * self.aero_damping.astype(complex)
+        stiffness = np.zeros_like(damping)
+        if velocity == 0.0:
+            return self.aero_mass, damping, stiffness
+        k = frequency * self.reference_semichord / velocity
+        for b, D, K in self.circulatory:
+            c = theodorsen(k * b / self.reference_semichord)
+            damping = damping + c * velocity * D
+            stiffness = stiffness + c * velocity ** 2 * K
+        return self.aero_mass, damping, stiffness
+
+
+def modal_aeroelastic(model, count: int = DEFAULT_MODES) -> ModalAeroelastic:
+    try:
+        _, T, labels, M, C, K = system._stationary_reduced(model)
+    except StructureError as exc:
+        raise ModelError(model.path, exc.key, exc.reason) from None
+    parts = strip_parts(model)
+    shapes = modal.undamped_modes(M, K, min(count, M.shape[0])).shapes
+    basis = T @ shapes
+
+    def on_modes(A):
+        return basis.T @ A @ basis
+
+    circulatory = tuple((b, on_modes(D), on_modes(Kc)) for b, D, Kc in parts.circulatory)
+    return ModalAeroelastic(shapes.T @ M @ shapes, shapes.T @ C @ shapes, shapes.T @ K @ shapes,
+                            on_modes(parts.mass), on_modes(parts.damping), circulatory,
+                            parts.reference_semichord)
+
+
+# --- p-k -------------------------------------------------------------------------------------
+def _pk_system(ae: ModalAeroelastic, velocity: float, frequency: float):
+    Ma, Ca, Ka = ae.aero(velocity, frequency)
+    omega = max(frequency, 1e-9)
+    C_eff = Ca.real + Ka.imag / omega
+    K_eff = Ka.real - omega * Ca.imag
+    return ae.mass + Ma, ae.damping + C_eff, ae.stiffness + K_eff
+
+
+def _roots(M, C, K):
+    poles = modal.poles(M, C, K)
+    upper = poles.values.imag >= -1e-12
+    return poles.values[upper], poles.shapes[:, upper]
+
+
+def _pk_mode(ae, velocity, frequency, reference_shape):
+    """Converged p-k root continuing ``reference_shape``: (p, shape)."""
+    p, shape = None, None
+    for _ in range(PK_ITERATIONS):
+        values, shapes = _roots(*_pk_system(ae, velocity, frequency))
+        score = modal.mac(reference_shape[:, None], shapes)[0]
+        best = int(np.argmax(score))
+        p, shape = values[best], shapes[:, best]
+        new = abs(p.imag)
+        if abs(new - frequency) <= PK_TOLERANCE * max(new, 1.0):
+            break
+        frequency = new
+    return p, shape
+
+
+def pk_sweep(ae: ModalAeroelastic, velocities):
+    """p-k roots per airspeed, one per structural mode: (velocities, roots (nv, m))."""
+    values, shapes = _roots(ae.mass, ae.damping, ae.stiffness)
+    order = np.argsort(np.abs(values.imag))
+    frequencies = np.abs(values[order].imag)
+    references = [np.eye(ae.mass.shape[0])[:, j] for j in range(ae.mass.shape[0])]
+    roots = np.zeros((len(velocities), len(references)), dtype=complex)
+    for i, velocity in enumerate(velocities):
+        for j in range(len(references)):
+            p, shape = _pk_mode(ae, float(velocity), frequencies[j], references[j])
+            roots[i, j] = p
+            frequencies[j], references[j] = abs(p.imag), shape
+    return roots
+
+
+def _pk_state(ae, velocities, roots, j, i):
+    """A function V → growth of branch j near velocities[i], for root refinement."""
+    def growth(velocity):
+        # restart from the bracket's lower point and walk in one step
+        reference = _branch_shape(ae, velocities[i], roots[i, j])
+        return _pk_mode(ae, velocity, abs(roots[i, j].imag), reference)[0].real
+    return growth
+
+
+def _branch_shape(ae, velocity, root):
+    values, shapes = _roots(*_pk_system(ae, velocity, abs(root.imag)))
+    return shapes[:, int(np.argmin(np.abs(values - root)))]
+
+
+def _first_crossing(ae, velocities, roots, refine: bool):
+    """(speed, frequency) of the lowest zero up-crossing of any branch's growth."""
+    best = None
+    growth = roots.real
+    neutral = GROWTH_TOLERANCE * np.maximum(np.abs(roots), 1.0)
+    for j in range(roots.shape[1]):
+        for i in range(len(velocities) - 1):
+            if growth[i, j] <= neutral[i, j] and growth[i + 1, j] > neutral[i + 1, j]:
+                v0, v1 = velocities[i], velocities[i + 1]
+                t = -growth[i, j] / (growth[i + 1, j] - growth[i, j])
+                speed = v0 + t * (v1 - v0)
+                frequency = abs(roots[i, j].imag) + t * (abs(roots[i + 1, j].imag)
+                                                         - abs(roots[i, j].imag))
+                if refine:
+                    g = _pk_state(ae, velocities, roots, j, i)
+                    speed = brentq(g, v0, v1, xtol=1e-6)
+                    reference = _branch_shape(ae, v0, roots[i, j])
+                    frequency = abs(_pk_mode(ae, speed, abs(roots[i, j].imag), reference)[0].imag)
+                if best is None or speed < best[0]:
+                    best = (float(speed), float(frequency))
+                break
+    return best if best is not None else (None, None)
+
+
+# --- k (V-g) -----------------------------------------------------------------------------------
+def k_roots(ae: ModalAeroelastic, reduced_frequency: float):
+    """V-g roots at reduced frequency k: (ω (rad/s), g, V (m/s), shapes) per root."""
+    b = ae.reference_semichord
+    # at fixed k: V = ω b / k, so Q(iω) = ω² Â(k) with
+    # Â = −M_a + i (b/k) C_a(V=1) + (b/k)² K_a(V=1), C(k) the same for every ω.
+    Ma, Ca, Ka = ae.aero(1.0, reduced_frequency / b)
+    A_hat = -Ma + 1j * (b / reduced_frequency) * Ca + (b / reduced_frequency) ** 2 * Ka
+    values, shapes = la.eig(ae.mass - A_hat, ae.stiffness)      # λ = (1 + ig)/ω²
+    omega = 1.0 / np.sqrt(values.real)
+    g = values.imag / values.real
+    return omega, g, omega * b / reduced_frequency, shapes
+
+
+def k_sweep(ae: ModalAeroelastic, velocities, points: int = K_POINTS):
+    """Branches of the V-g method over a k range covering ``velocities``: arrays
+    (k, ω, g, V), each (points, m), tracked by MAC from high k (low V) down."""
+    structural = np.sqrt(np.clip(np.diag(ae.stiffness) / np.diag(ae.mass), 0.0, None))
+    b = ae.reference_semichord
+    v_low = max(float(np.min(velocities)), 1e-3 * max(float(np.max(velocities)), 1.0))
+    v_high = float(np.max(velocities))
+    k_high = 2.0 * structural.max() * b / v_low
+    k_low = 0.25 * structural[structural > 0].min() * b / v_high
+    ks = np.geomspace(k_high, k_low, points)
+    m = ae.mass.shape[0]
+    omega, g, velocity = (np.zeros((points, m)) for _ in range(3))
+    previous = None
+    for i, k in enumerate(ks):
+        w, gi, vi, shapes = k_roots(ae, k)
+        order = np.argsort(w) if previous is None else modal.track(previous, shapes)
+        omega[i], g[i], velocity[i] = w[order], gi[order], vi[order]
+        previous = shapes[:, order]
+    return ks, omega, g, velocity
+
+
+def _k_crossing(ae, ks, omega, g):
+    best = None
+    for j in range(g.shape[1]):
+        for i in range(len(ks) - 1):
+            if g[i, j] <= GROWTH_TOLERANCE < g[i + 1, j]:
+                k = brentq(lambda kk: _k_branch_g(ae, kk, omega[i, j]), ks[i + 1], ks[i],
+                           xtol=1e-12)
+                w, _, v = _k_branch(ae, k, omega[i, j])
+                if best is None or v < best[0]:
+                    best = (float(v), float(w))
+                break
+    return best if best is not None else (None, None)
+
+
+def _k_branch(ae, k, near_frequency):
+    w, gi, v, _ = k_roots(ae, k)
+    j = int(np.argmin(np.abs(w - near_frequency)))
+    return w[j], gi[j], v[j]
+
+
+def _k_branch_g(ae, k, near_frequency):
+    return _k_branch(ae, k, near_frequency)[1]
+
+
+def _k_points(velocities, omega, g, velocity):
+    """Exponents [g ω / 2, ω] of every branch interpolated at the requested airspeeds."""
+    points = []
+    for v in velocities:
+        exponents = []
+        for j in range(omega.shape[1]):
+            order = np.argsort(velocity[:, j])
+            vs = velocity[order, j]
+            if vs[0] <= v <= vs[-1]:
+                w = np.interp(v, vs, omega[order, j])
+                gj = np.interp(v, vs, g[order, j])
+                exponents.append(complex(0.5 * gj * w, w))
+        points.append(FlutterPoint(float(v), np.array(exponents, dtype=complex)))
+    return tuple(points)
+
+
+# --- rotors: the time-periodic system --------------------------------------------------------
+def _periodic_points(model, velocities, speed, progress):
+    from whirlmb.aero import aero_terms
+    from whirlmb.stability.floquet import floquet
+    points = []
+    for v in progress(velocities):
+        try:
+            ps = system.periodic_system(model, speed, added=aero_terms(model, float(v), speed))
+        except StructureError as exc:
+            raise ModelError(model.path, exc.key, exc.reason) from None
+        result = floquet(ps)
+        points.append(FlutterPoint(float(v), np.sort_complex(result.exponents)))
+    return tuple(points)
+
+
+def _linear_crossing(points):
+    for a, b in zip(points[:-1], points[1:]):
+        if a.max_growth <= 0.0 < b.max_growth:
+            t = -a.max_growth / (b.max_growth - a.max_growth)
+            unstable = b.exponents[int(np.argmax(b.exponents.real))]
+            return (float(a.velocity + t * (b.velocity - a.velocity)), float(abs(unstable.imag)))
+    return None, None
+
+
+# --- the entry point ---------------------------------------------------------------------------
+def run_flutter(model, velocities, speed: float | None = None, method: str = "pk",
+                modes: int = DEFAULT_MODES, refine: bool = True, progress=None) -> FlutterResult:
+    """Flutter sweep over ``velocities`` (m/s). Without rotors: ``method`` "pk" or "k" on
+    ``modes`` structural modes; ``refine`` solves the growth's zero crossing (brentq)
+    instead of interpolating linearly. With rotors: the periodic system at rotor ``speed``
+    (rad/s; default the model's nominal rotor speed), quasi-steady aerodynamics."""
+    if model.aero is None:
+        raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
+                                             "density, flow and strips")
+    if method not in METHODS:
+        raise ModelError(model.path, "", f"unknown flutter method '{method}' (pk or k)")
+    velocities = np.asarray(velocities, dtype=float)
+    progress = progress or (lambda iterable: iterable)
+    if model.rotors:
+        speed = float(model.rotors[0].speed if speed is None else speed)
+        points = _periodic_points(model, velocities, speed, progress)
+        flutter_speed, frequency = _linear_crossing(points)
+        return FlutterResult(model.name, "floquet", points, flutter_speed, frequency, speed)
+    ae = modal_aeroelastic(model, modes)
+    if method == "pk":
+        roots = pk_sweep(ae, velocities)
+        points = tuple(FlutterPoint(float(v), np.sort_complex(r)) for v, r in zip(velocities, roots))
+        flutter_speed, frequency = _first_crossing(ae, velocities, roots, refine)
+    else:
+        ks, omega, g, velocity = k_sweep(ae, velocities)
+        points = _k_points(velocities, omega, g, velocity)
+        flutter_speed, frequency = _k_crossing(ae, ks, omega, g)
+        if flutter_speed is not None and not (velocities.min() <= flutter_speed <= velocities.max()):
+            flutter_speed = frequency = None
+    return FlutterResult(model.name, method, points, flutter_speed, frequency, speed,
+                         ae.mass.shape[0])
