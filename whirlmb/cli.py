@@ -190,6 +190,32 @@ def cmd_crosscheck(args) -> dict:
     return result.to_dict()
 
 
+def cmd_flutter(args) -> dict:
+    from whirlmb.flutter import run_flutter
+    from whirlmb.model import load_model
+    velocities = parse_speeds(args.velocities, "--velocities")
+    _check_plot_path(args.plot)
+    model = load_model(args.model)
+    if model.aero is None:
+        raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
+                                             "density, flow and [[aero.strips]]")
+    if args.speed is not None and not (math.isfinite(args.speed) and args.speed >= 0):
+        raise UsageError("--speed", "", f"must be a rotor speed >= 0 in rad/s, got {args.speed}")
+    result = run_flutter(model, velocities, args.speed, args.method,
+                         progress=lambda s: _progress(s, "flutter"))
+    if args.plot:
+        result.plot(args.plot)
+    if not args.quiet:
+        print(f"{result.model}: flutter ({result.method}), {len(velocities)} airspeeds "
+              f"{velocities[0]:g} … {velocities[-1]:g} m/s")
+        if result.flutter_speed is None:
+            print("  no flutter in this airspeed range")
+        else:
+            print(f"  flutter speed {result.flutter_speed:.4f} m/s, "
+                  f"frequency {result.flutter_frequency:.4f} rad/s")
+    return result.to_dict()
+
+
 def _not_yet(name: str):
     def command(args):
         raise UsageError(name, "", "this command is not available in this version of whirlmb")
@@ -233,9 +259,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("flutter", help="aeroelastic stability over airspeed")
     p.add_argument("model")
-    p.add_argument("--velocities", required=True)
-    p.add_argument("--speed", type=float, default=None)
-    _common(p, _not_yet("flutter"))
+    p.add_argument("--velocities", required=True,
+                   help="START:STOP:COUNT airspeeds in m/s, e.g. 100:160:13")
+    p.add_argument("--speed", type=float, default=None,
+                   help="rotor speed in rad/s (models with rotors; default the nominal)")
+    p.add_argument("--method", choices=("pk", "k"), default="pk",
+                   help="p-k iteration or k (V-g) method (models without rotors)")
+    p.add_argument("--plot", default=None, metavar="OUT.png")
+    _common(p, cmd_flutter)
 
     p = sub.add_parser("study", help="run a study: figures and report.md into --out")
     p.add_argument("name")

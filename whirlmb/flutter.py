@@ -59,7 +59,9 @@ class FlutterPoint:
 @dataclass(frozen=True)
 class FlutterResult:
     """Flutter sweep: points per airspeed, the flutter speed (m/s) and frequency (rad/s) of
-    the first zero crossing of a tracked growth rate (None if none in the range)."""
+    the first zero crossing of a tracked growth rate (None if none in the range).
+    ``tracked``: the exponents of every point are in the same branch order (p-k: one per
+    structural mode, in the order of the modes at rest)."""
     model: str
     method: str
     points: tuple[FlutterPoint, ...]
@@ -67,6 +69,7 @@ class FlutterResult:
     flutter_frequency: float | None
     speed: float | None = None
     modes: int | None = None
+    tracked: bool = False
 
     @property
     def velocities(self) -> np.ndarray:
@@ -340,7 +343,7 @@ def run_flutter(model, velocities, speed: float | None = None, method: str = "pk
     ae = modal_aeroelastic(model, modes)
     if method == "pk":
         roots = pk_sweep(ae, velocities)
-        points = tuple(FlutterPoint(float(v), np.sort_complex(r)) for v, r in zip(velocities, roots))
+        points = tuple(FlutterPoint(float(v), r) for v, r in zip(velocities, roots))
         flutter_speed, frequency = _first_crossing(ae, velocities, roots, refine)
     else:
         ks, omega, g, velocity = k_sweep(ae, velocities)
@@ -349,4 +352,4 @@ def run_flutter(model, velocities, speed: float | None = None, method: str = "pk
         if flutter_speed is not None and not (velocities.min() <= flutter_speed <= velocities.max()):
             flutter_speed = frequency = None
     return FlutterResult(model.name, method, points, flutter_speed, frequency, speed,
-                         ae.mass.shape[0])
+                         ae.mass.shape[0], tracked=(method == "pk"))

@@ -161,3 +161,46 @@ def multipliers_plot(result, path=None, title=None):
     ax.set_title(title or f"{result.model}: Floquet multipliers")
     ax.grid(True, alpha=0.3)
     return _finish(figure, path)
+
+
+# --- flutter (whirlmb.flutter) -------------------------------------------------------------
+def flutter_plot(result, path=None, title=None, frequency_max=None):
+    """Growth rate (V-g) and frequency (V-f) of every root against airspeed; the airspeeds
+    above the flutter speed shaded. ``result`` is a :class:`whirlmb.flutter.FlutterResult`
+    (tracked branches drawn as lines); ``frequency_max`` (rad/s) limits the frequency axis.
+    Returns the figure; saves a PNG to ``path`` when given."""
+    plt = _pyplot()
+    figure, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 7.5))
+    if result.tracked and result.points:
+        branches = np.array([p.exponents for p in result.points])
+        top.plot(result.velocities, branches.real, color=STABLE_COLOUR, lw=0.6, alpha=0.6)
+        bottom.plot(result.velocities, np.abs(branches.imag), color=STABLE_COLOUR, lw=0.6,
+                    alpha=0.6)
+    for point in result.points:
+        upper = point.exponents.imag >= 0
+        values = point.exponents[upper]
+        colours = np.where(values.real > 1e-8 * np.maximum(np.abs(values), 1.0),
+                           UNSTABLE_COLOUR, STABLE_COLOUR)
+        top.scatter(np.full(values.size, point.velocity), values.real, s=8, c=colours,
+                    linewidths=0)
+        bottom.scatter(np.full(values.size, point.velocity), values.imag, s=8, c=colours,
+                       linewidths=0)
+    top.plot(result.velocities, result.max_growth, color="k", lw=1.0, label="largest growth rate")
+    top.axhline(0.0, color="0.4", lw=0.8)
+    if result.flutter_speed is not None:
+        for ax in (top, bottom):
+            ax.axvspan(result.flutter_speed, result.velocities.max(), color=UNSTABLE_COLOUR,
+                       alpha=0.12, lw=0, label="unstable (above the flutter speed)")
+        bottom.plot([result.flutter_speed], [result.flutter_frequency], "k*", ms=10,
+                    label=f"flutter {result.flutter_speed:.1f} m/s, "
+                          f"{result.flutter_frequency:.1f} rad/s")
+    top.set_ylabel("growth rate Re p (1/s)")
+    bottom.set_ylabel("frequency Im p (rad/s)")
+    if frequency_max is not None:
+        bottom.set_ylim(0.0, frequency_max)
+    bottom.set_xlabel("airspeed V (m/s)")
+    top.set_title(title or f"{result.model}: flutter, method {result.method}")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    return _finish(figure, path)
