@@ -1,0 +1,175 @@
+"""Strip aerodynamics on beams and the flutter analyses (whirlmb.aero.strips, whirlmb.flutter).
+
+References:
+* Goland wing flutter with Theodorsen strip theory at ρ = 1.225 kg/m³: 137.2 m/s at
+  70.7 rad/s ("exact", Patil, Hodges & Cesnik, J. Aircraft 2001, Table 2;
+  REFERENCE_VALUES.md). Acceptance: within 2 %; p-k and k methods agree.
+* Section loads: Theodorsen's lift and moment (thesis eqs. 4.4–4.6; Bisplinghoff, Ashley &
+  Halfman 1955 §5-6) integrated by hand over a uniform span.
+* Torsional divergence of a uniform clamped wing (quasi-steady, 2D lift slope):
+  q_D = π² GJ / (4 ℓ² · 2π · 2b² (a + ½)) (Bisplinghoff et al. 1955 §8-2), an analytic check
+  of the strip stiffness that does not pass through the flutter code.
+* Elliptic lift slope (thesis eq. 4.12): ∫₀^ℓ 2π √(1 − y²/ℓ²) dy = π² ℓ / 2.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from fem import modal, system
+from fem.system import stationary_component
+from tests.helpers import model_data, model_from
+from whirlmb.aero import aero_terms
+from whirlmb.aero.strips import project, quasi_steady_matrices, strip_matrices, strip_parts
+from whirlmb.aero.theodorsen import theodorsen
+from whirlmb.errors import ModelError
+from whirlmb.flutter import run_flutter
+
+RHO, SEMICHORD, SPAN, A_EA = 1.225, 0.9144, 6.096, -0.34     # Goland: a = 2·0.33 − 1
+GJ = 0.987e6
+FLUTTER_SPEED, FLUTTER_FREQUENCY = 137.2, 70.7                # Patil et al. 2001, Table 2
+
+
+def goland(elements=20, **strip):
+    data = model_data("goland.toml")
+    data["beams"][0]["elements"] = elements
+    data["aero"]["strips"][0].update(strip)
+    return model_from(data)
+
+
+def nodal(model, dof, value=1.0):
+    """A displacement vector on the unreduced stationary DOFs: ``value`` on one DOF of every node."""
+    q = np.zeros(stationary_component(model).size)
+    q[dof::6] = value
+    return q
+
+
+# --- strip loads against Theodorsen by hand ---------------------------------------------------
+def test_steady_lift_and_moment_of_uniform_pitch():
+    model, velocity, alpha = goland(), 100.0, 0.01
+    _, _, K = quasi_steady_matrices(model, velocity)
+    load = -K @ nodal(model, 4, alpha)              # pitch nose-up = rotation about +y
+    lift = 2 * math.pi * RHO * velocity ** 2 * SEMICHORD * alpha * SPAN
+    np.testing.assert_allclose(load[2::6].sum(), lift, rtol=1e-12, err_msg="lift 2πρV²bα ℓ")
+    np.testing.assert_allclose(load[4::6].sum(), lift * SEMICHORD * (A_EA + 0.5), rtol=1e-12,
+                               err_msg="moment about the elastic axis L b (a + ½)")
+
+
+def test_harmonic_heave_and_apparent_mass():
+    """Uniform heave u_z = e^{iωt}: L = πρb²ḧ + 2πρVbC(k)ḣ per span (h = −u_z)."""
+    model, velocity, k = goland(), 80.0, 0.4
+    omega = k * velocity / SEMICHORD
+    M, C, K = strip_matrices(model, velocity, k)
+    q = nodal(model, 2)
+    load = -(-omega ** 2 * M + 1j * omega * C + K) @ q
+    h_dot, h_ddot = -1j * omega, omega ** 2                     # h = −1 e^{iωt}
+    lift = (math.pi * RHO * SEMICHORD ** 2 * h_ddot
+            + 2 * math.pi * RHO * velocity * SEMICHORD * theodorsen(k) * h_dot) * SPAN
+    np.testing.assert_allclose(load[2::6].sum(), lift, rtol=1e-12)
+    moment = (math.pi * RHO * SEMICHORD ** 3 * A_EA * h_ddot
+              + 2 * math.pi * RHO * velocity * SEMICHORD ** 2 * (A_EA + 0.5)
+              * theodorsen(k) * h_dot) * SPAN
+    np.testing.assert_allclose(load[4::6].sum(), moment, rtol=1e-12)
+
+
+def test_lift_slope_option_and_elliptic_distribution():
+    velocity = 50.0
+    q = nodal(goland(), 4)
+    lift = {}
+    for slope in (2 * math.pi, 5.0, "elliptic"):
+        _, _, K = quasi_steady_matrices(goland(lift_slope=slope), velocity)
+        lift[slope] = -(K @ q)[2::6].sum() / (RHO * velocity ** 2 * SEMICHORD)
+    np.testing.assert_allclose(lift[2 * math.pi], 2 * math.pi * SPAN, rtol=1e-12)
+    np.testing.assert_allclose(lift[5.0], 5.0 * SPAN, rtol=1e-12)
+    # ∫ 2π √(1 − y²/ℓ²) dy = π² ℓ / 2 (the √ at the tip limits the quadrature's accuracy)
+    np.testing.assert_allclose(lift["elliptic"], math.pi ** 2 * SPAN / 2, rtol=2e-4)
+
+
+def test_reversed_span_gives_the_same_system():
+    """A beam from tip to root (span −y: lift direction and pitch both flip) gives the same
+    quasi-steady aeroelastic poles."""
+    data = model_data("goland.toml")
+    reference = model_from(data)
+    data["beams"][0]["from"], data["beams"][0]["to"] = "tip", "root"
+    data["sections"]["goland"]["cg_offset"] = [0.18288, 0.0]  # local y still aft (up = +x)
+    reversed_ = model_from(data)
+
+    def poles(model):
+        _, T, _, M, C, K = system._stationary_reduced(model)
+        Ma, Ca, Ka = (project(T, A) for A in quasi_steady_matrices(model, 120.0))
+        values = modal.poles(M + Ma, C + Ca, K + Ka).values
+        return np.sort_complex(values[(np.abs(values) < 500) & (values.imag > 0)])
+
+    np.testing.assert_allclose(poles(reversed_), poles(reference), rtol=1e-6)
+
+
+def test_torsional_divergence_speed():
+    """det(K + K_a(V)) of the clamped Goland wing (steady strips) changes sign at the
+    analytic torsional divergence speed (uniform wing, 2D lift slope), within the FE error."""
+    model = goland(40)
+    _, T, _, _, _, K = system._stationary_reduced(model)
+    _, _, Ka1 = quasi_steady_matrices(model, 1.0)
+    Ka1 = project(T, Ka1)
+    q_d = math.pi ** 2 * GJ / (4 * SPAN ** 2 * 2 * math.pi * 2 * SEMICHORD ** 2 * (A_EA + 0.5))
+    v_d = math.sqrt(2 * q_d / RHO)                                      # ≈ 252 m/s
+    lowest = [np.min(np.linalg.eigvals(np.linalg.solve(K, K + v ** 2 * Ka1)).real)
+              for v in (0.998 * v_d, 1.002 * v_d)]
+    assert lowest[0] > 0 > lowest[1], f"divergence not between ±0.2 % of {v_d:.2f} m/s: {lowest}"
+
+
+def test_strips_need_a_perpendicular_beam_and_an_aero_table():
+    data = model_data("goland.toml")
+    data["aero"]["flow"] = [1.0, 0.2, 0.0]
+    with pytest.raises(ModelError, match=r"aero\.strips\[1\]\.beam.*perpendicular"):
+        strip_parts(model_from(data))
+    data = model_data("goland.toml")
+    del data["aero"]
+    with pytest.raises(ModelError, match="aero"):
+        run_flutter(model_from(data), [100.0])
+    with pytest.raises(ModelError, match="aero"):
+        aero_terms(model_from(data), 100.0, 0.0)
+
+
+# --- Goland flutter ---------------------------------------------------------------------------
+def test_goland_flutter_pk_and_k():
+    velocities = np.linspace(100.0, 160.0, 7)
+    pk = run_flutter(goland(), velocities, method="pk")
+    k = run_flutter(goland(), velocities, method="k")
+    for result in (pk, k):
+        np.testing.assert_allclose(result.flutter_speed, FLUTTER_SPEED, rtol=0.02,
+                                   err_msg=f"{result.method}: Patil et al. 2001, 137.2 m/s")
+        np.testing.assert_allclose(result.flutter_frequency, FLUTTER_FREQUENCY, rtol=0.02,
+                                   err_msg=f"{result.method}: Patil et al. 2001, 70.7 rad/s")
+    # both methods are exact at zero damping: they must agree much better than 2 %
+    np.testing.assert_allclose(k.flutter_speed, pk.flutter_speed, rtol=1e-6)
+    np.testing.assert_allclose(k.flutter_frequency, pk.flutter_frequency, rtol=1e-6)
+    growth = pk.max_growth
+    assert np.all(growth[velocities < 130] < 1e-6) and np.all(growth[velocities > 140] > 0.5)
+    payload = pk.to_dict()
+    assert {"flutter_speed", "flutter_frequency", "points"} <= set(payload)
+    assert set(payload["points"][0]) == {"velocity", "exponents", "max_growth"}
+
+
+def test_goland_flutter_converges_with_the_mesh_and_modes():
+    """Flutter speed with 5/10/20/40 elements: successive changes fall by ≈ 4 (second order,
+    from the linear torsion interpolation); the 40-element value is within 0.1 % of the
+    Richardson extrapolation; 6 or 16 modes change it by < 0.01 %."""
+    speeds = [run_flutter(goland(n), [130.0, 145.0]).flutter_speed for n in (5, 10, 20, 40)]
+    changes = np.abs(np.diff(speeds))
+    ratios = changes[:-1] / changes[1:]
+    assert np.all((ratios > 3.5) & (ratios < 4.5)), f"speeds {speeds}, ratios {ratios}"
+    extrapolated = speeds[-1] + (speeds[-1] - speeds[-2]) / 3
+    assert abs(speeds[-1] / extrapolated - 1) < 1e-3
+    np.testing.assert_allclose(extrapolated, FLUTTER_SPEED, rtol=0.02)
+    few = run_flutter(goland(), [130.0, 145.0], modes=6).flutter_speed
+    many = run_flutter(goland(), [130.0, 145.0], modes=16).flutter_speed
+    np.testing.assert_allclose(few, many, rtol=1e-4)
+    np.testing.assert_allclose(many, speeds[2], rtol=1e-4)
+
+
+def test_no_flutter_below_the_range():
+    result = run_flutter(goland(), np.linspace(20.0, 120.0, 6))
+    assert result.flutter_speed is None and result.flutter_frequency is None
+    assert result.to_dict()["flutter_speed"] is None
+    k = run_flutter(goland(), np.linspace(20.0, 120.0, 6), method="k")
+    assert k.flutter_speed is None
