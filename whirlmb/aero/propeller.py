@@ -1,0 +1,277 @@
+"""Quasi-steady propeller hub loads (Houbolt & Reed 1962 strip theory; Rodden–Rose form).
+
+Axes of the derivative form (Reed & Bland, NASA TN D-659): body axes ``x`` forward
+(upstream, ``−flow``), ``y``, ``z`` any right-handed pair normal to it; pitch ``θ`` about
+``y``, yaw ``ψ`` about ``z``; the propeller spins right-handed about ``x`` (for the
+opposite sense the cross derivatives change sign, :meth:`PropellerDerivatives.mirrored`).
+With ``q = ½ρV²`` (Pa), rates ``q = θ'``, ``r = ψ'`` (rad/s) and the effective angles
+``θ̄ = θ + ż/V``, ``ψ̄ = ψ − ẏ/V`` (hub translation velocity ``ẏ, ż``: the angle of attack
+the plunge induces, thesis eqs. 4.21–4.22)::
+
+    F_z = q πR²  (C_zθ θ̄ + C_zψ ψ̄ + C_zq qR/V + C_zr rR/V)        (N)
+    M_y = ρV² πR³ (C_mθ θ̄ + C_mψ ψ̄ + C_mq qR/V + C_mr rR/V)       (N m)
+
+and by the rotational symmetry of the disc ``C_yψ = −C_zθ``, ``C_yθ = C_zψ``,
+``C_yq = C_zr``, ``C_yr = −C_zq``, ``C_nψ = C_mθ``, ``C_nθ = −C_mψ``, ``C_nr = C_mq``,
+``C_nq = −C_mr``. Moments are on ``ρV²πR³ = 2qπR³`` as in the thesis's eqs. 4.25–4.26:
+with that reference the strip theory below reproduces Reed & Bland's Fig. 5 moment
+derivatives (with ``qπR³`` it would be twice them; the forces agree on ``qπR²``).
+
+Two sources: a user table ``derivatives`` (:class:`PropellerDerivatives`) or the blade
+geometry (:class:`BladeGeometry`: first-order blade-element strip theory, lift slope
+``c_lα``, no drag, no induced inflow, constant geometric pitch through ``pitch_075``,
+integrated over the radius with Gauss–Legendre points and averaged over the azimuth).
+
+:func:`propeller_matrices` applies them at the hub node of the rotor as ``(M_a, C_a, K_a)``
+on the stationary component's unreduced DOFs, in the convention of the hook
+``fem.system.periodic_system(model, speed, added=...)`` (left-hand side: minus the load
+derivatives). SI units throughout.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numpy.polynomial.legendre import leggauss
+
+from fem.assembly import DOFS_PER_NODE
+from fem.system import stationary_component
+from whirlmb.errors import ModelError
+
+RADIAL_POINTS = 24          # Gauss–Legendre points over the blade radius
+AZIMUTH_SAMPLES = 4         # the loads hold azimuth harmonics 0–2 only: 4 samples average exactly
+_S = np.array([[0.0, 1.0], [-1.0, 0.0]])     # (ẏ, ż) → (ż, −ẏ): θ̄ − θ = ż/V, ψ̄ − ψ = −ẏ/V
+
+
+@dataclass(frozen=True)
+class PropellerDerivatives:
+    """Quasi-steady derivatives in the Rodden–Rose form (see the module docstring); the
+    rest follow by the disc's symmetry. ``theta``/``psi``: per rad; ``q``/``r``: per unit
+    ``rate · R / V``. Spin right-handed about the forward axis."""
+    C_ztheta: float
+    C_zpsi: float
+    C_zq: float
+    C_zr: float
+    C_mtheta: float
+    C_mpsi: float
+    C_mq: float
+    C_mr: float
+
+    @classmethod
+    def from_table(cls, table) -> "PropellerDerivatives":
+        """From a model's ``derivatives`` table (missing entries are 0)."""
+        return cls(**{name: float(table.get(name, 0.0)) for name in cls.__dataclass_fields__})
+
+    def mirrored(self) -> "PropellerDerivatives":
+        """The same propeller spinning the other way: the cross derivatives change sign."""
+        return PropellerDerivatives(self.C_ztheta, -self.C_zpsi, self.C_zq, -self.C_zr,
+                                    self.C_mtheta, -self.C_mpsi, self.C_mq, -self.C_mr)
+
+    def blocks(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """2×2 blocks on disc components ``(y, z)`` of forces / ``(θ, ψ)`` of moments:
+        ``A_F`` (forces per angle), ``B_F`` (per rate), ``A_M``, ``B_M``."""
+        A_F = np.array([[self.C_zpsi, -self.C_ztheta], [self.C_ztheta, self.C_zpsi]])
+        B_F = np.array([[self.C_zr, -self.C_zq], [self.C_zq, self.C_zr]])
+        A_M = np.array([[self.C_mtheta, self.C_mpsi], [-self.C_mpsi, self.C_mtheta]])
+        B_M = np.array([[self.C_mq, self.C_mr], [-self.C_mr, self.C_mq]])
+        return A_F, B_F, A_M, B_M
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class DiscLoads:
+    """Linear hub loads of a propeller in disc components: forces ``(F_y, F_z)`` (N) and
+    moments ``(M_y, M_z)`` (N m) per tilt ``(θ, ψ)`` (rad), per tilt rate ``(q, r)``
+    (rad/s) and per hub velocity ``(ẏ, ż)`` (m/s); each a 2×2 array ``[load, input]``."""
+    force_angle: np.ndarray
+    force_rate: np.ndarray
+    force_velocity: np.ndarray
+    moment_angle: np.ndarray
+    moment_rate: np.ndarray
+    moment_velocity: np.ndarray
+
+
+def table_loads(derivatives: PropellerDerivatives, radius: float, density: float,
+                velocity: float) -> DiscLoads:
+    """The dimensional loads of a derivative table at airspeed ``velocity`` (m/s); written
+    without dividing by V, so V = 0 gives zero loads."""
+    A_F, B_F, A_M, B_M = derivatives.blocks()
+    force, moment = 0.5 * density * math.pi * radius ** 2, density * math.pi * radius ** 3
+    V = velocity
+    return DiscLoads(force * V ** 2 * A_F, force * V * radius * B_F, force * V * A_F @ _S,
+                     moment * V ** 2 * A_M, moment * V * radius * B_M, moment * V * A_M @ _S)
+
+
+@dataclass(frozen=True)
+class BladeGeometry:
+    """Blade-element data of a propeller: ``blades`` N, tip ``radius`` R (m), ``chord`` c (m,
+    constant), blade angle ``pitch_075`` (rad) at 0.75 R with constant geometric pitch
+    (``tan β(r) = 0.75 R tan β₀.₇₅ / r``), section ``lift_slope`` (1/rad)."""
+    blades: int
+    radius: float
+    chord: float
+    pitch_075: float
+    lift_slope: float = 2.0 * math.pi
+
+    @property
+    def solidity(self) -> float:
+        """σ = N c / (π R)."""
+        return self.blades * self.chord / (math.pi * self.radius)
+
+    def windmilling_advance_ratio(self) -> float:
+        """V/(ΩR) at which every section has zero angle of attack: 0.75 tan β₀.₇₅."""
+        return 0.75 * math.tan(self.pitch_075)
+
+    def loads(self, density: float, velocity: float, speed: float,
+              sense: float = 1.0) -> DiscLoads:
+        """Strip-theory hub loads at airspeed ``velocity`` (m/s) and rotor speed ``speed``
+        (rad/s ≥ 0), spinning right-handed (``sense`` +1) or left-handed (−1) about the
+        forward axis."""
+        return _strip_loads(self, density, velocity, speed, sense)
+
+    def derivatives(self, velocity: float, speed: float) -> PropellerDerivatives:
+        """The Rodden–Rose derivatives of :meth:`loads` (angle and rate columns; at the
+        windmilling advance ratio the plunge columns then follow exactly from θ̄, ψ̄)."""
+        if velocity <= 0.0:
+            raise ValueError("derivatives are normalised by the airspeed: need velocity > 0")
+        loads = self.loads(1.0, velocity, speed)
+        force = 0.5 * math.pi * self.radius ** 2 * velocity ** 2
+        moment = 2.0 * force * self.radius
+        rate = self.radius / velocity
+        return PropellerDerivatives(
+            C_ztheta=loads.force_angle[1, 0] / force, C_zpsi=loads.force_angle[1, 1] / force,
+            C_zq=loads.force_rate[1, 0] / (force * rate), C_zr=loads.force_rate[1, 1] / (force * rate),
+            C_mtheta=loads.moment_angle[0, 0] / moment, C_mpsi=loads.moment_angle[0, 1] / moment,
+            C_mq=loads.moment_rate[0, 0] / (moment * rate), C_mr=loads.moment_rate[0, 1] / (moment * rate))
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """[v]× for a stack of vectors (..., 3) → (..., 3, 3)."""
+    out = np.zeros(v.shape[:-1] + (3, 3))
+    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return out
+
+
+def _strip_loads(blade: BladeGeometry, density: float, velocity: float, speed: float,
+                 sense: float) -> DiscLoads:
+    """First-order blade-element theory (Houbolt & Reed 1962) in body axes e1 = forward.
+
+    A section at radius r, azimuth φ (radial e_r, motion e_t = ±e1 × e_r) sees the inflow
+    ``U_n = V + n·u̇ + r ρ̇·(e_r × n)`` through the disc and ``U_t = Ωr + V ρ·(e_t × n) +
+    e_t·u̇ + r ρ̇·(e_r × e_t)`` in it; lift ``½ρ c c_lα α W (U_t n' − U_n e_t')`` with
+    ``α = β − atan(U_n/U_t)``, ``W = |U|``, axes turned with the disc tilt ρ. Linearised
+    about ρ = u̇ = 0, summed over N blades (N × the azimuth mean) and over the radius.
+    Returns the loads on the inputs (ρ, ρ̇, u̇) restricted to disc components.
+    """
+    V, Omega, R = float(velocity), float(speed), blade.radius
+    if V == 0.0 and Omega == 0.0:
+        zero = np.zeros((2, 2))
+        return DiscLoads(*(zero,) * 6)
+    x, w = leggauss(RADIAL_POINTS)
+    r, w = 0.5 * R * (x + 1.0), 0.5 * R * w
+    phi = 2.0 * np.pi * np.arange(AZIMUTH_SAMPLES) / AZIMUTH_SAMPLES
+    r, phi = np.meshgrid(r, phi, indexing="ij")
+    weight = np.meshgrid(w, phi[0], indexing="ij")[0] * blade.blades / AZIMUTH_SAMPLES
+    n = np.broadcast_to([1.0, 0.0, 0.0], r.shape + (3,))
+    e_r = np.stack([np.zeros_like(phi), np.cos(phi), np.sin(phi)], axis=-1)
+    e_t = sense * np.cross(n, e_r)
+    W = np.hypot(V, Omega * r)
+    pitch = np.arctan2(0.75 * R * math.tan(blade.pitch_075), r)
+    alpha0 = pitch - np.arctan2(V, Omega * r)
+    k = 0.5 * density * blade.chord * blade.lift_slope
+    zeros = np.zeros(r.shape + (3,))
+    # rows: ΔU over the inputs s = [ρ (3), ρ̇ (3), u̇ (3)]
+    dUn = np.concatenate([zeros, r[..., None] * np.cross(e_r, n), n], axis=-1)
+    dUt = np.concatenate([V * np.cross(e_t, n), r[..., None] * np.cross(e_r, e_t), e_t], axis=-1)
+    Wphi = (Omega * r[..., None] * dUn - V * dUt) / W[..., None]        # W Δφ
+    dW = (V * dUn + Omega * r[..., None] * dUt) / W[..., None]
+    lift_dir = Omega * r[..., None] * n - V * e_t                          # W l₀
+    df = (alpha0[..., None] * dW - Wphi)[..., None, :] * lift_dir[..., :, None]
+    turn = np.zeros(r.shape + (3, 9))                                    # Δ(U_t n' − U_n e_t')
+    turn += n[..., :, None] * dUt[..., None, :] - e_t[..., :, None] * dUn[..., None, :]
+    turn[..., :, 0:3] += -Omega * r[..., None, None] * _skew(n) + V * _skew(e_t)
+    df += (alpha0 * W)[..., None, None] * turn
+    df *= k
+    f0 = k * alpha0[..., None] * lift_dir                         # steady section force
+    dm = r[..., None, None] * (_skew(e_r) @ df)
+    dm[..., :, 0:3] += r[..., None, None] * (_skew(f0) @ _skew(e_r))
+    force = np.einsum("ij,ijab->ab", weight, df)
+    moment = np.einsum("ij,ijab->ab", weight, dm)
+    disc = slice(1, 3)
+    pick = lambda block, cols: block[disc][:, cols][:, disc]            # noqa: E731
+    return DiscLoads(pick(force, slice(0, 3)), pick(force, slice(3, 6)), pick(force, slice(6, 9)),
+                     pick(moment, slice(0, 3)), pick(moment, slice(3, 6)), pick(moment, slice(6, 9)))
+
+
+# --- at the hub of a model's rotor ------------------------------------------------------
+def body_axes(flow) -> np.ndarray:
+    """Rows ``x`` (forward = −flow), ``y``, ``z`` (right-handed) of the derivative form."""
+    forward = -np.asarray(flow, dtype=float) / np.linalg.norm(flow)
+    trial = np.eye(3)[int(np.argmin(np.abs(forward)))]
+    y = np.cross(trial, forward)
+    y /= np.linalg.norm(y)
+    return np.vstack([forward, y, np.cross(forward, y)])
+
+
+def rotor_radius(model, rotor) -> float:
+    """Largest distance of a rotor node from its spin axis (m)."""
+    axis = np.asarray(rotor.axis, dtype=float)
+    points = np.array(list(rotor.nodes.values()), dtype=float).reshape(-1, 3)
+    radial = points - np.outer(points @ axis, axis)
+    return float(np.max(np.linalg.norm(radial, axis=1))) if len(points) else 0.0
+
+
+def disc_loads(model, index: int, velocity: float, speed: float) -> tuple[DiscLoads, np.ndarray]:
+    """Loads of ``model.aero.propellers[index]`` (table if given, else geometry) and the
+    body axes they are written in (3×3 rows)."""
+    aero = model.aero
+    prop = aero.propellers[index]
+    key = f"aero.propellers[{index + 1}]"
+    rotor = model.rotor(prop.rotor)
+    axes = body_axes(aero.flow)
+    along = float(np.dot(rotor.axis, axes[0]))
+    if abs(abs(along) - 1.0) > 1e-9:
+        raise ModelError(model.path, f"{key}.rotor", f"rotor '{rotor.name}' must spin about "
+                         "the flow direction (axis parallel to aero.flow) for propeller loads")
+    sense = math.copysign(1.0, along) * (1.0 if speed >= 0 else -1.0)
+    if prop.derivatives is not None:
+        radius = prop.radius if prop.radius is not None else rotor_radius(model, rotor)
+        if radius <= 0.0:
+            raise ModelError(model.path, f"{key}.derivatives",
+                             "the rotor has no radial extent: give radius, chord and pitch_075")
+        table = PropellerDerivatives.from_table(prop.derivatives)
+        return table_loads(table if sense > 0 else table.mirrored(), radius, aero.density,
+                           velocity), axes
+    blade = BladeGeometry(rotor.blades, prop.radius, prop.chord, prop.pitch_075, prop.lift_slope)
+    loads = blade.loads(aero.density, velocity, abs(speed), sense)
+    return loads, axes
+
+
+def propeller_matrices(model, velocity: float, speed: float):
+    """``(M_a, C_a, K_a)`` of every ``[[aero.propellers]]`` at airspeed ``velocity`` (m/s) and
+    rotor speed ``speed`` (rad/s) on the stationary component's unreduced DOFs (6 per node:
+    x, y, z, rx, ry, rz, global axes), minus the load derivatives, for
+    ``fem.system.periodic_system(model, speed, added=...)``. The loads act at each rotor's
+    hub node; the hub's own translation enters through θ̄, ψ̄."""
+    size = stationary_component(model).size
+    M_a, C_a, K_a = (np.zeros((size, size)) for _ in range(3))
+    if model.aero is None:
+        return M_a, C_a, K_a
+    names = list(model.nodes)
+    for index, prop in enumerate(model.aero.propellers):
+        loads, axes = disc_loads(model, index, velocity, speed)
+        E = axes[1:]                                  # 2×3: global → disc (y, z)
+        hub = DOFS_PER_NODE * names.index(model.rotor(prop.rotor).hub)
+        u, rho = slice(hub, hub + 3), slice(hub + 3, hub + 6)
+        K_a[u, rho] -= E.T @ loads.force_angle @ E
+        K_a[rho, rho] -= E.T @ loads.moment_angle @ E
+        C_a[u, rho] -= E.T @ loads.force_rate @ E
+        C_a[rho, rho] -= E.T @ loads.moment_rate @ E
+        C_a[u, u] -= E.T @ loads.force_velocity @ E
+        C_a[rho, u] -= E.T @ loads.moment_velocity @ E
+    return M_a, C_a, K_a
