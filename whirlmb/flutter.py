@@ -37,7 +37,10 @@ PK_TOLERANCE = 1e-8          # relative change of ω that ends the p-k iteration
 PK_ITERATIONS = 200
 DEFAULT_MODES = 10           # structural modes kept in the p-k / k bases
 K_POINTS = 400               # reduced frequencies of the k-method sweep
+PERIODIC_INTEGRATOR = "magnus"   # Floquet with rotors: exponential integrator, copes with
+#                                  the stiff axial and chordwise modes of a wing
 GROWTH_TOLERANCE = 1e-8      # growth below this × max(|p|, 1) counts as neutral (round-off)
+PERIODIC_TOLERANCE = 1e-6    # the same for the periodic system (Floquet integration error)
 
 
 @dataclass(frozen=True)
@@ -298,7 +301,10 @@ def _k_points(velocities, omega, g, velocity):
 
 
 # --- rotors: the time-periodic system --------------------------------------------------------
-def _periodic_points(model, velocities, speed, progress):
+def _periodic_points(model, velocities, speed, progress, integrator, options):
+    """Exponents of the periodic system at each airspeed: the exact eigenvalues when the
+    system is time-invariant (Ω = 0, or an isotropic rotor with no blade DOFs), else
+    Floquet (``integrator``, default ``PERIODIC_INTEGRATOR``)."""
     from whirlmb.aero import aero_terms
     from whirlmb.stability.floquet import floquet
     points = []
@@ -307,27 +313,44 @@ def _periodic_points(model, velocities, speed, progress):
             ps = system.periodic_system(model, speed, added=aero_terms(model, float(v), speed))
         except StructureError as exc:
             raise ModelError(model.path, exc.key, exc.reason) from None
-        result = floquet(ps)
-        points.append(FlutterPoint(float(v), np.sort_complex(result.exponents)))
+        if ps.is_time_invariant(1e-12):
+            exponents = modal.poles(*ps.averaged()).values
+        else:
+            exponents = floquet(ps, integrator or PERIODIC_INTEGRATOR, **options).exponents
+        points.append(FlutterPoint(float(v), np.sort_complex(exponents)))
     return tuple(points)
 
 
 def _linear_crossing(points):
+    """Lowest airspeed where the largest growth rate rises above round-off
+    (``PERIODIC_TOLERANCE`` × the largest |γ|): the growth of the root that becomes
+    unstable, continued to the previous airspeed by the nearest frequency, interpolated
+    linearly to zero."""
+    def unstable(point):
+        scale = max(float(np.max(np.abs(point.exponents))), 1.0)
+        return point.max_growth > PERIODIC_TOLERANCE * scale
+
     for a, b in zip(points[:-1], points[1:]):
-        if a.max_growth <= 0.0 < b.max_growth:
-            t = -a.max_growth / (b.max_growth - a.max_growth)
-            unstable = b.exponents[int(np.argmax(b.exponents.real))]
-            return (float(a.velocity + t * (b.velocity - a.velocity)), float(abs(unstable.imag)))
+        if not unstable(a) and unstable(b):
+            root = b.exponents[int(np.argmax(b.exponents.real))]
+            before = a.exponents[int(np.argmin(np.abs(np.abs(a.exponents.imag) - abs(root.imag))))]
+            growth = min(before.real, 0.0)
+            t = -growth / (root.real - growth)
+            frequency = abs(before.imag) + t * (abs(root.imag) - abs(before.imag))
+            return float(a.velocity + t * (b.velocity - a.velocity)), float(frequency)
     return None, None
 
 
 # --- the entry point ---------------------------------------------------------------------------
 def run_flutter(model, velocities, speed: float | None = None, method: str = "pk",
-                modes: int = DEFAULT_MODES, refine: bool = True, progress=None) -> FlutterResult:
+                modes: int = DEFAULT_MODES, refine: bool = True, progress=None,
+                integrator: str | None = None, **options) -> FlutterResult:
     """Flutter sweep over ``velocities`` (m/s). Without rotors: ``method`` "pk" or "k" on
     ``modes`` structural modes; ``refine`` solves the growth's zero crossing (brentq)
     instead of interpolating linearly. With rotors: the periodic system at rotor ``speed``
-    (rad/s; default the model's nominal rotor speed), quasi-steady aerodynamics."""
+    (rad/s; default the model's nominal rotor speed), quasi-steady aerodynamics, Floquet
+    with ``integrator`` and its ``options`` (e.g. ``steps``); the flutter speed is then the
+    linearly interpolated zero crossing of the largest growth rate."""
     if model.aero is None:
         raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
                                              "density, flow and strips")
@@ -337,7 +360,7 @@ def run_flutter(model, velocities, speed: float | None = None, method: str = "pk
     progress = progress or (lambda iterable: iterable)
     if model.rotors:
         speed = float(model.rotors[0].speed if speed is None else speed)
-        points = _periodic_points(model, velocities, speed, progress)
+        points = _periodic_points(model, velocities, speed, progress, integrator, options)
         flutter_speed, frequency = _linear_crossing(points)
         return FlutterResult(model.name, "floquet", points, flutter_speed, frequency, speed)
     ae = modal_aeroelastic(model, modes)
