@@ -302,3 +302,50 @@ def test_springs_to_ground_and_between_nodes_together():
     import numpy as np
     np.testing.assert_allclose(f, np.repeat(np.sqrt([(3 - 5 ** 0.5) / 2, (3 + 5 ** 0.5) / 2]), 6),
                                rtol=1e-10)
+
+
+# --- flutter -------------------------------------------------------------------------------
+GOLAND = MODELS / "goland.toml"
+
+
+@pytest.mark.parametrize("method", ["pk", "k"])
+def test_flutter_goland_json_and_plot(tmp_path, capsys, method):
+    """`whirlmb flutter goland.toml`: flutter within 2 % of 137.2 m/s, 70.7 rad/s (Patil,
+    Hodges & Cesnik 2001, Table 2), the MODEL_FORMAT.md flutter JSON, and a figure."""
+    out, figure = tmp_path / "flutter.json", tmp_path / "flutter.png"
+    status, stdout, err = run(["flutter", GOLAND, "--velocities", "100:160:7", "--method", method,
+                               "--json", out, "--plot", figure], capsys)
+    assert status == 0, err
+    payload = json.loads(out.read_text())
+    assert payload["command"] == "flutter" and payload["method"] == method
+    assert abs(payload["flutter_speed"] / 137.2 - 1) < 0.02
+    assert abs(payload["flutter_frequency"] / 70.7 - 1) < 0.02
+    assert [p["velocity"] for p in payload["points"]] == [100.0 + 10 * i for i in range(7)]
+    assert all(set(p) == {"velocity", "exponents", "max_growth"} for p in payload["points"])
+    assert payload["points"][-1]["max_growth"] > 0 > payload["points"][0]["max_growth"] - 1e-6
+    assert figure.stat().st_size > 0
+    assert "flutter speed" in stdout
+
+
+def test_flutter_below_the_range_is_null(tmp_path, capsys):
+    out = tmp_path / "flutter.json"
+    status, stdout, _ = run(["flutter", GOLAND, "--velocities", "50:100:3", "--json", out], capsys)
+    assert status == 0
+    assert json.loads(out.read_text())["flutter_speed"] is None
+    assert "no flutter" in stdout
+
+
+def test_flutter_without_aero_is_one_line(tmp_path, capsys):
+    out = tmp_path / "flutter.json"
+    status, stdout, err = run(["flutter", CANTILEVER, "--velocities", "10:20:2", "--json", out],
+                              capsys)
+    assert_one_error_line(status, err, str(CANTILEVER), ": aero: ")
+    assert stdout == "" and not out.exists()
+
+
+@pytest.mark.parametrize("argv", [["--velocities", "10:20"], ["--velocities", "20:10:3"],
+                                  ["--velocities", "10:20:3", "--method", "vg"],
+                                  ["--velocities", "10:20:3", "--speed=-1"]])
+def test_flutter_bad_options(capsys, argv):
+    status, _, err = run(["flutter", GOLAND, *argv], capsys)
+    assert_one_error_line(status, err)

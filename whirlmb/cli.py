@@ -216,12 +216,6 @@ def cmd_flutter(args) -> dict:
     return result.to_dict()
 
 
-def _not_yet(name: str):
-    def command(args):
-        raise UsageError(name, "", "this command is not available in this version of whirlmb")
-    return command
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="whirlmb", description=(
         "Stability of structures with spinning rotors (whirl flutter, ground resonance)."))
