@@ -172,12 +172,10 @@ def _pk_mode(ae, velocity, frequency, reference_shape):
     return p, shape
 
 
-def pk_sweep(ae: ModalAeroelastic, velocities):
-    """p-k roots per airspeed, one per structural mode: (velocities, roots (nv, m))."""
-    values, shapes = _roots(ae.mass, ae.damping, ae.stiffness)
-    order = np.argsort(np.abs(values.imag))
-    frequencies = np.abs(values[order].imag)
-    references = [np.eye(ae.mass.shape[0])[:, j] for j in range(ae.mass.shape[0])]
+def pk_sweep(ae: ModalAeroelastic, velocities) -> np.ndarray:
+    """p-k roots (len(velocities), modes), column j continuing structural mode j."""
+    frequencies = np.sqrt(np.clip(np.diag(ae.stiffness) / np.diag(ae.mass), 0.0, None))
+    references = list(np.eye(ae.mass.shape[0]).T)
     roots = np.zeros((len(velocities), len(references)), dtype=complex)
     for i, velocity in enumerate(velocities):
         for j in range(len(references)):
@@ -187,12 +185,12 @@ def pk_sweep(ae: ModalAeroelastic, velocities):
     return roots
 
 
-def _pk_state(ae, velocities, roots, j, i):
-    """A function V → growth of branch j near velocities[i], for root refinement."""
-    def growth(velocity):
-        # restart from the bracket's lower point and walk in one step
-        reference = _branch_shape(ae, velocities[i], roots[i, j])
-        return _pk_mode(ae, velocity, abs(roots[i, j].imag), reference)[0].real
+def _branch_growth(ae, velocity, root):
+    """V → growth of the branch through ``root`` at ``velocity`` (started from there)."""
+    reference = _branch_shape(ae, velocity, root)
+
+    def growth(v):
+        return _pk_mode(ae, v, abs(root.imag), reference)[0].real
     return growth
 
 
@@ -215,14 +213,23 @@ def _first_crossing(ae, velocities, roots, refine: bool):
                 frequency = abs(roots[i, j].imag) + t * (abs(roots[i + 1, j].imag)
                                                          - abs(roots[i, j].imag))
                 if refine:
-                    g = _pk_state(ae, velocities, roots, j, i)
-                    speed = brentq(g, v0, v1, xtol=1e-6)
-                    reference = _branch_shape(ae, v0, roots[i, j])
-                    frequency = abs(_pk_mode(ae, speed, abs(roots[i, j].imag), reference)[0].imag)
+                    speed, frequency = _refined(ae, v0, v1, roots[i, j], (speed, frequency))
                 if best is None or speed < best[0]:
                     best = (float(speed), float(frequency))
                 break
     return best if best is not None else (None, None)
+
+
+def _refined(ae, v0, v1, root, linear):
+    """The zero of the branch's growth in [v0, v1] (brentq), or ``linear`` when the branch
+    does not change sign there when followed from v0 (a mode jump)."""
+    growth = _branch_growth(ae, v0, root)
+    try:
+        speed = brentq(growth, v0, v1, xtol=1e-6)
+    except ValueError:
+        return linear
+    reference = _branch_shape(ae, v0, root)
+    return speed, abs(_pk_mode(ae, speed, abs(root.imag), reference)[0].imag)
 
 
 # --- k (V-g) -----------------------------------------------------------------------------------
