@@ -335,6 +335,12 @@ def test_flutter_below_the_range_is_null(tmp_path, capsys):
     assert "no flutter" in stdout
 
 
+def test_flutter_above_the_range_says_so(capsys):
+    """Unstable from the lowest airspeed (Goland above 137 m/s): no crossing, and it says so."""
+    status, stdout, _ = run(["flutter", GOLAND, "--velocities", "150:170:3"], capsys)
+    assert status == 0 and "already unstable at 150 m/s" in stdout
+
+
 def test_flutter_without_aero_is_one_line(tmp_path, capsys):
     out = tmp_path / "flutter.json"
     status, stdout, err = run(["flutter", CANTILEVER, "--velocities", "10:20:2", "--json", out],

@@ -208,7 +208,10 @@ def cmd_flutter(args) -> dict:
     if not args.quiet:
         print(f"{result.model}: flutter ({result.method}), {len(velocities)} airspeeds "
               f"{velocities[0]:g} … {velocities[-1]:g} m/s")
-        if result.flutter_speed is None:
+        if result.flutter_speed is None and result.points and result.points[0].unstable:
+            print(f"  already unstable at {velocities[0]:g} m/s (largest growth "
+                  f"{result.points[0].max_growth:.4g} 1/s): no crossing in this range")
+        elif result.flutter_speed is None:
             print("  no flutter in this airspeed range")
         else:
             print(f"  flutter speed {result.flutter_speed:.4f} m/s, "

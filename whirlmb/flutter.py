@@ -53,6 +53,12 @@ class FlutterPoint:
     def max_growth(self) -> float:
         return float(np.max(self.exponents.real)) if self.exponents.size else float("-inf")
 
+    @property
+    def unstable(self) -> bool:
+        """Largest growth above round-off: ``PERIODIC_TOLERANCE`` × the largest |exponent|."""
+        scale = max(float(np.max(np.abs(self.exponents))), 1.0) if self.exponents.size else 1.0
+        return self.max_growth > PERIODIC_TOLERANCE * scale
+
     def to_dict(self) -> dict:
         return {"velocity": float(self.velocity),
                 "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
@@ -333,12 +339,8 @@ def _linear_crossing(points):
     (``PERIODIC_TOLERANCE`` × the largest |γ|): the growth of the root that becomes
     unstable, continued to the previous airspeed by the nearest frequency, interpolated
     linearly to zero."""
-    def unstable(point):
-        scale = max(float(np.max(np.abs(point.exponents))), 1.0)
-        return point.max_growth > PERIODIC_TOLERANCE * scale
-
     for a, b in zip(points[:-1], points[1:]):
-        if not unstable(a) and unstable(b):
+        if not a.unstable and b.unstable:
             root = b.exponents[int(np.argmax(b.exponents.real))]
             before = a.exponents[int(np.argmin(np.abs(np.abs(a.exponents.imag) - abs(root.imag))))]
             growth = min(before.real, 0.0)
