@@ -247,7 +247,8 @@ def k_roots(ae: ModalAeroelastic, reduced_frequency: float):
     Ma, Ca, Ka = ae.aero(1.0, reduced_frequency / b)
     A_hat = -Ma + 1j * (b / reduced_frequency) * Ca + (b / reduced_frequency) ** 2 * Ka
     values, shapes = la.eig(ae.mass - A_hat, ae.stiffness)      # λ = (1 + ig)/ω²
-    omega = 1.0 / np.sqrt(values.real)
+    with np.errstate(invalid="ignore", divide="ignore"):      # Re λ <= 0: no real ω (NaN)
+        omega = 1.0 / np.sqrt(np.where(values.real > 0, values.real, np.nan))
     g = values.imag / values.real
     return omega, g, omega * b / reduced_frequency, shapes
 
@@ -303,9 +304,10 @@ def _k_points(velocities, omega, g, velocity):
     for v in velocities:
         exponents = []
         for j in range(omega.shape[1]):
-            order = np.argsort(velocity[:, j])
+            finite = np.isfinite(velocity[:, j]) & np.isfinite(g[:, j])
+            order = np.flatnonzero(finite)[np.argsort(velocity[finite, j])]
             vs = velocity[order, j]
-            if vs[0] <= v <= vs[-1]:
+            if vs.size and vs[0] <= v <= vs[-1]:
                 w = np.interp(v, vs, omega[order, j])
                 gj = np.interp(v, vs, g[order, j])
                 exponents.append(complex(0.5 * gj * w, w))
