@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 
 from fem import modal, system
 from fem.assembly import StructureError
-from whirlmb.aero.strips import project, strip_parts
+from whirlmb.aero.strips import StripParts, strip_parts
 from whirlmb.errors import ModelError
 
 METHODS = ("pk", "k")
@@ -105,47 +105,33 @@ class FlutterResult:
 # --- the structure in modal coordinates ----------------------------------------------------
 @dataclass(frozen=True)
 class ModalAeroelastic:
-    """Reduced stationary structure on ``count`` undamped modes, with the strip parts
-    projected on the same basis (modal mass 1, stiffness diag ω²)."""
+    """Reduced stationary structure on its first undamped modes (modal mass 1, stiffness
+    diag ω²), with the strip parts projected on the same basis."""
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
-    aero_mass: np.ndarray
-    aero_damping: np.ndarray           # non-circulatory, per unit V
-    circulatory: tuple                 # per strip (b, D per V, K per V²) in modal coordinates
-    reference_semichord: float
+    strips: StripParts
+
+    @property
+    def reference_semichord(self) -> float:
+        return self.strips.reference_semichord
 
     def aero(self, velocity: float, frequency: float):
         """Complex (M_a, C_a, K_a) at airspeed (m/s) and frequency ω (rad/s)."""
-        from whirlmb.aero.theodorsen import theodorsen
-        damping = velocity * self.aero_damping.astype(complex)
-        stiffness = np.zeros_like(damping)
         if velocity == 0.0:
-            return self.aero_mass, damping, stiffness
-        k = frequency * self.reference_semichord / velocity
-        for b, D, K in self.circulatory:
-            c = theodorsen(k * b / self.reference_semichord)
-            damping = damping + c * velocity * D
-            stiffness = stiffness + c * velocity ** 2 * K
-        return self.aero_mass, damping, stiffness
+            zero = np.zeros_like(self.mass, dtype=complex)
+            return self.strips.mass, zero, zero
+        return self.strips.matrices(velocity, frequency * self.reference_semichord / velocity)
 
 
 def modal_aeroelastic(model, count: int = DEFAULT_MODES) -> ModalAeroelastic:
     try:
-        _, T, labels, M, C, K = system._stationary_reduced(model)
+        _, T, _, M, C, K = system._stationary_reduced(model)
     except StructureError as exc:
         raise ModelError(model.path, exc.key, exc.reason) from None
-    parts = strip_parts(model)
     shapes = modal.undamped_modes(M, K, min(count, M.shape[0])).shapes
-    basis = T @ shapes
-
-    def on_modes(A):
-        return basis.T @ A @ basis
-
-    circulatory = tuple((b, on_modes(D), on_modes(Kc)) for b, D, Kc in parts.circulatory)
     return ModalAeroelastic(shapes.T @ M @ shapes, shapes.T @ C @ shapes, shapes.T @ K @ shapes,
-                            on_modes(parts.mass), on_modes(parts.damping), circulatory,
-                            parts.reference_semichord)
+                            strip_parts(model).projected(T @ shapes))
 
 
 # --- p-k -------------------------------------------------------------------------------------

@@ -79,6 +79,14 @@ class StripParts:
             stiffness = stiffness + c * velocity ** 2 * K
         return self.mass, damping, stiffness
 
+    def projected(self, basis: np.ndarray) -> "StripParts":
+        """The same parts on the coordinates ``q_full = basis @ q`` (``basisᵀ A basis``)."""
+        def on(A):
+            return basis.T @ A @ basis
+        return StripParts(on(self.mass), on(self.damping),
+                          tuple((b, on(D), on(K)) for b, D, K in self.circulatory),
+                          self.reference_semichord)
+
 
 def strip_parts(model) -> StripParts:
     """Assemble the strip-theory parts of ``model`` (needs ``[aero]`` with strips)."""
