@@ -73,6 +73,19 @@ def test_harmonic_heave_and_apparent_mass():
     np.testing.assert_allclose(load[4::6].sum(), moment, rtol=1e-12)
 
 
+@pytest.mark.parametrize("elastic_axis", [0.33, 0.5, 0.6])
+def test_quasi_steady_pitch_damping(elastic_axis):
+    """Pure pitch rate, C = 1: the moment's α̇ coefficient is
+    −πρb³V(½ − a)(1 − 2(a + ½)) = πρb³V(½ − a)(2a) per span (non-circulatory plus
+    circulatory, thesis eqs. 4.4–4.6): damping for a < 0, none at a = 0, negative for a > 0."""
+    model, velocity = goland(elastic_axis=elastic_axis), 100.0
+    a = 2 * elastic_axis - 1
+    _, C, _ = quasi_steady_matrices(model, velocity)
+    moment = -(C @ nodal(model, 4))[4::6].sum()
+    expected = math.pi * RHO * SEMICHORD ** 3 * velocity * (0.5 - a) * 2 * a * SPAN
+    np.testing.assert_allclose(moment, expected, rtol=1e-12, atol=1e-9)
+
+
 def test_lift_slope_option_and_elliptic_distribution():
     velocity = 50.0
     q = nodal(goland(), 4)
