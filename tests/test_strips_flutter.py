@@ -222,8 +222,9 @@ def test_rotor_model_uses_the_periodic_system():
     bare = [bare_wing_poles(v).real.max() for v in velocities]
     three = run_flutter(goland_with_rotor(3), velocities)
     np.testing.assert_allclose(three.max_growth, bare, rtol=1e-5, atol=1e-6)
-    assert three.method == "floquet" and three.speed == 30.0
+    assert three.method == "lti" and three.speed == 30.0
     two = run_flutter(goland_with_rotor(2), velocities[1:], steps=64)
+    assert two.method == "floquet"
     np.testing.assert_allclose(two.max_growth, bare[1:], rtol=1e-5)
     # the flutter speed of the sweep: the bare wing's crossing, up to the linear interpolation
     crossing = run_flutter(goland_with_rotor(3), [60.0, 64.0, 68.0]).flutter_speed

@@ -305,10 +305,11 @@ def _k_points(velocities, omega, g, velocity):
 def _periodic_points(model, velocities, speed, progress, integrator, options):
     """Exponents of the periodic system at each airspeed: the exact eigenvalues when the
     system is time-invariant (Ω = 0, or an isotropic rotor with no blade DOFs), else
-    Floquet (``integrator``, default ``PERIODIC_INTEGRATOR``)."""
+    Floquet (``integrator``, default ``PERIODIC_INTEGRATOR``). Returns (points, "lti" or
+    "floquet": the method used)."""
     from whirlmb.aero import aero_terms
     from whirlmb.stability.floquet import floquet
-    points = []
+    points, periodic = [], False
     for v in progress(velocities):
         try:
             ps = system.periodic_system(model, speed, added=aero_terms(model, float(v), speed))
@@ -318,8 +319,9 @@ def _periodic_points(model, velocities, speed, progress, integrator, options):
             exponents = modal.poles(*ps.averaged()).values
         else:
             exponents = floquet(ps, integrator or PERIODIC_INTEGRATOR, **options).exponents
+            periodic = True
         points.append(FlutterPoint(float(v), np.sort_complex(exponents)))
-    return tuple(points)
+    return tuple(points), "floquet" if periodic else "lti"
 
 
 def _linear_crossing(points):
@@ -357,9 +359,9 @@ def run_flutter(model, velocities, speed: float | None = None, method: str = "pk
     progress = progress or (lambda iterable: iterable)
     if model.rotors:
         speed = float(model.rotors[0].speed if speed is None else speed)
-        points = _periodic_points(model, velocities, speed, progress, integrator, options)
+        points, used = _periodic_points(model, velocities, speed, progress, integrator, options)
         flutter_speed, frequency = _linear_crossing(points)
-        return FlutterResult(model.name, "floquet", points, flutter_speed, frequency, speed)
+        return FlutterResult(model.name, used, points, flutter_speed, frequency, speed)
     ae = modal_aeroelastic(model, modes)
     if method == "pk":
         roots = pk_sweep(ae, velocities)
