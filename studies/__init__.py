@@ -20,6 +20,7 @@ STUDIES = {
     "rotating-blade": "studies.rotating_blade",
     "unbalance": "studies.unbalance",
     "ground-resonance": "studies.ground_resonance",
+    "whirl-flutter": "studies.whirl_flutter",
     "goland": "studies.goland",
 }
 

@@ -17,7 +17,7 @@ import pytest
 from fem import modal, system
 from whirlmb.aero.propeller import propeller_matrices
 from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
-                                critical_mode, flutter_speed, required_damping, rigid_map,
+                                critical_mode, flutter_speed, match_poles, required_damping, rigid_map,
                                 rigid_propeller_model, windmilling_advance_ratio)
 from whirlmb.stability.floquet import floquet
 
@@ -61,15 +61,16 @@ def test_zero_airspeed_is_the_gyroscopic_rotor(speed):
 
 
 @pytest.mark.parametrize("angle, ratio, zeta, velocity", [
-    (34, 1.0, 0.0, 60.0), (34, 2.0, 0.01, 150.0), (58, 0.5, 0.02, 250.0), (58, 1.0, 0.0, 400.0)])
+    (34, 1.0, 0.0, 60.0), (34, 2.0, 0.01, 150.0), (58, 0.5, 0.02, 250.0), (58, 1.0, 0.0, 400.0),
+    (34, 1.0, 0.0, 58.442282)])                     # the last one: at the flutter point
 def test_fe_model_matches_the_equations(angle, ratio, zeta, velocity):
     """The FE twin (pivot, rigid link, point-mass rotor, full coupling, derivative table at
     the hub) has the equations-level eigenvalues to 1e-9, in and out of flutter."""
     p = reed(angle, ratio, zeta)
     speed = velocity / (windmilling_advance_ratio(angle) * p.radius)
-    reference = np.sort_complex(p.poles(velocity, speed).values)
+    reference = p.poles(velocity, speed).values
     _, poles = fe_poles(p, velocity, speed)
-    np.testing.assert_allclose(np.sort_complex(poles.values), reference, rtol=1e-9)
+    np.testing.assert_allclose(match_poles(poles.values, reference), reference, rtol=1e-9)
 
 
 def test_floquet_on_the_fe_model_agrees():
@@ -142,3 +143,66 @@ def test_stability_map_boundary_matches_flutter_speed():
     assert abs(result.flutter_velocity()[0] - point.velocity) < 5.0
     assert np.all(result.whirl[result.growth > 0] == -1)
     assert result.to_dict()["flutter_velocity"][0] is not None
+
+
+def clamped_mount(blade_stiffness_factor):
+    """wing-propeller.toml with the wing node under the gimbal clamped (a rigid mount) and
+    the blade section's EI, GJ scaled by ``blade_stiffness_factor``."""
+    from tests.helpers import model_data, model_from
+    data = model_data("wing-propeller.toml")
+    data["supports"].append({"node": "wing_mid", "fix": "all"})
+    for key in ("Iy", "Iz", "J"):
+        data["sections"]["blade"][key] *= blade_stiffness_factor
+    return model_from(data)
+
+
+def test_wing_propeller_whirl_converges_to_the_rigid_propeller():
+    """The FE wing–propeller model on a clamped mount (Coleman LTI, exact here, propeller
+    strip loads at the hub) against the equations-level rigid propeller with the header's
+    data (I_y = 8·1.16² + 35·0.86² + I_Q/2, I_x = I_Q = 8·0.76²/3, a = 1.16 m,
+    k = 70e3 N m/rad, c = 0.16017 N m s/rad, the same blade geometry): the whirl flutter
+    speed at Ω = 500 rad/s differs by 2.8 % with the model's flexible blades and the
+    difference falls ~10× per 10× blade stiffness (0.24 %, then 0.03 %); both backward."""
+    from scipy.optimize import brentq
+    from studies.whirl_flutter import UNSTABLE, ColemanRoute
+    from whirlmb.aero.propeller import BladeGeometry
+    I_Q = 8 * 0.76 ** 2 / 3
+    rigid = RigidPropeller(8 * 1.16 ** 2 + 35 * 0.86 ** 2 + I_Q / 2, I_Q, 0.76, 1.16,
+                           (70e3, 70e3), (0.16017, 0.16017), BladeGeometry(3, 0.76, 0.08, 0.6))
+    speed = 500.0
+    reference = brentq(lambda v: rigid.poles(v, speed).max_growth, 44.0, 50.0, xtol=1e-4)
+    assert critical_mode(rigid.poles(reference + 1.0, speed))[2] == -1
+    differences = []
+    for factor in (1.0, 10.0, 100.0):
+        model = clamped_mount(factor)
+        route = ColemanRoute(model, speed)
+        assert route.result.exact
+        growth = lambda v: route.critical(propeller_matrices(model, v, speed), 300.0)[0] - UNSTABLE  # noqa: E731
+        velocity = brentq(growth, 44.0, 50.0, xtol=1e-3)
+        assert route.critical(propeller_matrices(model, velocity + 1.0, speed), 300.0)[2] == -1
+        differences.append(abs(velocity / reference - 1.0))
+    assert differences[0] < 0.04 and differences[2] < 1e-3, differences
+    assert differences[1] < 0.2 * differences[0] and differences[2] < 0.3 * differences[1], differences
+
+
+def test_whirl_flutter_study_quick(tmp_path):
+    """The study on a coarse grid: Reed boundary symmetric in k_ψ/k_θ ↔ k_θ/k_ψ and lowest
+    at 1, all backward; FE twin = equations (1e-9); Floquet = LTI (1e-6 1/s); the
+    wing–propeller Coleman route exact (periodicity < 1e-9) and equal to the full route
+    (1e-6); propeller-only whirl flutter at 500 rad/s backward; report and figures written."""
+    from studies import whirl_flutter
+    result = whirl_flutter.compute(quick=True)
+    v = result.boundary[(34, 0.0)]
+    np.testing.assert_allclose(v, v[::-1], rtol=1e-6)
+    assert np.argmin(v) == len(v) // 2
+    assert all(np.all(w[np.isfinite(result.boundary[k])] == -1) for k, w in result.whirl.items())
+    assert max(result.fe_check.values()) < 1e-9
+    V, W, g_floquet, g_lti = result.floquet_check
+    assert abs(g_floquet - g_lti) < 1e-6 and g_lti > 0
+    assert result.coleman_periodicity < 1e-9 and result.fast_route_error < 1e-6
+    m = result.wing_maps["propeller"]
+    unstable = m.growth[0] > m.tolerance
+    assert unstable.any() and np.all(m.whirl[0][unstable] == -1)
+    names = whirl_flutter.figures(result, tmp_path)
+    text = whirl_flutter.report(result, names)
+    assert "backward" in text and all((tmp_path / n).exists() for n in names.values())

@@ -85,10 +85,12 @@ class RigidPropeller:
         S = np.array([[0.0, 1.0], [-1.0, 0.0]])
         C = np.diag(self.damping) + self.polar_inertia * speed * S
         K = np.diag(np.asarray(self.stiffness, dtype=float))
-        derivatives = self.derivatives(velocity, speed)
-        if derivatives is None:
+        if self.aero is None:
             return M, C, K
-        loads = table_loads(derivatives, self.radius, self.density, velocity)
+        if isinstance(self.aero, BladeGeometry):      # strip loads: exact plunge columns too
+            loads = self.aero.loads(self.density, velocity, speed)
+        else:
+            loads = table_loads(self.aero, self.radius, self.density, velocity)
         a = self.pivot_offset
         hub_velocity = a * S                      # (ẏ, ż) = a (ψ', −θ') = a S (θ', ψ')
         arm = -a * S                              # pivot moments: M_d − a S F_d
@@ -177,6 +179,7 @@ class StabilityMap:
     whirl: np.ndarray
     radius: float
     method: str = "lti"
+    tolerance: float = 0.0
 
     @property
     def advance_ratio(self) -> np.ndarray:
@@ -185,10 +188,11 @@ class StabilityMap:
             return self.velocities[None, :] / (self.speeds[:, None] * self.radius)
 
     def flutter_velocity(self) -> np.ndarray:
-        """Per rotor speed, the first airspeed where the growth turns positive (linear
-        interpolation between grid points; NaN when stable over the grid)."""
+        """Per rotor speed, the first airspeed where the growth exceeds ``tolerance`` (1/s;
+        round-off level of undamped modes), linearly interpolated between grid points; NaN
+        when stable over the grid."""
         out = np.full(len(self.speeds), np.nan)
-        for i, row in enumerate(self.growth):
+        for i, row in enumerate(self.growth - self.tolerance):
             j = np.flatnonzero((row[:-1] <= 0.0) & (row[1:] > 0.0))
             if j.size:
                 j = j[0]
@@ -200,18 +204,21 @@ class StabilityMap:
         return dict(velocities=self.velocities.tolist(), speeds=self.speeds.tolist(),
                     growth=self.growth.tolist(), frequency=self.frequency.tolist(),
                     whirl=self.whirl.tolist(), radius=self.radius, method=self.method,
+                    tolerance=self.tolerance,
                     flutter_velocity=[None if np.isnan(v) else float(v)
                                       for v in self.flutter_velocity()])
 
 
-def stability_map(critical, velocities, speeds, radius: float, method: str = "lti") -> StabilityMap:
+def stability_map(critical, velocities, speeds, radius: float, method: str = "lti",
+                  tolerance: float = 0.0) -> StabilityMap:
     """Evaluate ``critical(velocity, speed) → (growth, frequency, whirl)`` on the grid."""
     velocities, speeds = np.asarray(velocities, float), np.asarray(speeds, float)
     growth, frequency, whirl = (np.zeros((len(speeds), len(velocities))) for _ in range(3))
     for i, speed in enumerate(speeds):
         for j, velocity in enumerate(velocities):
             growth[i, j], frequency[i, j], whirl[i, j] = critical(velocity, speed)
-    return StabilityMap(velocities, speeds, growth, frequency, whirl.astype(int), radius, method)
+    return StabilityMap(velocities, speeds, growth, frequency, whirl.astype(int), radius, method,
+                        tolerance)
 
 
 def rigid_map(propeller: RigidPropeller, velocities, speeds) -> StabilityMap:
@@ -228,14 +235,27 @@ def plot_stability_map(result: StabilityMap, path, title: str = "", advance_rati
     from matplotlib.figure import Figure
     fig = Figure(figsize=(7.0, 5.0))
     ax = fig.add_subplot(1, 1, 1)
+    if len(result.speeds) < 2:            # one rotor speed: growth against airspeed
+        row = result.growth[0]
+        ax.plot(result.velocities, row, "o-", label=f"Ω = {result.speeds[0]:g} rad/s")
+        ax.axhline(0.0, color="0.4", lw=0.8)
+        ax.fill_between(result.velocities, 0, row, where=row > result.tolerance, color="tab:red", alpha=0.2,
+                        label="unstable")
+        ax.set(xlabel="airspeed V (m/s)", ylabel="growth rate of the least stable mode (1/s)",
+               title=title or f"whirl stability ({result.method})")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(path, dpi=120)
+        return path
     V, W = np.meshgrid(result.velocities, result.speeds)
     scale = float(np.max(np.abs(result.growth))) or 1.0
     levels = np.linspace(-scale, scale, 21)
     filled = ax.contourf(V, W, result.growth, levels=levels, cmap="coolwarm")
     fig.colorbar(filled, ax=ax, label="growth rate of the least stable mode (1/s)")
-    if np.any(result.growth > 0):
-        ax.contourf(V, W, result.growth, levels=[0.0, np.inf], colors="none", hatches=["//"])
-        ax.contour(V, W, result.growth, levels=[0.0], colors="k", linewidths=1.5)
+    if np.any(result.growth > result.tolerance):
+        ax.contourf(V, W, result.growth, levels=[result.tolerance, np.inf], colors="none",
+                    hatches=["//"])
+        ax.contour(V, W, result.growth, levels=[result.tolerance], colors="k", linewidths=1.5)
     for J in advance_ratios:
         ax.plot(result.velocities, result.velocities / (J * result.radius), "k--", lw=0.8)
         ax.annotate(f"V/ΩR = {J:.2f}", (result.velocities[-1], result.velocities[-1] / (J * result.radius)),
@@ -252,6 +272,15 @@ def plot_stability_map(result: StabilityMap, path, title: str = "", advance_rati
 
 
 # --- the same configuration as a whirlmb model ------------------------------------------
+def match_poles(values, reference) -> np.ndarray:
+    """``values`` reordered to pair each ``reference`` eigenvalue with its nearest one."""
+    values, out = list(values), []
+    for r in reference:
+        i = int(np.argmin(np.abs(np.asarray(values) - r)))
+        out.append(values.pop(i))
+    return np.array(out)
+
+
 def rigid_propeller_data(propeller: RigidPropeller, blades: int = 4, speed: float = 0.0) -> dict:
     """Model data (as parsed TOML) of :class:`RigidPropeller` with a derivative table:
     flow −x (forward +x), pivot at the origin with springs/dampers on ry (θ), rz (ψ) and

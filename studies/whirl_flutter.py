@@ -1,0 +1,347 @@
+"""Propeller whirl flutter: Reed's rigid propeller and the wing–propeller model.
+
+1. Reed & Bland's rigid propeller (REFERENCE_VALUES.md, NASA TN D-659; Fig. 5 derivatives at
+   34° / 58°, windmilling Ω = V/(J R)): flutter airspeed against the stiffness ratio
+   k_ψ/k_θ (at fixed sqrt(k_θ k_ψ), wind-off 4 Hz) and the damping ratio; the damping
+   needed for stability against k_ψ/k_θ; the FE twin (whirlmb model + propeller_matrices)
+   checked against the equations at every flutter point and by Floquet at one; a V–Ω map
+   with derivatives from Reed's blade geometry (strip theory, J-dependent).
+2. ``studies/models/wing-propeller.toml`` (full coupling, 3 flexible blades): V–Ω maps over
+   400–600 rad/s, propeller aerodynamics alone and wing strips (quasi-steady,
+   ``whirlmb.aero.aero_terms``) plus propeller. LTI in Coleman coordinates, which is exact
+   here (the transformed system's residual periodicity is reported, ~1e-15), so the
+   eigenvalues are the Floquet exponents; direct Floquet is not affordable on this model
+   (1e9 penalty springs make the monodromy stiff: see the report).
+"""
+
+from __future__ import annotations
+
+import fem  # noqa: F401  (first: one BLAS thread)
+
+import math
+import time
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+
+import numpy as np
+
+from fem import modal, system
+from studies import MODELS
+from studies.common import pyplot, run, save, table
+from whirlmb.aero import aero_terms
+from whirlmb.aero.propeller import BladeGeometry, body_axes, propeller_matrices
+from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
+                                critical_mode, flutter_speed, match_poles, plot_stability_map,
+                                required_damping, rigid_map, rigid_propeller_model,
+                                stability_map, whirl_direction, windmilling_advance_ratio)
+from whirlmb.model import load_model
+from whirlmb.stability.coleman import coleman
+from whirlmb.stability.floquet import floquet
+
+FREQUENCY = 2 * math.pi * 4.0            # rad/s, Reed case: wind-off pitch/yaw frequency
+RATIOS = np.geomspace(0.25, 4.0, 9)      # k_ψ/k_θ
+DAMPING = (0.0, 0.005, 0.01, 0.02)       # viscous damping ratios ζ
+VELOCITY_MAX = 2000.0                    # m/s, scan limit for the flutter search
+PHYSICAL_BAND = 3000.0                   # rad/s: above it only 1e9 penalty-spring modes
+LOW_BAND = 300.0                         # rad/s: whirl and first wing modes (strips map)
+UNSTABLE = 1e-4                          # 1/s: undamped blade modes sit at |Re| ~ 1e-7
+
+
+def reed(angle=34, ratio=1.0, zeta=0.0, aero=None) -> RigidPropeller:
+    k = REED_BLAND["pitch_inertia"] * FREQUENCY ** 2
+    return RigidPropeller(**REED_BLAND, stiffness=(k / math.sqrt(ratio), k * math.sqrt(ratio)),
+                          aero=aero or REED_BLAND_DERIVATIVES[angle]).with_damping_ratio(zeta)
+
+
+def reed_blade(angle=34, blades=4) -> BladeGeometry:
+    """Reed & Bland's propeller: solidity 0.1834, R = 6.75 ft (blade count assumed 4)."""
+    R = REED_BLAND["radius"]
+    return BladeGeometry(blades, R, 0.1834 * math.pi * R / blades, math.radians(angle))
+
+
+@dataclass(frozen=True)
+class WhirlFlutterResult:
+    boundary: dict            # (angle, ζ) → flutter airspeed per RATIOS (m/s)
+    whirl: dict               # (angle, ζ) → whirl direction per ratio
+    needed: dict              # (angle, V) → required ζ per RATIOS
+    fe_check: dict            # (angle, ζ, ratio) → max |Δλ|/|λ| FE twin vs equations
+    floquet_check: tuple      # (V, Ω, Floquet max growth, LTI max growth)
+    reed_map: object          # StabilityMap, geometry derivatives
+    wing_maps: dict           # "propeller" / "strips+propeller" → StabilityMap
+    coleman_periodicity: float
+    fast_route_error: float
+    penalty_growth: float
+    excluded: tuple           # (Ω, [(V, growth, frequency)]) of strips+propeller above LOW_BAND
+    seconds: dict = field(default_factory=dict)
+
+
+# --- 1. Reed's rigid propeller ------------------------------------------------------------
+def reed_boundaries(angles=(34, 58), ratios=RATIOS, damping=DAMPING):
+    boundary, whirl = {}, {}
+    for angle in angles:
+        J = windmilling_advance_ratio(angle)
+        for zeta in damping:
+            points = [flutter_speed(reed(angle, r, zeta), J, VELOCITY_MAX, points=100) for r in ratios]
+            boundary[(angle, zeta)] = np.array([p.velocity if p else np.nan for p in points])
+            whirl[(angle, zeta)] = np.array([p.whirl if p else 0 for p in points])
+    return boundary, whirl
+
+
+def reed_needed_damping(angle=34, velocities=(120.0, 200.0), ratios=RATIOS):
+    J = windmilling_advance_ratio(angle)
+    return {(angle, v): np.array([required_damping(reed(angle, r), v, v / (J * REED_BLAND["radius"]))
+                                  for r in ratios]) for v in velocities}
+
+
+def fe_twin_error(propeller: RigidPropeller, velocity: float, speed: float) -> float:
+    model = rigid_propeller_model(propeller)
+    ps = system.periodic_system(model, speed, added=propeller_matrices(model, velocity, speed))
+    eq = propeller.poles(velocity, speed).values
+    fe = match_poles(modal.poles(*ps.averaged()).values, eq)
+    return float(np.max(np.abs(fe - eq) / np.abs(eq)))
+
+
+def fe_checks(boundary, ratios=RATIOS):
+    out = {}
+    for (angle, zeta), speeds in boundary.items():
+        J = windmilling_advance_ratio(angle)
+        for r, v in zip(ratios[::4], speeds[::4]):
+            if np.isfinite(v):
+                out[(angle, zeta, float(r))] = fe_twin_error(reed(angle, r, zeta), v,
+                                                             v / (J * REED_BLAND["radius"]))
+    return out
+
+
+def floquet_check(velocity=100.0, angle=34):
+    p = reed(angle)
+    speed = velocity / (windmilling_advance_ratio(angle) * p.radius)
+    model = rigid_propeller_model(p)
+    ps = system.periodic_system(model, speed, added=propeller_matrices(model, velocity, speed))
+    return (velocity, speed, floquet(ps).max_growth, modal.poles(*ps.averaged()).max_growth)
+
+
+# --- 2. the wing–propeller model ----------------------------------------------------------
+def wing_model():
+    return load_model(MODELS / "wing-propeller.toml")
+
+
+def _tilt_direction(model, shapes_labels, shape):
+    """Whirl sense (+1 forward) of the nacelle tilt (pivot rotations) in a mode shape."""
+    labels = list(shapes_labels)
+    rotor = model.rotors[0]
+    axes = body_axes(model.aero.flow)
+    rotation = np.array([shape[labels.index(f"pivot.{d}")] for d in ("rx", "ry", "rz")])
+    return whirl_direction(rotation @ axes[1], rotation @ axes[2],
+                           math.copysign(1.0, float(np.dot(rotor.axis, axes[0]))))
+
+
+def _critical(model, labels, M, C, K, band_limit=PHYSICAL_BAND):
+    poles = modal.poles(M, C, K)
+    band = (poles.values.imag > 0) & (poles.values.imag < band_limit)
+    i = np.flatnonzero(band)[int(np.argmax(poles.values.real[band]))]
+    return (float(poles.values.real[i]), float(poles.values.imag[i]),
+            _tilt_direction(model, labels, poles.shapes[:, i]))
+
+
+class ColemanRoute:
+    """Coleman-LTI matrices of the wing–propeller model at one rotor speed, with the
+    constant stationary aerodynamic terms added in the transformed coordinates (the
+    stationary coordinates are untouched by the transform, so Bᵀ A B = A there)."""
+
+    def __init__(self, model, speed):
+        self.model, self.speed = model, speed
+        self.system = system.periodic_system(model, speed)
+        self.result = coleman(self.system)
+        stationary, self.T, labels, *_ = system._stationary_reduced(model)
+        self.stationary = len(labels)
+        if tuple(labels) != self.system.labels[:self.stationary]:
+            raise RuntimeError("stationary coordinates were condensed: use the full route")
+
+    def matrices(self, added):
+        n = self.stationary
+        out = [X.copy() for X in (self.result.mass, self.result.damping, self.result.stiffness)]
+        for X, A in zip(out, added):
+            X[:n, :n] += system._project(self.T, A)
+        return out
+
+    def critical(self, added, band_limit=PHYSICAL_BAND):
+        return _critical(self.model, self.system.labels, *self.matrices(added), band_limit)
+
+    def excluded(self, added, low=LOW_BAND, high=PHYSICAL_BAND):
+        """(growth, frequency) of the least stable pole between ``low`` and ``high`` rad/s."""
+        values = modal.poles(*self.matrices(added)).values
+        band = values[(values.imag >= low) & (values.imag < high)]
+        i = int(np.argmax(band.real))
+        return float(band.real[i]), float(band.imag[i])
+
+
+def full_route_critical(model, velocity, speed, terms):
+    ps = system.periodic_system(model, speed, added=terms(model, velocity, speed))
+    c = coleman(ps)
+    return _critical(model, ps.labels, c.mass, c.damping, c.stiffness)
+
+
+def wing_maps(velocities, speeds):
+    model = wing_model()
+    routes = {s: ColemanRoute(model, s) for s in speeds}
+    terms = {"propeller": (propeller_matrices, PHYSICAL_BAND),
+             "strips+propeller": (aero_terms, LOW_BAND)}
+    maps = {name: stability_map(lambda v, s, f=f, b=b: routes[s].critical(f(model, v, s), b),
+                                velocities, speeds, model.aero.propellers[0].radius, "coleman-lti",
+                                UNSTABLE)
+            for name, (f, b) in terms.items()}
+    route = routes[speeds[len(speeds) // 2]]
+    excluded = [(float(v), *route.excluded(aero_terms(model, v, route.speed)))
+                for v in velocities if v > 0]
+    v_check = velocities[len(velocities) // 2]
+    fast = route.critical(aero_terms(model, v_check, route.speed))
+    full = full_route_critical(model, v_check, route.speed, aero_terms)
+    periodicity = max(r.result.periodicity for r in routes.values())
+    exps = route.result.exponents
+    high = np.abs(exps.imag) >= PHYSICAL_BAND
+    penalty = float(np.max(np.abs(exps.real[high]) / np.abs(exps[high]), initial=0.0))
+    return (maps, periodicity, float(abs(fast[0] - full[0]) / max(abs(full[0]), 1e-12)), penalty,
+            (route.speed, excluded))
+
+
+def compute(quick: bool = False) -> WhirlFlutterResult:
+    clock, start = {}, time.perf_counter()
+    ratios = RATIOS[::2] if quick else RATIOS
+    damping = DAMPING[::2] if quick else DAMPING
+    boundary, whirl = reed_boundaries(ratios=ratios, damping=damping)
+    needed = reed_needed_damping(ratios=ratios)
+    fe = fe_checks(boundary, ratios)
+    fq = floquet_check()
+    blade = reed_blade(34)
+    reed_geometry = reed(aero=blade, zeta=0.01)
+    reed_map = rigid_map(reed_geometry, np.linspace(5.0, 300.0, 15 if quick else 40),
+                         np.linspace(20.0, 300.0, 8 if quick else 29))
+    clock["rigid propeller"] = time.perf_counter() - start
+    velocities = np.linspace(0.0, 200.0, 5 if quick else 11)
+    speeds = np.array([500.0]) if quick else np.array([400.0, 500.0, 600.0])
+    maps, periodicity, fast_error, penalty, excluded = wing_maps(velocities, speeds)
+    clock["wing-propeller"] = time.perf_counter() - start - clock["rigid propeller"]
+    return WhirlFlutterResult(boundary, whirl, needed, fe, fq, reed_map, maps, periodicity,
+                              fast_error, penalty, excluded, clock)
+
+
+# --- figures ------------------------------------------------------------------------------
+def figures(result: WhirlFlutterResult, out) -> dict:
+    plt = pyplot()
+    names = {}
+    ratios = RATIOS if len(next(iter(result.boundary.values()))) == len(RATIOS) else RATIOS[::2]
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, angle in zip(axes, (34, 58)):
+        curves = {z: v for (a, z), v in result.boundary.items() if a == angle}
+        for zeta, v in curves.items():
+            ax.semilogx(ratios, v, "o-", ms=3, label=f"ζ = {zeta:g}")
+        top = np.nanmax(list(curves.values())) * 1.1
+        lowest = curves[min(curves)]
+        ax.fill_between(ratios, lowest, top, color="tab:red", alpha=0.12,
+                        label="unstable for ζ = 0 (above)")
+        ax.set(xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)", ylabel="flutter airspeed V_f (m/s)",
+               title=f"Reed & Bland rigid propeller, β₀.₇₅ = {angle}°, windmilling")
+        ax.set_ylim(0, top)
+        ax.legend(fontsize=8)
+        ax.grid(True, alpha=0.3)
+    names["boundary"] = save(figure, out / "whirl-boundary.png")
+
+    figure, ax = plt.subplots(figsize=(6.5, 4.5))
+    for (angle, v), zeta in result.needed.items():
+        ax.semilogx(ratios, zeta, "o-", ms=3, label=f"V = {v:g} m/s")
+        ax.fill_between(ratios, 0, zeta, alpha=0.1)
+    ax.set(xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)",
+           ylabel="damping ratio ζ needed for stability",
+           title="Equal stiffness needs the most damping (shaded: unstable)")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    names["damping"] = save(figure, out / "whirl-required-damping.png")
+
+    J = windmilling_advance_ratio(34)
+    path = plot_stability_map(result.reed_map, out / "whirl-reed-map.png",
+                              "Reed propeller, strip-theory derivatives, ζ = 0.01 (LTI)", (J,))
+    names["reed_map"] = path.name
+    for key, m in result.wing_maps.items():
+        slug = key.replace("+", "-")
+        path = plot_stability_map(m, out / f"whirl-wing-{slug}.png",
+                                  f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)")
+        names[key] = path.name
+    return names
+
+
+def _fmt(v):
+    return "—" if not np.isfinite(v) else f"{v:.1f}"
+
+
+def report(result: WhirlFlutterResult, figures) -> str:
+    ratios = RATIOS if len(next(iter(result.boundary.values()))) == len(RATIOS) else RATIOS[::2]
+    rows = [(f"{a}°", f"{z:g}", *(_fmt(v) for v in vs),
+             "backward" if np.all(result.whirl[(a, z)][np.isfinite(vs)] == -1) else "mixed")
+            for (a, z), vs in result.boundary.items()]
+    need = [(f"{v:g}", *(f"{z:.4f}" for z in zs)) for (_, v), zs in result.needed.items()]
+    fe_max = max(result.fe_check.values())
+    V, W, g_f, g_l = result.floquet_check
+    wing_rows = []
+    for key, m in result.wing_maps.items():
+        for s, vf, row, fr, wh in zip(m.speeds, m.flutter_velocity(), m.growth, m.frequency, m.whirl):
+            j = int(np.argmax(row))
+            wing_rows.append((key, f"{s:g}", _fmt(vf), f"{row[j]:.3f} at {m.velocities[j]:g} m/s",
+                              f"{fr[j]:.1f}", "forward" if wh[j] > 0 else "backward"))
+    return "\n\n".join([
+        "# Propeller whirl flutter",
+        "Computed in " + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items()) + ".",
+        "## 1. Reed & Bland's rigid propeller (NASA TN D-659)",
+        "I_x = 175, I_y = 1375 slug ft², R = 6.75 ft, a/R = 0.3778, Fig. 5 derivatives "
+        "(moments on ρV²πR³, see docs/aerodynamics.md), windmilling Ω = V/(J R) with "
+        "J = 0.75 tan β₀.₇₅, sea-level air, wind-off pitch/yaw frequency 4 Hz at "
+        "sqrt(k_θ k_ψ). Flutter airspeed (m/s) per stiffness ratio k_ψ/k_θ:",
+        table(["β₀.₇₅", "ζ", *(f"{r:.2f}" for r in ratios), "whirl"], rows),
+        "More structural damping raises the flutter speed at every ratio; the instability is "
+        "backward whirl throughout. Damping ratio needed for stability at 34°:",
+        table(["V (m/s)", *(f"{r:.2f}" for r in ratios)], need),
+        "The need peaks at k_ψ/k_θ = 1 (Reed's finding: equal stiffness is the worst case).",
+        f"![boundary]({figures['boundary']})", f"![damping]({figures['damping']})",
+        f"FE twin (pivot node, rigid link, 4 point masses giving I_x, full coupling, the "
+        f"derivative table at the hub through `propeller_matrices`): eigenvalues equal the "
+        f"equations' to {fe_max:.1e} (relative) at {len(result.fe_check)} flutter points. "
+        f"Floquet on the FE system at V = {V:g} m/s, Ω = {W:.1f} rad/s: max growth "
+        f"{g_f:.6f} 1/s vs LTI {g_l:.6f} 1/s.",
+        "V–Ω map with derivatives from Reed's blade geometry (strip theory, 4 blades assumed, "
+        "so they vary with V/(ΩR)); dashed: the windmilling line of the 34° table.",
+        f"![reed map]({figures['reed_map']})",
+        "## 2. Wing–propeller model (`studies/models/wing-propeller.toml`)",
+        "Clamped 5.7 m wing, gimbal-mounted 3-blade propeller (flexible blades), full coupling; "
+        "propeller derivatives from its blade geometry (R 0.76 m, chord 0.08 m, β₀.₇₅ 0.6 rad), "
+        "wing strips quasi-steady (`whirlmb.aero.aero_terms`). LTI in Coleman coordinates: "
+        f"residual periodicity {result.coleman_periodicity:.1e}, i.e. exact — the eigenvalues "
+        "are the Floquet exponents. The aerodynamic terms are added in the transformed "
+        f"coordinates; the full route (periodic_system with `added`, then Coleman) agrees to "
+        f"{result.fast_route_error:.1e} relative at one point. Modes above {PHYSICAL_BAND:g} rad/s "
+        f"are the 1e9 penalty springs of the gimbal (|Re|/|λ| ≤ {result.penalty_growth:.1e}, "
+        f"round-off) and are left out; 'unstable' means growth > {UNSTABLE:g} 1/s. Direct Floquet was tried at 100 m/s, 500 rad/s: Magnus "
+        "with 60 and 120 steps per sector gives 1973 and 10.6 1/s (not converged, ≈ 90–150 s "
+        "each) because of those stiff modes; it is not used.",
+        table(["aerodynamics", "Ω (rad/s)", "flutter V (m/s)", "max growth (1/s)",
+               "frequency (rad/s)", "nacelle whirl"], wing_rows),
+        *(f"![{k}]({v})" for k, v in figures.items() if k in result.wing_maps),
+        _excluded_text(result),
+    ])
+
+
+def _excluded_text(result: WhirlFlutterResult) -> str:
+    speed, rows = result.excluded
+    chord = 1.025
+    cells = ", ".join(f"{g:.3g} 1/s at {f:.0f} rad/s (k = ωb/V = {f * chord / 2 / v:.1f}) for {v:g} m/s"
+                      for v, g, f in rows)
+    return ("The strips+propeller map counts modes below " f"{LOW_BAND:g} rad/s only (whirl, first "
+            "wing bending and torsion). Above that band the quasi-steady strips (C(k) = 1) "
+            f"destabilise a higher wing torsion mode already at low airspeed — at Ω = {speed:g} "
+            f"rad/s: {cells}. Those reduced frequencies are far outside the validity of "
+            "quasi-steady strips (k ≪ 1), so this is read as an artefact of that aerodynamic "
+            "model, not as flutter; an unsteady (Theodorsen, p-k) analysis is needed there.")
+
+
+def main(out="out/whirl-flutter", quick=False):
+    """Run the study into ``out`` (``quick``: the coarse grids of the test)."""
+    steps = SimpleNamespace(compute=lambda: compute(quick=quick), figures=figures, report=report)
+    return run(steps, out)
