@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import numpy as np
+from scipy.optimize import brentq
 
 from fem import modal, system
 from studies import MODELS
@@ -72,6 +73,8 @@ class WhirlFlutterResult:
     fast_route_error: float
     penalty_growth: float
     excluded: tuple           # (Ω, [(V, growth, frequency)]) of strips+propeller above LOW_BAND
+    wing_flutter: dict        # (map name, Ω) → (flutter airspeed, frequency, whirl) or None
+    geometry_check: tuple     # windmilling V_f (m/s) at 34°, ζ = 0.01: strip theory, Fig. 5 table
     seconds: dict = field(default_factory=dict)
 
 
@@ -181,6 +184,21 @@ def full_route_critical(model, velocity, speed, terms):
     return _critical(model, ps.labels, c.mass, c.damping, c.stiffness)
 
 
+def refine_flutter(route, model, terms, band, grid_map, row, xtol=1e-3):
+    """brentq on growth − UNSTABLE inside the first unstable grid interval of ``row``:
+    (airspeed m/s, frequency rad/s, whirl ±1), or None when stable on the grid."""
+    g = grid_map.growth[row] - grid_map.tolerance
+    j = np.flatnonzero((g[:-1] <= 0.0) & (g[1:] > 0.0))
+    if not j.size:
+        return None
+    speed = route.speed
+    crit = lambda v: route.critical(terms(model, v, speed), band)            # noqa: E731
+    v0, v1 = grid_map.velocities[j[0]], grid_map.velocities[j[0] + 1]
+    velocity = brentq(lambda v: crit(v)[0] - grid_map.tolerance, v0, v1, xtol=xtol)
+    _, frequency, whirl = crit(velocity + 10 * xtol)
+    return float(velocity), frequency, whirl
+
+
 def wing_maps(velocities, speeds):
     model = wing_model()
     routes = {s: ColemanRoute(model, s) for s in speeds}
@@ -190,6 +208,8 @@ def wing_maps(velocities, speeds):
                                 velocities, speeds, model.aero.propellers[0].radius, "coleman-lti",
                                 UNSTABLE)
             for name, (f, b) in terms.items()}
+    refined = {(name, float(s)): refine_flutter(routes[s], model, f, b, maps[name], i)
+               for name, (f, b) in terms.items() for i, s in enumerate(speeds)}
     route = routes[speeds[len(speeds) // 2]]
     excluded = [(float(v), *route.excluded(aero_terms(model, v, route.speed)))
                 for v in velocities if v > 0]
@@ -201,7 +221,7 @@ def wing_maps(velocities, speeds):
     high = np.abs(exps.imag) >= PHYSICAL_BAND
     penalty = float(np.max(np.abs(exps.real[high]) / np.abs(exps[high]), initial=0.0))
     return (maps, periodicity, float(abs(fast[0] - full[0]) / max(abs(full[0]), 1e-12)), penalty,
-            (route.speed, excluded))
+            (route.speed, excluded), refined)
 
 
 def compute(quick: bool = False) -> WhirlFlutterResult:
@@ -216,13 +236,16 @@ def compute(quick: bool = False) -> WhirlFlutterResult:
     reed_geometry = reed(aero=blade, zeta=0.01)
     reed_map = rigid_map(reed_geometry, np.linspace(5.0, 300.0, 15 if quick else 40),
                          np.linspace(20.0, 300.0, 8 if quick else 29))
+    J = windmilling_advance_ratio(34)
+    geometry_check = (flutter_speed(reed_geometry, J, 600.0).velocity,
+                      flutter_speed(reed(zeta=0.01), J, 600.0).velocity)
     clock["rigid propeller"] = time.perf_counter() - start
     velocities = np.linspace(0.0, 200.0, 5 if quick else 11)
     speeds = np.array([500.0]) if quick else np.array([400.0, 500.0, 600.0])
-    maps, periodicity, fast_error, penalty, excluded = wing_maps(velocities, speeds)
+    maps, periodicity, fast_error, penalty, excluded, refined = wing_maps(velocities, speeds)
     clock["wing-propeller"] = time.perf_counter() - start - clock["rigid propeller"]
     return WhirlFlutterResult(boundary, whirl, needed, fe, fq, reed_map, maps, periodicity,
-                              fast_error, penalty, excluded, clock)
+                              fast_error, penalty, excluded, refined, geometry_check, clock)
 
 
 # --- figures ------------------------------------------------------------------------------
@@ -283,10 +306,12 @@ def report(result: WhirlFlutterResult, figures) -> str:
     V, W, g_f, g_l = result.floquet_check
     wing_rows = []
     for key, m in result.wing_maps.items():
-        for s, vf, row, fr, wh in zip(m.speeds, m.flutter_velocity(), m.growth, m.frequency, m.whirl):
+        for s, row in zip(m.speeds, m.growth):
             j = int(np.argmax(row))
-            wing_rows.append((key, f"{s:g}", _fmt(vf), f"{row[j]:.3f} at {m.velocities[j]:g} m/s",
-                              f"{fr[j]:.1f}", "forward" if wh[j] > 0 else "backward"))
+            point = result.wing_flutter[(key, float(s))]
+            onset = ("—", "—", "—") if point is None else (
+                f"{point[0]:.1f}", f"{point[1]:.1f}", "forward" if point[2] > 0 else "backward")
+            wing_rows.append((key, f"{s:g}", *onset, f"{row[j]:.3f} at {m.velocities[j]:g} m/s"))
     return "\n\n".join([
         "# Propeller whirl flutter",
         "Computed in " + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items()) + ".",
@@ -307,7 +332,9 @@ def report(result: WhirlFlutterResult, figures) -> str:
         f"Floquet on the FE system at V = {V:g} m/s, Ω = {W:.1f} rad/s: max growth "
         f"{g_f:.6f} 1/s vs LTI {g_l:.6f} 1/s.",
         "V–Ω map with derivatives from Reed's blade geometry (strip theory, 4 blades assumed, "
-        "so they vary with V/(ΩR)); dashed: the windmilling line of the 34° table.",
+        "so they vary with V/(ΩR)); dashed: the windmilling line of the 34° table. On that "
+        f"line the strip-theory derivatives give V_f = {result.geometry_check[0]:.1f} m/s against "
+        f"{result.geometry_check[1]:.1f} m/s with the Fig. 5 table (ζ = 0.01).",
         f"![reed map]({figures['reed_map']})",
         "## 2. Wing–propeller model (`studies/models/wing-propeller.toml`)",
         "Clamped 5.7 m wing, gimbal-mounted 3-blade propeller (flexible blades), full coupling; "
@@ -321,8 +348,17 @@ def report(result: WhirlFlutterResult, figures) -> str:
         f"round-off) and are left out; 'unstable' means growth > {UNSTABLE:g} 1/s. Direct Floquet was tried at 100 m/s, 500 rad/s: Magnus "
         "with 60 and 120 steps per sector gives 1973 and 10.6 1/s (not converged, ≈ 90–150 s "
         "each) because of those stiff modes; it is not used.",
-        table(["aerodynamics", "Ω (rad/s)", "flutter V (m/s)", "max growth (1/s)",
-               "frequency (rad/s)", "nacelle whirl"], wing_rows),
+        "Onset of instability per rotor speed (brentq on the growth, 1e-3 m/s), the frequency "
+        "and nacelle whirl direction of the mode that goes unstable there, and the largest "
+        "growth on the grid:",
+        table(["aerodynamics", "Ω (rad/s)", "onset V (m/s)", "frequency (rad/s)",
+               "nacelle whirl", "max growth (1/s)"], wing_rows),
+        "Propeller aerodynamics alone: backward whirl of the nacelle from a low airspeed that "
+        "falls as the rotor speeds up (more gyroscopic coupling, lower advance ratio); the mount "
+        "has only ζ = 5e-5. With the wing strips the whirl is stabilised (wing aerodynamic "
+        "damping, as Bennett & Bland and Koch found) and the first instability below "
+        f"{LOW_BAND:g} rad/s is a forward-whirling wing mode near 100 rad/s at about the same "
+        "airspeed for every rotor speed: wing bending–torsion flutter of the quasi-steady strips.",
         *(f"![{k}]({v})" for k, v in figures.items() if k in result.wing_maps),
         _excluded_text(result),
     ])

@@ -203,6 +203,10 @@ def test_whirl_flutter_study_quick(tmp_path):
     m = result.wing_maps["propeller"]
     unstable = m.growth[0] > m.tolerance
     assert unstable.any() and np.all(m.whirl[0][unstable] == -1)
+    onset = result.wing_flutter[("propeller", 500.0)]
+    assert onset[2] == -1 and 0.0 < onset[0] < 50.0
+    # strip-theory derivatives vs the Fig. 5 table on the windmilling line: within 10 %
+    np.testing.assert_allclose(*result.geometry_check, rtol=0.1)
     names = whirl_flutter.figures(result, tmp_path)
     text = whirl_flutter.report(result, names)
     assert "backward" in text and all((tmp_path / n).exists() for n in names.values())
