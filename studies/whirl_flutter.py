@@ -32,7 +32,7 @@ from studies.common import pyplot, run, save, table
 from whirlmb.aero import aero_terms
 from whirlmb.aero.propeller import BladeGeometry, body_axes, propeller_matrices
 from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
-                                critical_mode, flutter_speed, match_poles, plot_stability_map,
+                                flutter_speed, match_poles, plot_stability_map,
                                 required_damping, rigid_map, rigid_propeller_model,
                                 stability_map, whirl_direction, windmilling_advance_ratio)
 from whirlmb.model import load_model
@@ -265,6 +265,7 @@ def figures(result: WhirlFlutterResult, out) -> dict:
         ax.set(xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)", ylabel="flutter airspeed V_f (m/s)",
                title=f"Reed & Bland rigid propeller, β₀.₇₅ = {angle}°, windmilling")
         ax.set_ylim(0, top)
+        _ratio_ticks(ax, ratios)
         ax.legend(fontsize=8)
         ax.grid(True, alpha=0.3)
     names["boundary"] = save(figure, out / "whirl-boundary.png")
@@ -273,6 +274,7 @@ def figures(result: WhirlFlutterResult, out) -> dict:
     for (angle, v), zeta in result.needed.items():
         ax.semilogx(ratios, zeta, "o-", ms=3, label=f"V = {v:g} m/s")
         ax.fill_between(ratios, 0, zeta, alpha=0.1)
+    _ratio_ticks(ax, ratios)
     ax.set(xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)",
            ylabel="damping ratio ζ needed for stability",
            title="Equal stiffness needs the most damping (shaded: unstable)")
@@ -286,10 +288,18 @@ def figures(result: WhirlFlutterResult, out) -> dict:
     names["reed_map"] = path.name
     for key, m in result.wing_maps.items():
         slug = key.replace("+", "-")
+        onsets = [(p[0], s) for (k, s), p in result.wing_flutter.items() if k == key and p]
         path = plot_stability_map(m, out / f"whirl-wing-{slug}.png",
-                                  f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)")
+                                  f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)",
+                                  points=onsets)
         names[key] = path.name
     return names
+
+
+def _ratio_ticks(ax, ratios):
+    from matplotlib.ticker import NullFormatter
+    ax.set_xticks(ratios[::2], [f"{r:.2g}" for r in ratios[::2]])
+    ax.xaxis.set_minor_formatter(NullFormatter())
 
 
 def _fmt(v):

@@ -20,7 +20,7 @@ from scipy.integrate import quad
 
 from tests.helpers import model_data, model_from
 from whirlmb.aero import propeller as prop
-from whirlmb.aero.propeller import BladeGeometry, PropellerDerivatives, propeller_matrices
+from whirlmb.aero.propeller import BladeGeometry, propeller_matrices
 from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
                                 rigid_propeller_model)
 from whirlmb.errors import ModelError

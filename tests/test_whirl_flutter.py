@@ -9,7 +9,6 @@ Reed (1966): equal pitch and yaw stiffness is the worst case.
 """
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest

@@ -7,8 +7,8 @@ about x at Ω rad/s)::
     I_y θ'' + c_θ θ' + I_x Ω ψ' + k_θ θ = M_y − a F_z
     I_y ψ'' + c_ψ ψ' − I_x Ω θ' + k_ψ ψ = M_z + a F_y
 
-with the quasi-steady hub loads ``F``, ``M`` of a derivative table at the hub, whose
-velocity is ``ẏ = a ψ'``, ``ż = −a θ'`` (so ``θ̄ = θ − a θ'/V``, thesis eq. 4.21). Without
+with the quasi-steady hub loads ``F``, ``M`` (a derivative table, or the strip loads of a
+blade geometry) at the hub, whose velocity is ``ẏ = a ψ'``, ``ż = −a θ'`` (so ``θ̄ = θ − a θ'/V``, thesis eq. 4.21). Without
 air this is REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot". SI units: kg m²,
 N m/rad, N m s/rad, m, m/s, rad/s.
 
@@ -227,9 +227,11 @@ def rigid_map(propeller: RigidPropeller, velocities, speeds) -> StabilityMap:
                          propeller.radius)
 
 
-def plot_stability_map(result: StabilityMap, path, title: str = "", advance_ratios=()):
+def plot_stability_map(result: StabilityMap, path, title: str = "", advance_ratios=(),
+                       points=()):
     """Growth-rate contours over airspeed × rotor speed, unstable region shaded, the
-    boundary drawn, lines of constant advance ratio V/(ΩR) for ``advance_ratios``."""
+    boundary drawn, lines of constant advance ratio V/(ΩR) for ``advance_ratios`` and
+    refined boundary ``points`` (airspeed, rotor speed) as markers."""
     import matplotlib
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
@@ -261,6 +263,9 @@ def plot_stability_map(result: StabilityMap, path, title: str = "", advance_rati
         ax.annotate(f"V/ΩR = {J:.2f}", (result.velocities[-1], result.velocities[-1] / (J * result.radius)),
                     fontsize=7, ha="right")
     ax.plot([], [], color="k", lw=1.5, label="stability boundary (hatched: unstable)")
+    if len(points):
+        pts = np.asarray(points, dtype=float)
+        ax.plot(pts[:, 0], pts[:, 1], "kD", ms=5, label="onset (root-found)")
     ax.set_ylim(result.speeds[0], result.speeds[-1])
     ax.set_xlabel("airspeed V (m/s)")
     ax.set_ylabel("rotor speed Ω (rad/s)")
