@@ -349,6 +349,27 @@ def test_flutter_without_aero_is_one_line(tmp_path, capsys):
     assert stdout == "" and not out.exists()
 
 
+def test_flutter_rotor_model_uses_coleman_pk(tmp_path, capsys):
+    """wing-propeller.toml: p-k on the Coleman system by default (Theodorsen strips), the
+    MODEL_FORMAT.md flutter JSON; the low-speed points are stable (the quasi-steady Floquet
+    path is not, see tests/test_rotor_flutter.py)."""
+    out = tmp_path / "flutter.json"
+    status, stdout, err = run(["flutter", MODELS / "wing-propeller.toml", "--velocities",
+                               "10:50:2", "--speed", "500", "--json", out], capsys)
+    assert status == 0, err
+    payload = json.loads(out.read_text())
+    assert payload["method"] == "pk" and payload["transform"] == "coleman"
+    assert payload["aerodynamics"] == "theodorsen" and payload["flutter_speed"] is None
+    assert all(p["max_growth"] < 0 for p in payload["points"])
+    assert "pk, coleman, theodorsen" in stdout and "no flutter" in stdout
+
+
+def test_flutter_floquet_without_rotors_is_one_line(capsys):
+    status, _, err = run(["flutter", GOLAND, "--velocities", "10:20:2", "--method", "floquet"],
+                         capsys)
+    assert_one_error_line(status, err, str(GOLAND), "floquet")
+
+
 @pytest.mark.parametrize("argv", [["--velocities", "10:20"], ["--velocities", "20:10:3"],
                                   ["--velocities", "10:20:3", "--method", "vg"],
                                   ["--velocities", "10:20:3", "--speed=-1"]])

@@ -220,14 +220,14 @@ def test_rotor_model_uses_the_periodic_system():
     flutter is far below Theodorsen's, ≈ 60 m/s for Goland)."""
     velocities = [50.0, 80.0]
     bare = [bare_wing_poles(v).real.max() for v in velocities]
-    three = run_flutter(goland_with_rotor(3), velocities)
+    three = run_flutter(goland_with_rotor(3), velocities, method="floquet")
     np.testing.assert_allclose(three.max_growth, bare, rtol=1e-5, atol=1e-6)
-    assert three.method == "lti" and three.speed == 30.0
+    assert three.method == "lti" and three.speed == 30.0 and three.aerodynamics == "quasi-steady"
     two = run_flutter(goland_with_rotor(2), velocities[1:], steps=64)
     assert two.method == "floquet"
     np.testing.assert_allclose(two.max_growth, bare[1:], rtol=1e-5)
     # the flutter speed of the sweep: the bare wing's crossing, up to the linear interpolation
-    crossing = run_flutter(goland_with_rotor(3), [60.0, 64.0, 68.0]).flutter_speed
+    crossing = run_flutter(goland_with_rotor(3), [60.0, 64.0, 68.0], method="floquet").flutter_speed
 
     def bare_growth(velocity):          # bending–torsion modes; the others carry round-off
         values = bare_wing_poles(velocity)

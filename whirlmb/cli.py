@@ -206,8 +206,9 @@ def cmd_flutter(args) -> dict:
     if args.plot:
         result.plot(args.plot)
     if not args.quiet:
-        print(f"{result.model}: flutter ({result.method}), {len(velocities)} airspeeds "
-              f"{velocities[0]:g} … {velocities[-1]:g} m/s")
+        how = result.method if result.transform is None else f"{result.method}, {result.transform}"
+        print(f"{result.model}: flutter ({how}, {result.aerodynamics}), {len(velocities)} "
+              f"airspeeds {velocities[0]:g} … {velocities[-1]:g} m/s")
         if result.flutter_speed is None and result.points and result.points[0].unstable:
             print(f"  already unstable at {velocities[0]:g} m/s (largest growth "
                   f"{result.points[0].max_growth:.4g} 1/s): no crossing in this range")
@@ -260,8 +261,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="START:STOP:COUNT airspeeds in m/s, e.g. 100:160:13")
     p.add_argument("--speed", type=float, default=None,
                    help="rotor speed in rad/s (models with rotors; default the nominal)")
-    p.add_argument("--method", choices=("pk", "k"), default="pk",
-                   help="p-k iteration or k (V-g) method (models without rotors)")
+    p.add_argument("--method", choices=("pk", "k", "floquet"), default=None,
+                   help="pk (default; with rotors on the Coleman system when N >= 3 identical "
+                        "blades), k (V-g, no rotors) or floquet (rotors, quasi-steady strips; "
+                        "the default when Coleman does not apply)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _common(p, cmd_flutter)
 

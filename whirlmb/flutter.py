@@ -12,9 +12,12 @@
   motion possible at any k; ``(K(1 + ig) − ω² (M − Â(k))) q = 0`` with
   ``ω² Â(k) = Q(iω)``. The flutter point is g = 0 on a branch, found in k and mapped to
   V = ω b_ref/k. The growth reported is ``g ω / 2`` (g = 2ζ), exact only at g = 0.
-* A model WITH rotors: at each airspeed the time-periodic system
-  ``periodic_system(model, speed, added=aero_terms(model, V, speed))`` with quasi-steady
-  strips (C = 1) and the propeller terms, by Floquet (LTI at speed 0).
+* A model WITH rotors, ``method="pk"`` (default for N >= 3 identical blades): the same p-k
+  iteration on the time-invariant multi-blade (Coleman) system with Theodorsen strips and
+  the propeller terms (:mod:`whirlmb.rotor_flutter`).
+* A model WITH rotors, ``method="floquet"``: at each airspeed the time-periodic system
+  ``periodic_system(model, speed, added=aero_terms(model, V, speed))`` with QUASI-STEADY
+  strips (C = 1) and the propeller terms, by Floquet (LTI when time-invariant).
 
 Units: airspeed ``velocity`` m/s, ``frequency`` rad/s, exponents ``[Re, Im]`` in 1/s, rad/s.
 """
@@ -32,7 +35,7 @@ from fem.assembly import StructureError
 from whirlmb.aero.strips import StripParts, strip_parts
 from whirlmb.errors import ModelError
 
-METHODS = ("pk", "k")
+METHODS = ("pk", "k", "floquet")
 PK_TOLERANCE = 1e-8          # relative change of ω that ends the p-k iteration
 PK_ITERATIONS = 200
 DEFAULT_MODES = 10           # structural modes kept in the p-k / k bases
@@ -79,6 +82,8 @@ class FlutterResult:
     speed: float | None = None
     modes: int | None = None
     tracked: bool = False
+    transform: str | None = None        # rotors, p-k: "coleman" (multi-blade) or "none" (LTI)
+    aerodynamics: str = "theodorsen"    # or "quasi-steady" (C(k) = 1: the Floquet path)
 
     @property
     def velocities(self) -> np.ndarray:
@@ -96,6 +101,7 @@ class FlutterResult:
     def to_dict(self) -> dict:
         return {"model": self.model, "command": "flutter", "method": self.method,
                 "speed": self.speed, "modes": self.modes,
+                "transform": self.transform, "aerodynamics": self.aerodynamics,
                 "velocities": [float(v) for v in self.velocities],
                 "flutter_speed": self.flutter_speed,
                 "flutter_frequency": self.flutter_frequency,
@@ -111,16 +117,28 @@ class ModalAeroelastic:
     damping: np.ndarray
     stiffness: np.ndarray
     strips: StripParts
+    frequencies: np.ndarray | None = None   # start of the p-k branches (rad/s) and their
+    references: np.ndarray | None = None    # shapes (columns); None: the modal diagonal
+    quasi_steady: bool = False              # C(k) = 1 instead of Theodorsen's function
 
     @property
     def reference_semichord(self) -> float:
         return self.strips.reference_semichord
+
+    def start(self):
+        """(frequencies (rad/s), reference shapes) of the branches at V = 0."""
+        if self.frequencies is not None:
+            return np.array(self.frequencies, dtype=float), list(np.asarray(self.references).T)
+        frequencies = np.sqrt(np.clip(np.diag(self.stiffness) / np.diag(self.mass), 0.0, None))
+        return frequencies, list(np.eye(self.mass.shape[0]).T)
 
     def aero(self, velocity: float, frequency: float):
         """Complex (M_a, C_a, K_a) at airspeed (m/s) and frequency ω (rad/s)."""
         if velocity == 0.0:
             zero = np.zeros_like(self.mass, dtype=complex)
             return self.strips.mass, zero, zero
+        if self.quasi_steady:
+            return self.strips.matrices(velocity)
         return self.strips.matrices(velocity, frequency * self.reference_semichord / velocity)
 
 
@@ -164,35 +182,44 @@ def _pk_mode(ae, velocity, frequency, reference_shape):
     return p, shape
 
 
-def pk_sweep(ae: ModalAeroelastic, velocities) -> np.ndarray:
-    """p-k roots (len(velocities), modes), column j continuing structural mode j."""
-    frequencies = np.sqrt(np.clip(np.diag(ae.stiffness) / np.diag(ae.mass), 0.0, None))
-    references = list(np.eye(ae.mass.shape[0]).T)
+def pk_sweep(ae: ModalAeroelastic, velocities, ae_at=None) -> np.ndarray:
+    """p-k roots (len(velocities), modes), column j continuing branch j (structural mode j).
+    ``ae_at(velocity)``: the system at that airspeed when it depends on it (propellers)."""
+    return pk_track(ae, velocities, ae_at)[0]
+
+
+def pk_track(ae: ModalAeroelastic, velocities, ae_at=None):
+    """p-k roots (len(velocities), m) and their shapes (len(velocities), size, m)."""
+    ae_at = ae_at or (lambda velocity: ae)
+    frequencies, references = ae.start()
     roots = np.zeros((len(velocities), len(references)), dtype=complex)
+    shapes = np.zeros((len(velocities), len(references[0]), len(references)), dtype=complex)
     for i, velocity in enumerate(velocities):
+        system_at = ae_at(float(velocity))
         for j in range(len(references)):
-            p, shape = _pk_mode(ae, float(velocity), frequencies[j], references[j])
-            roots[i, j] = p
+            p, shape = _pk_mode(system_at, float(velocity), frequencies[j], references[j])
+            roots[i, j], shapes[i, :, j] = p, shape
             frequencies[j], references[j] = abs(p.imag), shape
-    return roots
+    return roots, shapes
 
 
-def _branch_growth(ae, velocity, root):
+def _branch_growth(ae_at, velocity, root):
     """V → growth of the branch through ``root`` at ``velocity`` (started from there)."""
-    reference = _branch_shape(ae, velocity, root)
+    reference = _branch_shape(ae_at, velocity, root)
 
     def growth(v):
-        return _pk_mode(ae, v, abs(root.imag), reference)[0].real
+        return _pk_mode(ae_at(v), v, abs(root.imag), reference)[0].real
     return growth
 
 
-def _branch_shape(ae, velocity, root):
-    values, shapes = _roots(*_pk_system(ae, velocity, abs(root.imag)))
+def _branch_shape(ae_at, velocity, root):
+    values, shapes = _roots(*_pk_system(ae_at(velocity), velocity, abs(root.imag)))
     return shapes[:, int(np.argmin(np.abs(values - root)))]
 
 
-def _first_crossing(ae, velocities, roots, refine: bool):
-    """(speed, frequency) of the lowest zero up-crossing of any branch's growth."""
+def first_crossing(ae_at, velocities, roots, refine: bool):
+    """(speed, frequency) of the lowest zero up-crossing of any branch's growth;
+    ``ae_at(velocity)`` the p-k system at an airspeed (used by the refinement)."""
     best = None
     growth = roots.real
     neutral = GROWTH_TOLERANCE * np.maximum(np.abs(roots), 1.0)
@@ -205,23 +232,23 @@ def _first_crossing(ae, velocities, roots, refine: bool):
                 frequency = abs(roots[i, j].imag) + t * (abs(roots[i + 1, j].imag)
                                                          - abs(roots[i, j].imag))
                 if refine:
-                    speed, frequency = _refined(ae, v0, v1, roots[i, j], (speed, frequency))
+                    speed, frequency = _refined(ae_at, v0, v1, roots[i, j], (speed, frequency))
                 if best is None or speed < best[0]:
                     best = (float(speed), float(frequency))
                 break
     return best if best is not None else (None, None)
 
 
-def _refined(ae, v0, v1, root, linear):
+def _refined(ae_at, v0, v1, root, linear):
     """The zero of the branch's growth in [v0, v1] (brentq), or ``linear`` when the branch
     does not change sign there when followed from v0 (a mode jump)."""
-    growth = _branch_growth(ae, v0, root)
+    growth = _branch_growth(ae_at, v0, root)
     try:
         speed = brentq(growth, v0, v1, xtol=1e-6)
     except ValueError:
         return linear
-    reference = _branch_shape(ae, v0, root)
-    return speed, abs(_pk_mode(ae, speed, abs(root.imag), reference)[0].imag)
+    reference = _branch_shape(ae_at, v0, root)
+    return speed, abs(_pk_mode(ae_at(speed), speed, abs(root.imag), reference)[0].imag)
 
 
 # --- k (V-g) -----------------------------------------------------------------------------------
@@ -341,32 +368,44 @@ def _linear_crossing(points):
 
 
 # --- the entry point ---------------------------------------------------------------------------
-def run_flutter(model, velocities, speed: float | None = None, method: str = "pk",
+def run_flutter(model, velocities, speed: float | None = None, method: str | None = None,
                 modes: int = DEFAULT_MODES, refine: bool = True, progress=None,
                 integrator: str | None = None, **options) -> FlutterResult:
-    """Flutter sweep over ``velocities`` (m/s). Without rotors: ``method`` "pk" or "k" on
-    ``modes`` structural modes; ``refine`` solves the growth's zero crossing (brentq)
-    instead of interpolating linearly. With rotors: the periodic system at rotor ``speed``
-    (rad/s; default the model's nominal rotor speed), quasi-steady aerodynamics, Floquet
-    with ``integrator`` and its ``options`` (e.g. ``steps``); the flutter speed is then the
-    linearly interpolated zero crossing of the largest growth rate."""
+    """Flutter sweep over ``velocities`` (m/s).
+
+    Without rotors: ``method`` "pk" (default) or "k" on ``modes`` structural modes;
+    ``refine`` solves the growth's zero crossing (brentq) instead of interpolating linearly.
+
+    With rotors, at rotor ``speed`` (rad/s; default the model's nominal rotor speed):
+
+    * "pk" (default when N >= 3 identical blades make the multi-blade system exact): p-k
+      with Theodorsen strips and the propeller terms on the Coleman system
+      (:mod:`whirlmb.rotor_flutter`), ``modes`` branches; result ``transform`` "coleman";
+    * "floquet" (default otherwise): the periodic system with QUASI-STEADY strips (C = 1)
+      at each airspeed, Floquet with ``integrator`` and its ``options`` (e.g. ``steps``),
+      exact eigenvalues when it is time-invariant (result method "lti"); the flutter speed
+      is the linearly interpolated zero crossing of the largest growth rate.
+    """
     if model.aero is None:
         raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
                                              "density, flow and strips")
-    if method not in METHODS:
-        raise ModelError(model.path, "", f"unknown flutter method '{method}' (pk or k)")
+    if method is not None and method not in METHODS:
+        raise ModelError(model.path, "", f"unknown flutter method '{method}' "
+                                         f"({', '.join(METHODS)})")
     velocities = np.asarray(velocities, dtype=float)
     progress = progress or (lambda iterable: iterable)
     if model.rotors:
-        speed = float(model.rotors[0].speed if speed is None else speed)
-        points, used = _periodic_points(model, velocities, speed, progress, integrator, options)
-        flutter_speed, frequency = _linear_crossing(points)
-        return FlutterResult(model.name, used, points, flutter_speed, frequency, speed)
+        return _rotor_flutter(model, velocities, speed, method, modes, refine, progress,
+                              integrator, options)
+    method = method or "pk"
+    if method == "floquet":
+        raise ModelError(model.path, "", "method 'floquet' is for models with rotors "
+                                         "(use pk or k)")
     ae = modal_aeroelastic(model, modes)
     if method == "pk":
         roots = pk_sweep(ae, velocities)
         points = tuple(FlutterPoint(float(v), r) for v, r in zip(velocities, roots))
-        flutter_speed, frequency = _first_crossing(ae, velocities, roots, refine)
+        flutter_speed, frequency = first_crossing(lambda v: ae, velocities, roots, refine)
     else:
         ks, omega, g, velocity = k_sweep(ae, velocities)
         points = _k_points(velocities, omega, g, velocity)
@@ -375,3 +414,20 @@ def run_flutter(model, velocities, speed: float | None = None, method: str = "pk
             flutter_speed = frequency = None
     return FlutterResult(model.name, method, points, flutter_speed, frequency, speed,
                          ae.mass.shape[0], tracked=(method == "pk"))
+
+
+def _rotor_flutter(model, velocities, speed, method, modes, refine, progress, integrator,
+                   options) -> FlutterResult:
+    from whirlmb.rotor_flutter import pk_applies, run_rotor_pk
+    speed = float(model.rotors[0].speed if speed is None else speed)
+    if method == "k":
+        raise ModelError(model.path, "", "method 'k' is not available with rotors "
+                                         "(pk on the Coleman system, or floquet)")
+    if method is None:
+        method = "pk" if pk_applies(model, speed) else "floquet"
+    if method == "pk":
+        return run_rotor_pk(model, velocities, speed, modes, refine)
+    points, used = _periodic_points(model, velocities, speed, progress, integrator, options)
+    flutter_speed, frequency = _linear_crossing(points)
+    return FlutterResult(model.name, used, points, flutter_speed, frequency, speed,
+                         aerodynamics="quasi-steady")

@@ -204,3 +204,41 @@ def flutter_plot(result, path=None, title=None, frequency_max=None):
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
     return _finish(figure, path)
+
+
+# --- V–Ω flutter map (whirlmb.rotor_flutter.FlutterMap) ------------------------------------
+def flutter_map_plot(result, path=None, title=None):
+    """Growth rate (1/s) of the least stable p-k root over airspeed × rotor speed
+    (pcolormesh, symmetric diverging scale), the unstable region hatched, the zero-growth
+    contour and the per-speed flutter boundary V_F(Ω) drawn; one rotor speed: growth
+    against airspeed. Returns the figure; saves a PNG to ``path`` when given."""
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(8, 5.5))
+    V, W, G = result.velocities, result.speeds, result.growth
+    if len(W) < 2 or len(V) < 2:
+        for speed, row in zip(W, G):
+            ax.plot(V, row, "o-", label=f"Ω = {speed:g} rad/s")
+            ax.fill_between(V, 0.0, row, where=row > 0, color=UNSTABLE_COLOUR, alpha=0.2,
+                            label="unstable")
+        ax.axhline(0.0, color="0.4", lw=0.8)
+        ax.set_xlabel("airspeed V (m/s)")
+        ax.set_ylabel("growth rate of the least stable root (1/s)")
+    else:
+        scale = float(np.max(np.abs(G))) or 1.0
+        mesh = ax.pcolormesh(V, W, G, shading="nearest", cmap="coolwarm", vmin=-scale,
+                             vmax=scale)
+        figure.colorbar(mesh, ax=ax, label="growth rate of the least stable root (1/s)")
+        if np.any(G > 0):
+            ax.contourf(V, W, G, levels=[0.0, np.inf], colors="none", hatches=["//"])
+            ax.contour(V, W, G, levels=[0.0], colors="k", linewidths=1.2)
+        ax.plot([], [], color="k", lw=1.2, label="zero growth (hatched: unstable)")
+        finite = np.isfinite(result.flutter_speed)
+        if np.any(finite):
+            ax.plot(result.flutter_speed[finite], W[finite], "k*", ms=9,
+                    label="flutter boundary V_F(Ω) (p-k branch crossing)")
+        ax.set_xlabel("airspeed V (m/s)")
+        ax.set_ylabel("rotor speed Ω (rad/s)")
+    ax.set_title(title or f"{result.model}: flutter map, {result.method} "
+                          f"({result.transform}, {result.aerodynamics})")
+    ax.legend(loc="upper left", fontsize=8)
+    return _finish(figure, path)

@@ -1,0 +1,300 @@
+"""Flutter of models with rotors: p-k on the multi-blade (Coleman) system, and V–Ω maps.
+
+With N ≥ 3 identical blades the coupled rotor–wing system is exactly time-invariant in
+multi-blade coordinates (:func:`whirlmb.stability.coleman.coleman`, ``exact``). The
+aerodynamic terms — Theodorsen strips on the wing and the quasi-steady propeller hub loads
+(:func:`whirlmb.aero.propeller.propeller_matrices`) — act on stationary (inertial) DOFs,
+which the Coleman basis leaves as they are, so they are added to the transformed system
+unchanged: ``Sᵀ A S`` with ``S`` the map from the system's coordinates to the unreduced
+stationary DOFs (:func:`stationary_basis`).
+
+The p-k iteration (:mod:`whirlmb.flutter`) then runs on a Ritz basis: the real and
+imaginary parts of the lowest ``modes`` complex modes of the Coleman system in still air
+(apparent mass and the propeller terms at V = 0 included), orthonormalised. Those modes
+are therefore exact eigenpairs of the projected system: at V = 0 the p-k poles are the
+gyroscopic Coleman poles. Each branch starts at one of these modes.
+
+Units: airspeed ``velocity`` m/s, rotor ``speed`` Ω rad/s, ``frequency`` ω rad/s,
+growth 1/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.linalg as la
+
+from fem import modal, system
+from fem.assembly import DOFS_PER_NODE, StructureError
+from whirlmb.aero.strips import StripParts, strip_parts
+from whirlmb.errors import ModelError
+from whirlmb.flutter import (DEFAULT_MODES, FlutterPoint, FlutterResult, ModalAeroelastic,
+                             first_crossing, pk_track)
+
+RANK_TOLERANCE = 1e-10       # singular values of [Re X, Im X] below this × the largest: dropped
+
+
+@dataclass(frozen=True)
+class RotorAeroelastic:
+    """The rotor–wing system at one rotor speed on a Ritz basis of its still-air modes.
+
+    ``base``: structure (Coleman-transformed) and strips on the basis, the propeller
+    terms at V = 0 included; ``stationary``: unreduced stationary DOFs ← basis coordinates
+    (``S U``); ``transform``: "coleman", or "none" when the periodic system is already
+    time-invariant (Ω = 0, no blade DOFs)."""
+    model: object
+    speed: float
+    base: ModalAeroelastic
+    stationary: np.ndarray
+    transform: str
+    propeller_rest: tuple
+
+    def at(self, velocity: float) -> ModalAeroelastic:
+        """The p-k system at airspeed ``velocity`` (m/s): the propeller terms at V."""
+        C, K = self._propellers(velocity)
+        return replace(self.base, damping=self.base.damping + C - self.propeller_rest[0],
+                       stiffness=self.base.stiffness + K - self.propeller_rest[1])
+
+    def _propellers(self, velocity):
+        return propeller_terms(self.model, velocity, self.speed, self.stationary)
+
+
+def propeller_terms(model, velocity, speed, basis):
+    """Propeller (C_a, K_a) projected on ``basis`` (unreduced stationary DOFs × r); zeros
+    without ``[[aero.propellers]]``."""
+    r = basis.shape[1]
+    if not model.aero.propellers:
+        return np.zeros((r, r)), np.zeros((r, r))
+    from whirlmb.aero.propeller import propeller_matrices
+    _, C, K = propeller_matrices(model, velocity, speed)
+    return basis.T @ C @ basis, basis.T @ K @ basis
+
+
+def _strips_on(model, basis) -> StripParts:
+    """The strip parts on ``basis`` (unreduced stationary DOFs × r); zero parts when the
+    model has propellers only (no ``[[aero.strips]]``: reference semi-chord 1 m, unused)."""
+    if model.aero.strips:
+        return strip_parts(model).projected(basis)
+    zero = np.zeros((basis.shape[1],) * 2)
+    return StripParts(zero, zero, (), 1.0)
+
+
+def stationary_basis(model, ps) -> np.ndarray:
+    """``S``: unreduced stationary DOFs (:func:`fem.system.stationary_component`) ← the
+    coordinates of ``ps``. Stationary coordinates that ``periodic_system`` condensed
+    (massless) are recovered statically from the stationary stiffness."""
+    _, T, labels, _, _, K = system._stationary_reduced(model)
+    position = {label: i for i, label in enumerate(labels)}
+    columns = [i for i, r in enumerate(ps.rotor_of) if r < 0]
+    kept = [position[ps.labels[i]] for i in columns]
+    E = np.zeros((len(labels), ps.size))
+    E[kept, columns] = 1.0
+    dropped = sorted(set(range(len(labels))) - set(kept))
+    if dropped:
+        E[dropped] = -la.solve(K[np.ix_(dropped, dropped)], K[np.ix_(dropped, kept)]) @ E[kept]
+    return np.asarray(T @ E)
+
+
+def transformed_system(model, speed: float):
+    """(M, C, K, S, transform) of the rotor–wing system at rotor speed ``speed`` (rad/s)
+    in multi-blade coordinates; ModelError when Coleman is not exact for the model."""
+    try:
+        ps = system.periodic_system(model, speed)
+    except StructureError as exc:
+        raise ModelError(model.path, exc.key, exc.reason) from None
+    S = stationary_basis(model, ps)
+    if ps.is_time_invariant(1e-12):
+        return (*ps.averaged(), S, "none")
+    if ps.permutation is None or ps.blades < 3:
+        raise ModelError(model.path, "rotors", "p-k with rotors needs N >= 3 identical blades "
+                                               "(exact multi-blade coordinates); use "
+                                               "method 'floquet' (quasi-steady)")
+    from whirlmb.stability.coleman import coleman
+    transformed = coleman(ps)
+    if not transformed.exact:
+        raise ModelError(model.path, "rotors", "the multi-blade transform leaves the system "
+                         f"periodic (residual {transformed.periodicity:.2g}); use method "
+                         "'floquet' (quasi-steady)")
+    return transformed.mass, transformed.damping, transformed.stiffness, S, "coleman"
+
+
+def ritz_basis(M, C, K, count: int, span: int | None = None):
+    """Orthonormal real basis spanning the lowest ``span`` complex modes (default
+    ``count``; None and ``full``: the identity, no reduction) of ``M q'' + C q' + K q = 0``:
+    (basis, poles, shapes) of the lowest ``count`` modes, the branches to track."""
+    poles = modal.poles(M, C, K)
+    scale = max(float(np.max(np.abs(poles.values))), 1.0)
+    upper = np.flatnonzero(poles.values.imag > 1e-12 * scale)
+    ordered = upper[np.argsort(np.abs(poles.values[upper].imag))]
+    chosen = ordered[:count]
+    if span == "full":
+        return np.eye(M.shape[0]), poles.values[chosen], poles.shapes[:, chosen]
+    X = poles.shapes[:, ordered[:max(span or count, count)]]
+    U, singular, _ = la.svd(np.hstack([X.real, X.imag]), full_matrices=False)
+    return (U[:, singular > RANK_TOLERANCE * singular[0]], poles.values[chosen],
+            poles.shapes[:, chosen])
+
+
+def rotor_aeroelastic(model, speed: float, modes: int = DEFAULT_MODES,
+                      quasi_steady: bool = False, span=None) -> RotorAeroelastic:
+    """:class:`RotorAeroelastic` at rotor speed ``speed`` (rad/s): ``modes`` branches, on
+    the basis of the lowest ``span`` still-air modes (default ``modes``; "full": every
+    coordinate, no reduction — for checks)."""
+    M, C, K, S, transform = transformed_system(model, speed)
+    strips = _strips_on(model, S)
+    rest = propeller_terms(model, 0.0, speed, S)
+    M0, C0, K0 = M + strips.mass, C + rest[0], K + rest[1]
+    U, values, X = ritz_basis(M0, C0, K0, modes, span)
+    on = (lambda A: U.T @ A @ U)
+    base = ModalAeroelastic(on(M), on(C0), on(K0), strips.projected(U),   # + apparent mass
+                            np.abs(values.imag), U.T @ X, quasi_steady)
+    stationary = S @ U
+    return RotorAeroelastic(model, float(speed), base, stationary, transform,
+                            propeller_terms(model, 0.0, speed, stationary))
+
+
+def coleman_poles(model, velocity: float, speed: float) -> np.ndarray:
+    """Every exponent (1/s, rad/s; multi-blade frame) of the Coleman system with
+    QUASI-STEADY strips (C = 1) and the propellers at ``velocity`` (m/s), ``speed`` (rad/s):
+    the system the Floquet path integrates, without the p-k iteration or a reduction."""
+    M, C, K, S, _ = transformed_system(model, speed)
+    Ma, Ca, Ka = _strips_on(model, S).matrices(velocity)
+    Cp, Kp = propeller_terms(model, velocity, speed, S)
+    return modal.poles(M + Ma, C + Ca + Cp, K + Ka + Kp).values
+
+
+# --- p-k at one rotor speed --------------------------------------------------------------
+@dataclass(frozen=True)
+class RotorSweep:
+    """p-k branches over airspeed at one rotor speed: roots (V, branch), the stationary
+    shapes of the roots (unreduced stationary DOFs, V, branch) and the crossing."""
+    system: RotorAeroelastic
+    velocities: np.ndarray
+    roots: np.ndarray
+    shapes: np.ndarray
+    flutter_speed: float | None
+    flutter_frequency: float | None
+
+
+def rotor_sweep(model, velocities, speed: float, modes: int = DEFAULT_MODES,
+                refine: bool = True, quasi_steady: bool = False, span=None) -> RotorSweep:
+    """p-k over ``velocities`` (m/s) at rotor speed ``speed`` (rad/s), ``modes`` branches
+    (see :func:`rotor_aeroelastic` for ``span``)."""
+    rae = rotor_aeroelastic(model, speed, modes, quasi_steady, span)
+    velocities = np.asarray(velocities, dtype=float)
+    roots, shapes = pk_track(rae.base, velocities, rae.at)
+    crossing = first_crossing(rae.at, velocities, roots, refine)
+    stationary = np.einsum("dr,vrm->vdm", rae.stationary, shapes)
+    return RotorSweep(rae, velocities, roots, stationary, *crossing)
+
+
+def run_rotor_pk(model, velocities, speed: float, modes: int = DEFAULT_MODES,
+                 refine: bool = True, progress=None) -> FlutterResult:
+    """p-k with Theodorsen strips on the Coleman system (see the module docstring)."""
+    del progress                 # one system per rotor speed: nothing slow to report
+    sweep = rotor_sweep(model, velocities, speed, modes, refine)
+    points = tuple(FlutterPoint(float(v), r) for v, r in zip(sweep.velocities, sweep.roots))
+    return FlutterResult(model.name, "pk", points, sweep.flutter_speed, sweep.flutter_frequency,
+                         float(speed), sweep.roots.shape[1], tracked=True,
+                         transform=sweep.system.transform, aerodynamics="theodorsen")
+
+
+# --- whirl direction -------------------------------------------------------------------------
+def hub_whirl(model, shapes, speed: float, roots) -> list[str]:
+    """"FW"/"BW" per column of ``shapes`` (unreduced stationary DOFs) of the roots ``roots``
+    (e^{pt}, Im p >= 0): the sense of the orbit of the first rotor's hub tilt (its rotation
+    vector) relative to the spin (axis × sign of Ω); "" when the hub does not tilt or the
+    root is real (no orbit: divergence)."""
+    rotor = model.rotors[0]
+    hub = DOFS_PER_NODE * list(model.nodes).index(rotor.hub)
+    tilt = shapes[hub + 3:hub + 6]
+    spin = np.asarray(rotor.axis, dtype=float) * (1.0 if speed >= 0 else -1.0)
+    normal = np.cross(tilt.real.T, tilt.imag.T) @ spin
+    size = np.sum(np.abs(tilt) ** 2, axis=0)
+    scale = np.max(np.abs(shapes), axis=0) ** 2
+    # Re(u e^{iωt}) runs from Re u to −Im u: the orbit's sense is −(Re u × Im u)
+    oscillating = np.abs(np.imag(roots)) > 1e-9 * np.maximum(np.abs(roots), 1.0)
+    return ["" if s <= 1e-24 * max(c, 1e-300) or not o else ("BW" if n > 0 else "FW")
+            for n, s, c, o in zip(normal, size, scale, oscillating)]
+
+
+# --- the V–Ω map ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FlutterMap:
+    """Least stable p-k root on the grid ``[speed, velocity]``: ``growth`` (1/s),
+    ``frequency`` (rad/s), ``whirl`` of its hub tilt ("FW", "BW", ""), and per rotor speed
+    the flutter boundary ``flutter_speed`` (m/s; NaN: none in the range) and its frequency
+    (first zero crossing of a tracked branch, refined by brentq)."""
+    model: str
+    method: str
+    velocities: np.ndarray
+    speeds: np.ndarray
+    growth: np.ndarray
+    frequency: np.ndarray
+    whirl: tuple
+    flutter_speed: np.ndarray
+    flutter_frequency: np.ndarray
+    transform: str
+    aerodynamics: str = "theodorsen"
+
+    def plot(self, path=None, **options):
+        """Growth over V × Ω, unstable region shaded, boundary drawn
+        (:func:`whirlmb.plots.flutter_map_plot`)."""
+        from whirlmb.plots import flutter_map_plot
+        return flutter_map_plot(self, path, **options)
+
+    def to_dict(self) -> dict:
+        def listed(a):
+            return [None if not np.isfinite(x) else float(x) for x in a]
+        return {"model": self.model, "command": "flutter-map", "method": self.method,
+                "transform": self.transform, "aerodynamics": self.aerodynamics,
+                "velocities": listed(self.velocities), "speeds": listed(self.speeds),
+                "growth": [listed(row) for row in self.growth],
+                "frequency": [listed(row) for row in self.frequency],
+                "whirl": [list(row) for row in self.whirl],
+                "flutter_speed": listed(self.flutter_speed),
+                "flutter_frequency": listed(self.flutter_frequency)}
+
+
+def run_flutter_map(model, velocities, speeds, method: str = "pk",
+                    modes: int = DEFAULT_MODES, refine: bool = True,
+                    progress=None) -> FlutterMap:
+    """p-k flutter of a rotor model over airspeeds ``velocities`` (m/s) × rotor speeds
+    ``speeds`` (rad/s), on the Coleman system with Theodorsen strips (``method`` "pk",
+    the only one: the Floquet path is too slow for a map)."""
+    if method != "pk":
+        raise ModelError(model.path, "", f"flutter map: method '{method}' is not available "
+                                         "(pk on the Coleman system only)")
+    if not model.rotors:
+        raise ModelError(model.path, "rotors", "a V–Ω flutter map needs a model with rotors")
+    if model.aero is None:
+        raise ModelError(model.path, "aero", "the model has no [aero] table")
+    progress = progress or (lambda iterable: iterable)
+    velocities, speeds = np.asarray(velocities, float), np.asarray(speeds, float)
+    growth, frequency = (np.zeros((len(speeds), len(velocities))) for _ in range(2))
+    whirl, boundary, boundary_frequency, transform = [], [], [], "none"
+    for i, speed in enumerate(progress(list(speeds))):
+        sweep = rotor_sweep(model, velocities, float(speed), modes, refine)
+        transform = sweep.system.transform if transform == "none" else transform
+        critical = np.argmax(sweep.roots.real, axis=1)
+        rows = np.arange(len(velocities))
+        growth[i] = sweep.roots.real[rows, critical]
+        frequency[i] = np.abs(sweep.roots.imag[rows, critical])
+        whirl.append(tuple(hub_whirl(model, sweep.shapes[rows, :, critical].T, speed,
+                                     sweep.roots[rows, critical])))
+        boundary.append(np.nan if sweep.flutter_speed is None else sweep.flutter_speed)
+        boundary_frequency.append(np.nan if sweep.flutter_frequency is None
+                                  else sweep.flutter_frequency)
+    return FlutterMap(model.name, method, velocities, speeds, growth, frequency, tuple(whirl),
+                      np.array(boundary), np.array(boundary_frequency), transform)
+
+
+def pk_applies(model, speed: float) -> bool:
+    """True when the p-k path is exact for ``model`` at ``speed`` (rad/s): the periodic
+    system is time-invariant, or it has N >= 3 identical blades (Coleman exact)."""
+    try:
+        ps = system.periodic_system(model, speed)
+    except StructureError as exc:
+        raise ModelError(model.path, exc.key, exc.reason) from None
+    return ps.is_time_invariant(1e-12) or (ps.permutation is not None and ps.blades >= 3)
