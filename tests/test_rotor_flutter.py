@@ -169,6 +169,24 @@ def test_rigid_propeller_against_the_equations_level_model():
         assert whirl == ("FW" if expected > 0 else "BW")
 
 
+def test_wing_propeller_divergence_without_propeller_aero_is_the_wing_s():
+    """Without [[aero.propellers]] the first instability of wing-propeller.toml (rotor at
+    500 rad/s, Coleman p-k) is the torsional divergence of the uniform clamped wing
+    (static: the nacelle and the rotor carry no aerodynamic load):
+    q_D = π² GJ / (4 ℓ² · 2π · 2b² (a + ½)) (Bisplinghoff, Ashley & Halfman 1955 §8-2),
+    GJ = 2e5 N m², ℓ = 5.7 m, b = 0.5125 m, a = 0: V_D = 122.581 m/s; measured 122.613
+    (20 elements, +0.03 %)."""
+    data = model_data("wing-propeller.toml")
+    data["aero"].pop("propellers")
+    b, span = 0.5 * 1.025, 5.7
+    q = np.pi ** 2 * 2.0e5 / (4.0 * span ** 2 * 2.0 * np.pi * 2.0 * b ** 2 * 0.5)
+    result = run_flutter(model_from(data), [100.0, 115.0, 130.0], 500.0)
+    assert result.transform == "coleman"
+    np.testing.assert_allclose(result.flutter_speed, np.sqrt(2.0 * q / 1.225), rtol=2e-3,
+                               err_msg="torsional divergence, Bisplinghoff et al. §8-2")
+    assert result.flutter_frequency < 1e-6            # static: a real root
+
+
 # --- (d) wing-propeller: no spurious instability, the map ---------------------------------------
 def test_wing_propeller_no_spurious_instability_with_theodorsen():
     """Quasi-steady strips (C = 1, no pitch damping at a = 0) make the wing-propeller weakly

@@ -42,6 +42,7 @@ DEFAULT_MODES = 10           # structural modes kept in the p-k / k bases
 K_POINTS = 400               # reduced frequencies of the k-method sweep
 PERIODIC_INTEGRATOR = "magnus"   # Floquet with rotors: exponential integrator, copes with
 #                                  the stiff axial and chordwise modes of a wing
+MAC_TIE = 0.02               # MAC this close to the best: choose by the root's distance
 GROWTH_TOLERANCE = 1e-8      # growth below this × max(|p|, 1) counts as neutral (round-off)
 PERIODIC_TOLERANCE = 1e-6    # the same for the periodic system (Floquet integration error)
 
@@ -117,8 +118,9 @@ class ModalAeroelastic:
     damping: np.ndarray
     stiffness: np.ndarray
     strips: StripParts
-    frequencies: np.ndarray | None = None   # start of the p-k branches (rad/s) and their
-    references: np.ndarray | None = None    # shapes (columns); None: the modal diagonal
+    frequencies: np.ndarray | None = None   # start of the p-k branches: still-air roots
+    references: np.ndarray | None = None    # (1/s, rad/s) and their shapes (columns);
+    #                                         None: the modal diagonal (undamped modes)
     quasi_steady: bool = False              # C(k) = 1 instead of Theodorsen's function
 
     @property
@@ -126,11 +128,12 @@ class ModalAeroelastic:
         return self.strips.reference_semichord
 
     def start(self):
-        """(frequencies (rad/s), reference shapes) of the branches at V = 0."""
+        """(frequencies (rad/s), reference shapes, roots or None) of the branches at V = 0."""
         if self.frequencies is not None:
-            return np.array(self.frequencies, dtype=float), list(np.asarray(self.references).T)
+            return (np.abs(np.asarray(self.frequencies).imag), list(np.asarray(self.references).T),
+                    list(np.asarray(self.frequencies, dtype=complex)))
         frequencies = np.sqrt(np.clip(np.diag(self.stiffness) / np.diag(self.mass), 0.0, None))
-        return frequencies, list(np.eye(self.mass.shape[0]).T)
+        return frequencies, list(np.eye(self.mass.shape[0]).T), [None] * len(frequencies)
 
     def aero(self, velocity: float, frequency: float):
         """Complex (M_a, C_a, K_a) at airspeed (m/s) and frequency ω (rad/s)."""
@@ -167,19 +170,34 @@ def _roots(M, C, K):
     return poles.values[upper], poles.shapes[:, upper]
 
 
-def _pk_mode(ae, velocity, frequency, reference_shape):
-    """Converged p-k root continuing ``reference_shape``: (p, shape)."""
+def _pk_mode(ae, velocity, frequency, reference_shape, previous=None):
+    """Converged p-k root continuing ``reference_shape``: (p, shape). Roots whose MAC is
+    within ``MAC_TIE`` of the best (the two real roots of a divergent mode share a shape)
+    are told apart by the distance to ``previous``, the root the branch comes from."""
     p, shape = None, None
     for _ in range(PK_ITERATIONS):
         values, shapes = _roots(*_pk_system(ae, velocity, frequency))
         score = modal.mac(reference_shape[:, None], shapes)[0]
         best = int(np.argmax(score))
+        if previous is not None:
+            best = _tie_break(values, score, best, previous)
         p, shape = values[best], shapes[:, best]
         new = abs(p.imag)
         if abs(new - frequency) <= PK_TOLERANCE * max(new, 1.0):
             break
         frequency = new
     return p, shape
+
+
+def _tie_break(values, score, best, previous):
+    """Among roots with a MAC within ``MAC_TIE`` of the best: the nearest to ``previous``;
+    when a complex branch reaches the real axis (two real roots, a divergence), the least
+    stable of them (the conservative continuation)."""
+    tied = np.flatnonzero(score >= score[best] - MAC_TIE)
+    real = tied[np.abs(values[tied].imag) <= 1e-9 * np.maximum(np.abs(values[tied]), 1.0)]
+    if abs(previous.imag) > 1e-9 * max(abs(previous), 1.0) and real.size > 1:
+        return int(real[np.argmax(values[real].real)])
+    return int(tied[np.argmin(np.abs(values[tied] - previous))])
 
 
 def pk_sweep(ae: ModalAeroelastic, velocities, ae_at=None) -> np.ndarray:
@@ -191,15 +209,16 @@ def pk_sweep(ae: ModalAeroelastic, velocities, ae_at=None) -> np.ndarray:
 def pk_track(ae: ModalAeroelastic, velocities, ae_at=None):
     """p-k roots (len(velocities), m) and their shapes (len(velocities), size, m)."""
     ae_at = ae_at or (lambda velocity: ae)
-    frequencies, references = ae.start()
+    frequencies, references, previous = ae.start()
     roots = np.zeros((len(velocities), len(references)), dtype=complex)
     shapes = np.zeros((len(velocities), len(references[0]), len(references)), dtype=complex)
     for i, velocity in enumerate(velocities):
         system_at = ae_at(float(velocity))
         for j in range(len(references)):
-            p, shape = _pk_mode(system_at, float(velocity), frequencies[j], references[j])
+            p, shape = _pk_mode(system_at, float(velocity), frequencies[j], references[j],
+                                previous[j])
             roots[i, j], shapes[i, :, j] = p, shape
-            frequencies[j], references[j] = abs(p.imag), shape
+            frequencies[j], references[j], previous[j] = abs(p.imag), shape, p
     return roots, shapes
 
 

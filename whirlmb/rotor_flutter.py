@@ -122,11 +122,12 @@ def transformed_system(model, speed: float):
 def ritz_basis(M, C, K, count: int, span: int | None = None):
     """Orthonormal real basis spanning the lowest ``span`` complex modes (default
     ``count``; None and ``full``: the identity, no reduction) of ``M q'' + C q' + K q = 0``:
-    (basis, poles, shapes) of the lowest ``count`` modes, the branches to track."""
+    (basis, poles, shapes) of the lowest ``count`` modes (by |p|; real poles, e.g. a
+    divergent mode, included), the branches to track."""
     poles = modal.poles(M, C, K)
     scale = max(float(np.max(np.abs(poles.values))), 1.0)
-    upper = np.flatnonzero(poles.values.imag > 1e-12 * scale)
-    ordered = upper[np.argsort(np.abs(poles.values[upper].imag))]
+    upper = np.flatnonzero(poles.values.imag >= -1e-12 * scale)
+    ordered = upper[np.argsort(np.abs(poles.values[upper]))]
     chosen = ordered[:count]
     if span == "full":
         return np.eye(M.shape[0]), poles.values[chosen], poles.shapes[:, chosen]
@@ -148,7 +149,7 @@ def rotor_aeroelastic(model, speed: float, modes: int = DEFAULT_MODES,
     U, values, X = ritz_basis(M0, C0, K0, modes, span)
     on = (lambda A: U.T @ A @ U)
     base = ModalAeroelastic(on(M), on(C0), on(K0), strips.projected(U),   # + apparent mass
-                            np.abs(values.imag), U.T @ X, quasi_steady)
+                            values, U.T @ X, quasi_steady)
     stationary = S @ U
     return RotorAeroelastic(model, float(speed), base, stationary, transform,
                             propeller_terms(model, 0.0, speed, stationary))
