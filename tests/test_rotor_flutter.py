@@ -143,6 +143,11 @@ def test_quasi_steady_coleman_matches_floquet():
 
     coarse, fine = error(512), error(2048)
     assert fine < 1e-3 and fine < coarse / 10, f"{coarse} → {fine}"
+    # the p-k machinery on the unreduced Coleman system with C = 1 (one iteration): the
+    # same exponents as the direct eigenvalues
+    sweep = rotor_sweep(model, [velocity], speed, modes=6, quasi_steady=True, span="full")
+    for p in sweep.roots[0]:
+        assert np.min(np.abs(exponents - p)) < 1e-9 * abs(p)
 
 
 # --- Reed's rigid propeller: propeller terms and whirl direction -----------------------------------

@@ -52,12 +52,9 @@ class RotorAeroelastic:
 
     def at(self, velocity: float) -> ModalAeroelastic:
         """The p-k system at airspeed ``velocity`` (m/s): the propeller terms at V."""
-        C, K = self._propellers(velocity)
+        C, K = propeller_terms(self.model, velocity, self.speed, self.stationary)
         return replace(self.base, damping=self.base.damping + C - self.propeller_rest[0],
                        stiffness=self.base.stiffness + K - self.propeller_rest[1])
-
-    def _propellers(self, velocity):
-        return propeller_terms(self.model, velocity, self.speed, self.stationary)
 
 
 def propeller_terms(model, velocity, speed, basis):
@@ -191,9 +188,8 @@ def rotor_sweep(model, velocities, speed: float, modes: int = DEFAULT_MODES,
 
 
 def run_rotor_pk(model, velocities, speed: float, modes: int = DEFAULT_MODES,
-                 refine: bool = True, progress=None) -> FlutterResult:
+                 refine: bool = True) -> FlutterResult:
     """p-k with Theodorsen strips on the Coleman system (see the module docstring)."""
-    del progress                 # one system per rotor speed: nothing slow to report
     sweep = rotor_sweep(model, velocities, speed, modes, refine)
     points = tuple(FlutterPoint(float(v), r) for v, r in zip(sweep.velocities, sweep.roots))
     return FlutterResult(model.name, "pk", points, sweep.flutter_speed, sweep.flutter_frequency,
