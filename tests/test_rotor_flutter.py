@@ -150,7 +150,7 @@ def test_quasi_steady_coleman_matches_floquet():
         assert np.min(np.abs(exponents - p)) < 1e-9 * abs(p)
 
 
-# --- Reed's rigid propeller: propeller terms and whirl direction -----------------------------------
+# --- Reed's rigid propeller: propeller terms and whirl direction ------------------------------
 def test_rigid_propeller_against_the_equations_level_model():
     """The FE twin of Reed's rigid propeller (point-mass rotor: time-invariant, no strips)
     through the rotor p-k path: tilt eigenvalues and whirl direction of the equations-level

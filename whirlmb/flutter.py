@@ -236,12 +236,13 @@ def _branch_shape(ae_at, velocity, root):
     return shapes[:, int(np.argmin(np.abs(values - root)))]
 
 
-def first_crossing(ae_at, velocities, roots, refine: bool):
-    """(speed, frequency) of the lowest zero up-crossing of any branch's growth;
-    ``ae_at(velocity)`` the p-k system at an airspeed (used by the refinement)."""
+def first_crossing(ae_at, velocities, roots, refine: bool, tolerance: float = GROWTH_TOLERANCE):
+    """(speed, frequency) of the lowest zero up-crossing of any branch's growth, growth
+    below ``tolerance`` × max(|p|, 1) counting as neutral (round-off); ``ae_at(velocity)``
+    the p-k system at an airspeed (used by the refinement)."""
     best = None
     growth = roots.real
-    neutral = GROWTH_TOLERANCE * np.maximum(np.abs(roots), 1.0)
+    neutral = tolerance * np.maximum(np.abs(roots), 1.0)
     for j in range(roots.shape[1]):
         for i in range(len(velocities) - 1):
             if growth[i, j] <= neutral[i, j] and growth[i + 1, j] > neutral[i + 1, j]:

@@ -29,8 +29,8 @@ from fem import modal, system
 from fem.assembly import DOFS_PER_NODE, StructureError
 from whirlmb.aero.strips import StripParts, strip_parts
 from whirlmb.errors import ModelError
-from whirlmb.flutter import (DEFAULT_MODES, FlutterPoint, FlutterResult, ModalAeroelastic,
-                             first_crossing, pk_track)
+from whirlmb.flutter import (DEFAULT_MODES, PERIODIC_TOLERANCE, FlutterPoint, FlutterResult,
+                             ModalAeroelastic, first_crossing, pk_track)
 
 RANK_TOLERANCE = 1e-10       # singular values of [Re X, Im X] below this × the largest: dropped
 
@@ -182,7 +182,9 @@ def rotor_sweep(model, velocities, speed: float, modes: int = DEFAULT_MODES,
     rae = rotor_aeroelastic(model, speed, modes, quasi_steady, span)
     velocities = np.asarray(velocities, dtype=float)
     roots, shapes = pk_track(rae.base, velocities, rae.at)
-    crossing = first_crossing(rae.at, velocities, roots, refine)
+    # neutral band: the round-off of the still-air eigenvectors of the stiff coupled system
+    # (≈ 1e-7 relative on wing-propeller.toml), as for the periodic path
+    crossing = first_crossing(rae.at, velocities, roots, refine, PERIODIC_TOLERANCE)
     stationary = np.einsum("dr,vrm->vdm", rae.stationary, shapes)
     return RotorSweep(rae, velocities, roots, stationary, *crossing)
 
