@@ -219,6 +219,12 @@ def test_wing_propeller_map_on_a_coarse_grid(tmp_path):
     assert payload["speeds"] == [400.0, 600.0] and len(payload["flutter_speed"]) == 2
     figure = result.plot(tmp_path / "map.png")
     assert (tmp_path / "map.png").exists() and figure is not None
+    # one rotor speed: growth against airspeed; Goland + negligible rotor: its p-k boundary
+    single = run_flutter_map(goland_rotor(elements=5), [120.0, 150.0], [30.0], modes=4)
+    np.testing.assert_allclose(single.flutter_speed[0], 137.64, rtol=1e-3,
+                               err_msg="bare Goland p-k with 5 elements (docs/aerodynamics.md)")
+    single.plot(tmp_path / "single.png")
+    assert (tmp_path / "single.png").exists()
 
 
 def test_bad_requests():
