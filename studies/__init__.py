@@ -22,6 +22,8 @@ STUDIES = {
     "ground-resonance": "studies.ground_resonance",
     "rotating-shaft": "studies.rotating_shaft",
     "wing-propeller": "studies.wing_propeller",
+    "whirl-flutter": "studies.whirl_flutter",
+    "goland": "studies.goland",
 }
 
 
