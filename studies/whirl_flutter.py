@@ -30,6 +30,7 @@ from fem import modal, system
 from studies import MODELS
 from studies.common import pyplot, run, save, table
 from whirlmb.aero import aero_terms
+from whirlmb.rotor_flutter import run_flutter_map
 from whirlmb.aero.propeller import BladeGeometry, body_axes, propeller_matrices
 from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
                                 flutter_speed, match_poles, plot_stability_map,
@@ -75,6 +76,7 @@ class WhirlFlutterResult:
     excluded: tuple           # (Ω, [(V, growth, frequency)]) of strips+propeller above LOW_BAND
     wing_flutter: dict        # (map name, Ω) → (flutter airspeed, frequency, whirl) or None
     geometry_check: tuple     # windmilling V_f (m/s) at 34°, ζ = 0.01: strip theory, Fig. 5 table
+    theodorsen_map: object = None   # whirlmb.rotor_flutter.FlutterMap (p-k, Theodorsen strips)
     seconds: dict = field(default_factory=dict)
 
 
@@ -244,8 +246,14 @@ def compute(quick: bool = False) -> WhirlFlutterResult:
     speeds = np.array([500.0]) if quick else np.array([400.0, 500.0, 600.0])
     maps, periodicity, fast_error, penalty, excluded, refined = wing_maps(velocities, speeds)
     clock["wing-propeller"] = time.perf_counter() - start - clock["rigid propeller"]
+    pk_map = run_flutter_map(wing_model(),
+                             np.linspace(5.0, 150.0, 8 if quick else 30),
+                             np.array([500.0]) if quick else np.linspace(400.0, 600.0, 9))
+    clock["wing-propeller p-k"] = (time.perf_counter() - start - clock["rigid propeller"]
+                                   - clock["wing-propeller"])
     return WhirlFlutterResult(boundary, whirl, needed, fe, fq, reed_map, maps, periodicity,
-                              fast_error, penalty, excluded, refined, geometry_check, clock)
+                              fast_error, penalty, excluded, refined, geometry_check, pk_map,
+                              clock)
 
 
 # --- figures ------------------------------------------------------------------------------
@@ -293,6 +301,10 @@ def figures(result: WhirlFlutterResult, out) -> dict:
                                   f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)",
                                   points=onsets)
         names[key] = path.name
+    if result.theodorsen_map is not None:
+        names["theodorsen_map"] = save(result.theodorsen_map.plot(
+            title="wing–propeller, Theodorsen strips + propeller (p-k on the Coleman system)"),
+            out / "whirl-wing-theodorsen-pk.png")
     return names
 
 
@@ -371,7 +383,34 @@ def report(result: WhirlFlutterResult, figures) -> str:
         "airspeed for every rotor speed: wing bending–torsion flutter of the quasi-steady strips.",
         *(f"![{k}]({v})" for k, v in figures.items() if k in result.wing_maps),
         _excluded_text(result),
+        *_theodorsen_text(result, figures),
     ])
+
+
+def _theodorsen_text(result: WhirlFlutterResult, figures) -> list[str]:
+    m = result.theodorsen_map
+    if m is None:
+        return []
+    rows = [(f"{s:g}", _fmt(v), "—" if not np.isfinite(f) else f"{f:.1f}",
+             f"{np.max(g):.3g} at {m.velocities[int(np.argmax(g))]:g} m/s")
+            for s, v, f, g in zip(m.speeds, m.flutter_speed, m.flutter_frequency, m.growth)]
+    return [
+        "## 3. Wing–propeller with unsteady (Theodorsen) strips: p-k on the Coleman system",
+        "The quasi-steady strips above are not to be trusted on this wing (elastic axis at mid "
+        "chord: no quasi-steady pitch damping). The p-k method with Theodorsen's C(k) on the "
+        "exact Coleman system (`whirlmb.rotor_flutter.run_flutter_map`, "
+        "`docs/aerodynamics.md`), propeller derivatives from its blade geometry:",
+        table(["Ω (rad/s)", "first instability V (m/s)", "its frequency (rad/s)",
+               "largest growth on the grid (1/s)"], rows),
+        f"![p-k map]({figures['theodorsen_map']})",
+        "No whirl flutter (oscillating, forward or backward) in 5–150 m/s. The first "
+        "instability is a divergence (frequency 0) of the lowest, backward-whirling nacelle "
+        "tilt mode, whose frequency falls to zero with airspeed; without the propeller "
+        "aerodynamics it is the wing's own torsional divergence at 122.6 m/s (analytic "
+        "122.58), and the propeller terms bring it down as the rotor speeds up. The "
+        "quasi-steady map's wing flutter near 91 m/s and its high-frequency torsion "
+        "instability are both artefacts of C(k) = 1.",
+    ]
 
 
 def _excluded_text(result: WhirlFlutterResult) -> str:
