@@ -169,12 +169,20 @@ def _matrix(R) -> list:
 # --------------------------------------------------------------------------- handles
 @dataclass
 class StationaryNode:
-    """A stationary node with free translations (model axes), as an Exudyn ``NodePoint``."""
+    """A stationary node: an Exudyn ``NodePoint`` (rotations supported, not on a beam) or a
+    ``NodeRigidBodyRxyz`` (free rotations, or a node of a stationary beam)."""
     name: str
     node: int
     position: np.ndarray                   # model axes (m)
     free: tuple[int, ...]                  # model translation indices that are free
     mass: np.ndarray                       # (3,) effective mass per model direction (kg)
+    rotations: tuple[int, ...] = ()        # model rotation indices that are free
+    frame: np.ndarray | None = None        # rigid node: reference rotation (Exudyn axes)
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros(3))   # model axes (kg m²)
+
+    @property
+    def rigid(self) -> bool:
+        return self.frame is not None
 
 
 @dataclass
@@ -187,6 +195,7 @@ class Drive:
     hub_position: np.ndarray               # model axes (m)
     R0: np.ndarray                         # Exudyn axes: R_drive(t) = R0 Rz(Ωt)
     axis: np.ndarray                       # spin axis, model axes
+    frame_node: int | None = None          # full coupling: the hub frame node (tilts)
 
 
 @dataclass
@@ -238,6 +247,7 @@ class ExudynSystem:
     flexible_blades: list[FlexibleBlade]
     springs: list[tuple]                   # (node a, node b or None, k (3,), model axes)
     hinge_springs: list[tuple]             # (blade handle, axis index, k)
+    rotational_springs: list = field(default_factory=list)   # (node a, node b, k (3,), c)
     sensors: dict = field(default_factory=dict)
     perturbation: dict = field(default_factory=dict)
     exudyn_version: str = ""
@@ -270,8 +280,6 @@ def check_supported(model) -> None:
         _unsupported(model, "aero", "aerodynamic loads")
     if model.damping is not None:
         _unsupported(model, "damping", "modal damping (use discrete dampers)")
-    if model.beams:
-        _unsupported(model, "beams", "stationary beams (wing or support flexibility)")
     if model.rigid:
         _unsupported(model, "rigid", "stationary rigid links")
     if not model.rotors:
@@ -279,19 +287,14 @@ def check_supported(model) -> None:
     if len({r.speed for r in model.rotors}) > 1:
         _unsupported(model, "rotors", "rotors at different nominal speeds")
     fixed = _fixed_dofs(model)
-    for name in model.nodes:
-        free_rotations = [d for d in ("rx", "ry", "rz") if d not in fixed[name]]
-        if free_rotations:
-            _unsupported(model, f"nodes.{name}",
-                         f"free rotations {free_rotations} of a stationary node (a tilting hub "
-                         "— full coupling with hub rotations — or a flexible support)")
+    for b in model.beams:
+        if any(model.sections[b.section].cg_offset):
+            _unsupported(model, f"sections.{b.section}.cg_offset",
+                         "a beam section with a mass-centre offset")
     _check_massless(model, fixed)
     for ri, rotor in enumerate(model.rotors):
         key = f"rotors[{ri + 1}]"
-        hub_fixed = fixed[rotor.hub] >= set(DOFS[:3])
         if rotor.beams:
-            if not hub_fixed:
-                _unsupported(model, f"{key}.hub", "flexible blades on a moving hub")
             if rotor.rigid:
                 _unsupported(model, f"{key}.rigid", "rigid links inside a flexible blade")
             for b in rotor.beams:
@@ -310,17 +313,34 @@ def check_supported(model) -> None:
 
 def _check_massless(model, fixed):
     mass = {n: np.zeros(3) for n in model.nodes}
+    inertia = {n: np.zeros(3) for n in model.nodes}
     for m in model.masses:
         mass[m.node] += np.asarray(m.mass)
+        inertia[m.node] += np.asarray(m.inertia)
+    on_beams = beam_nodes(model)
+    full_hubs = {r.hub for r in model.rotors if r.coupling == "full"}
     hubs = {r.hub for r in model.rotors}
     for name in model.nodes:
-        if name in hubs:
-            continue
-        for j in range(3):
-            if DOFS[j] not in fixed[name] and mass[name][j] == 0.0:
+        if name in on_beams:
+            continue                    # the beam's consistent mass holds every DOF
+        for j in range(6):
+            if DOFS[j] in fixed[name]:
+                continue
+            if (name in hubs and j < 3) or (name in full_hubs and j >= 3):
+                continue                # the rotor carries the hub's inertia
+            if (mass[name] if j < 3 else inertia[name])[j % 3] == 0.0:
                 _unsupported(model, f"nodes.{name}",
                              f"free DOF '{DOFS[j]}' without mass (a massless, statically "
                              "condensed coordinate)")
+
+
+def beam_nodes(model) -> set:
+    """Names of the stationary nodes on a stationary beam (ends and interior nodes)."""
+    if not model.beams:
+        return set()
+    comp = fem_system.stationary_component(model)
+    e = comp.elements
+    return {comp.node_names[n] for n in np.concatenate([e.node1, e.node2])}
 
 
 def _fixed_dofs(model) -> dict[str, set]:
@@ -349,6 +369,7 @@ class _Builder:
         self.rigid: list[RigidBlade] = []
         self.flexible: list[FlexibleBlade] = []
         self.springs = []
+        self.rotational_springs = []
         self.hinge_springs = []
 
     # -- helpers
@@ -372,30 +393,150 @@ class _Builder:
         model, mbs = self.model, self.mbs
         fixed = _fixed_dofs(model)
         mass = {n: np.zeros(3) for n in model.nodes}
+        inertia = {n: np.zeros(3) for n in model.nodes}
         for m in model.masses:
             mass[m.node] += np.asarray(m.mass, dtype=float)
-        for name, position in model.nodes.items():
-            free = tuple(j for j in range(3) if DOFS[j] not in fixed[name])
-            if not free:
+            inertia[m.node] += np.asarray(m.inertia, dtype=float)
+        comp = fem_system.stationary_component(model) if model.beams else None
+        frames = self._stationary_frames(comp) if comp is not None else {}
+        positions = dict(model.nodes)
+        if comp is not None:
+            positions.update(zip(comp.node_names, comp.positions))
+        for name, position in positions.items():
+            dofs = fixed.get(name, set())
+            free = tuple(j for j in range(3) if DOFS[j] not in dofs)
+            rotations = tuple(j for j in range(3) if DOFS[3 + j] not in dofs)
+            m = mass.get(name, np.zeros(3))
+            J = inertia.get(name, np.zeros(3))
+            if name in frames or rotations:
+                node = self.rigid_stationary_node(name, position, frames.get(name, np.eye(3)),
+                                                  free, rotations, m, J)
+            elif free:
+                node = self.point_stationary_node(position, free, m)
+            else:
                 continue
-            node = mbs.AddNode(items.NodePoint(referenceCoordinates=self.exu(position)))
-            M = self.P @ np.diag(mass[name]) @ self.P.T
-            mbs.AddObject(items.ObjectGenericODE2(
-                nodeNumbers=[node], massMatrix=M, stiffnessMatrix=np.zeros((3, 3)),
-                dampingMatrix=np.zeros((3, 3))))
-            for j in range(3):
-                if j not in free:
-                    self.fix(self.coordinate_marker(node, int(np.flatnonzero(self.P[:, j])[0])))
-            self.stationary[name] = StationaryNode(name, node, np.asarray(position, float), free,
-                                                   mass[name])
+            self.stationary[name] = StationaryNode(
+                name, node, np.asarray(position, float), free, m, rotations,
+                frames.get(name, np.eye(3)) if (name in frames or rotations) else None, J)
+        if comp is not None:
+            self.build_stationary_beams(comp, frames)
         for s in model.springs:
-            k, c = np.asarray(s.k[:3], float), np.asarray(s.c[:3], float)
-            if not (np.any(k) or np.any(c)):
-                continue              # rotational springs on supported rotations: no effect
-            a = self.position_marker(s.node_a)          # None: a fully supported node
-            b = None if s.node_b is None else self.position_marker(s.node_b)
-            if a is None and b is None:
-                continue                                # ground to ground
+            self.add_spring(s)
+
+    def point_stationary_node(self, position, free, mass) -> int:
+        mbs = self.mbs
+        node = mbs.AddNode(items.NodePoint(referenceCoordinates=self.exu(position)))
+        M = self.P @ np.diag(mass) @ self.P.T
+        mbs.AddObject(items.ObjectGenericODE2(
+            nodeNumbers=[node], massMatrix=M, stiffnessMatrix=np.zeros((3, 3)),
+            dampingMatrix=np.zeros((3, 3))))
+        for j in range(3):
+            if j not in free:
+                self.fix(self.coordinate_marker(node, self.exu_index(j)))
+        return node
+
+    def rigid_stationary_node(self, name, position, frame, free, rotations, mass, inertia):
+        """A ``NodeRigidBodyRxyz`` with reference rotation ``frame`` (Exudyn axes): the
+        translational masses as an ``ObjectGenericODE2`` (direction-dependent exactly), the
+        rotary inertia (model axes) as a rigid body of zero mass; supports as coordinate
+        constraints (a partly supported rotation needs node axes = global axes)."""
+        mbs = self.mbs
+        node = mbs.AddNode(items.NodeRigidBodyRxyz(
+            referenceCoordinates=self.exu(position) + tait_bryan(frame)))
+        if np.any(mass):
+            M = np.zeros((6, 6))
+            M[:3, :3] = self.P @ np.diag(mass) @ self.P.T
+            mbs.AddObject(items.ObjectGenericODE2(
+                nodeNumbers=[node], massMatrix=M, stiffnessMatrix=np.zeros((6, 6)),
+                dampingMatrix=np.zeros((6, 6))))
+        J = frame.T @ self.P @ np.diag(inertia) @ self.P.T @ frame
+        mbs.AddObject(items.ObjectRigidBody(
+            nodeNumber=node, mass=0.0, inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2],
+                                                J[0, 1]]))
+        for j in range(3):
+            if j not in free:
+                self.fix(self.coordinate_marker(node, self.exu_index(j)))
+        if len(rotations) == 0:
+            for c in range(3, 6):
+                self.fix(self.coordinate_marker(node, c))
+        elif len(rotations) < 3:
+            if not np.allclose(frame, np.eye(3), atol=1e-12):
+                _unsupported(self.model, f"nodes.{name}", "a partly supported rotation of a "
+                             "node whose beam axes are not the global axes")
+            for j in range(3):
+                if j not in rotations:
+                    self.fix(self.coordinate_marker(node, 3 + self.exu_index(j)))
+        return node
+
+    def exu_index(self, j: int) -> int:
+        """Exudyn axis index of model axis ``j``."""
+        return int(np.flatnonzero(self.P[:, j])[0])
+
+    def _stationary_frames(self, comp) -> dict:
+        """Reference rotation (Exudyn axes) of every stationary beam node: the element frame
+        (beam axis = node x) turned about the beam axis, in 15° steps, to the turn with the
+        largest Tait–Bryan margin (ties: the smallest rotation)."""
+        e = comp.elements
+        frames = {}
+        for i in range(e.count):
+            for n in (e.node1[i], e.node2[i]):
+                name = comp.node_names[n]
+                if name in frames:
+                    if not np.allclose(frames[name], e.frames[i], atol=1e-9):
+                        _unsupported(self.model, "beams", "a kink or a change of section axes "
+                                     f"at node '{name}'")
+                    continue
+                frames[name] = e.frames[i]
+        out = {}
+        for name, F in frames.items():
+            best = None
+            for alpha in np.radians(np.arange(0.0, 360.0, 15.0)):
+                R = self.P @ (rot_x(alpha).T @ F).T
+                margin = float(np.sqrt(max(0.0, 1.0 - R[0, 2] ** 2)))
+                score = round(margin, 6) - 1e-3 * float(np.linalg.norm(rotation_vector(R)))
+                if best is None or score > best[0]:
+                    best = (score, R, alpha)
+            out[name] = best[1]
+        return out
+
+    def build_stationary_beams(self, comp, frames):
+        """The stationary beams as ``ObjectBeamGeometricallyExact`` on the rigid nodes."""
+        e = comp.elements
+        sections = [self.model.sections[b.section] for b in self.model.beams
+                    for _ in range(b.elements)]
+        for i in range(e.count):
+            a, b = comp.node_names[e.node1[i]], comp.node_names[e.node2[i]]
+            # rows: node axes in section axes (the turn about the beam axis)
+            turn = (self.P.T @ frames[a]).T @ e.frames[i].T
+            self.add_beam_element(e, i, sections[i], turn[1:, 1:],
+                                  self.stationary[a].node, self.stationary[b].node)
+
+    def add_beam_element(self, e, i, section, T, node1, node2):
+        """One geometrically exact beam element of the FE element ``i`` of ``e``; ``T``
+        (2×2): node (y, z) axes in terms of the section axes."""
+        shear = self.shear_factor * section.material.G * section.A
+        stiffness = np.diag([e.EA[i], shear, shear, e.GJ[i], 0.0, 0.0])
+        stiffness[4:, 4:] = T @ np.diag([e.EIy[i], e.EIz[i]]) @ T.T
+        density = e.mass_per_length[i] / section.A
+        inertia = np.diag([e.torsional_inertia[i], 0.0, 0.0])
+        inertia[1:, 1:] = T @ np.diag([density * section.Iy, density * section.Iz]) @ T.T
+        stiffness, inertia = _clean(stiffness), _clean(inertia)
+        data = exu.BeamSection()
+        data.stiffnessMatrix = stiffness
+        data.massPerLength = float(e.mass_per_length[i])
+        data.inertia = inertia
+        self.mbs.AddObject(items.ObjectBeamGeometricallyExact(
+            nodeNumbers=[node1, node2], length=float(e.length[i]), sectionData=data))
+
+    def add_spring(self, s):
+        """A spring/damper to ground or between two nodes: translations as a Cartesian
+        spring-damper, rotations (on rigid nodes) as a rigid-body spring-damper whose
+        rotational stiffness acts about the global axes."""
+        model, mbs = self.model, self.mbs
+        k, c = np.asarray(s.k[:3], float), np.asarray(s.c[:3], float)
+        a = self.position_marker(s.node_a)          # None: a fully supported node
+        b = None if s.node_b is None else self.position_marker(s.node_b)
+        if (np.any(k) or np.any(c)) and not (a is None and b is None):
             if a is None:
                 a = self.ground_marker(model.nodes[s.node_a])
             if b is None:
@@ -406,6 +547,29 @@ class _Builder:
                 markerNumbers=[b, a], stiffness=self.exu(k), damping=self.exu(c),
                 offset=self.exu(rest)))
             self.springs.append((s.node_a, s.node_b, k, c))
+        kr, cr = np.asarray(s.k[3:], float), np.asarray(s.c[3:], float)
+        if not (np.any(kr) or np.any(cr)):
+            return
+        ends = [self.stationary.get(n) if n else None for n in (s.node_a, s.node_b)]
+        ends = [h if h is not None and h.rigid else None for h in ends]
+        if ends[0] is None and ends[1] is None:
+            return                          # rotational spring on supported rotations
+        markers, rotations = [], []
+        for name, h in zip((s.node_b or s.node_a, s.node_a), (ends[1], ends[0])):
+            if h is None:
+                markers.append(mbs.AddMarker(items.MarkerBodyRigid(
+                    bodyNumber=self.ground, localPosition=self.exu(model.nodes[name]))))
+                rotations.append(np.eye(3))
+            else:
+                markers.append(mbs.AddMarker(items.MarkerNodeRigid(nodeNumber=h.node)))
+                rotations.append(h.frame.T)
+        K6, C6 = np.zeros((6, 6)), np.zeros((6, 6))
+        K6[3:, 3:] = self.P @ np.diag(kr) @ self.P.T
+        C6[3:, 3:] = self.P @ np.diag(cr) @ self.P.T
+        mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=markers, stiffness=K6, damping=C6,
+            rotationMarker0=_matrix(rotations[0]), rotationMarker1=_matrix(rotations[1])))
+        self.rotational_springs.append((s.node_a, s.node_b, kr, cr))
 
     def position_marker(self, name: str):
         if name not in self.stationary:
@@ -425,6 +589,33 @@ class _Builder:
             initialVelocities=[0.0] * 5 + [speed]))
         body = mbs.AddObject(items.ObjectRigidBody(nodeNumber=node, mass=0.0, inertia=[0.0] * 6))
         hub = self.stationary.get(rotor.hub)
+        frame_node = None
+        if rotor.coupling == "full" and hub is not None and hub.rotations:
+            frame_node = self.hub_frame(hub, R0, a, b)
+            for c in range(5):
+                mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[
+                    self.coordinate_marker(frame_node, c), self.coordinate_marker(node, c)]))
+            mbs.AddObject(items.ObjectConnectorCoordinate(
+                markerNumbers=[self.coordinate_marker(frame_node, 5),
+                               self.coordinate_marker(node, 5)],
+                offsetUserFunction=lambda mbs, t, itemNumber, offset: speed * t,
+                offsetUserFunction_t=lambda mbs, t, itemNumber, offset: speed))
+        else:
+            self.partial_drive(node, hub, speed)
+        drive = Drive(ri, node, body, rotor.hub, hub_position, R0, axis_model, frame_node)
+        self.drives.append(drive)
+        self._check_gimbal(R0, np.eye(3), f"rotors[{ri + 1}].axis")
+        if rotor.beams:
+            for k in range(rotor.blades):
+                self.build_flexible_blade(drive, k)
+        else:
+            for k in range(rotor.blades):
+                self.build_rigid_blade(drive, k)
+
+    def partial_drive(self, node: int, hub, speed: float):
+        """Drive translations = the hub node's (fixed where the hub is supported), Tait–Bryan
+        angles ``(a, b, Ωt)``: the frame translates with the hub and does not tilt."""
+        mbs = self.mbs
         for c in range(3):
             drive = self.coordinate_marker(node, c)
             j = int(np.flatnonzero(self.P[c])[0])          # model translation of Exudyn c
@@ -439,15 +630,23 @@ class _Builder:
             markerNumbers=[self.ground_coordinate, self.coordinate_marker(node, 5)],
             offsetUserFunction=lambda mbs, t, itemNumber, offset: speed * t,
             offsetUserFunction_t=lambda mbs, t, itemNumber, offset: speed))
-        drive = Drive(ri, node, body, rotor.hub, hub_position, R0, axis_model)
-        self.drives.append(drive)
-        self._check_gimbal(R0, np.eye(3), f"rotors[{ri + 1}].axis")
-        if rotor.beams:
-            for k in range(rotor.blades):
-                self.build_flexible_blade(drive, k)
-        else:
-            for k in range(rotor.blades):
-                self.build_rigid_blade(drive, k)
+
+    def hub_frame(self, hub: StationaryNode, R0, a: float, b: float) -> int:
+        """Full coupling: a massless rigid-body node glued to the hub node (a generic joint
+        locking all six relative coordinates), reference angles ``(a, b, 0)``. Its frame is
+        the tilting hub frame ``R_H``; the drive's angles are then the hub frame's plus
+        ``(0, 0, Ωt)`` — exactly ``R_drive = R_H Rz(Ωt)`` for Tait–Bryan ``xyz`` angles, so
+        linear coordinate constraints prescribe the spin *relative* to the tilting hub."""
+        mbs = self.mbs
+        node = mbs.AddNode(items.NodeRigidBodyRxyz(
+            referenceCoordinates=self.exu(hub.position) + [a, b, 0.0]))
+        mbs.AddObject(items.ObjectRigidBody(nodeNumber=node, mass=0.0, inertia=[0.0] * 6))
+        mbs.AddObject(items.ObjectJointGeneric(
+            markerNumbers=[mbs.AddMarker(items.MarkerNodeRigid(nodeNumber=hub.node)),
+                           mbs.AddMarker(items.MarkerNodeRigid(nodeNumber=node))],
+            constrainedAxes=[1] * 6, rotationMarker0=_matrix(hub.frame.T @ R0),
+            rotationMarker1=_matrix(np.eye(3))))
+        return node
 
     def _section_turn(self, drive: Drive, psi: float, D, frames, key) -> np.ndarray:
         """``Rx(α)ᵀ`` (rows: node axes in section axes), α in 15° steps: among the turns
@@ -606,21 +805,7 @@ class _Builder:
                 referenceCoordinates=self.exu(position) + tait_bryan(R_ref))))
         sections = [self.model.sections[b.section] for b in rotor.beams for _ in range(b.elements)]
         for i in range(e.count):
-            sec = sections[i]
-            shear = self.shear_factor * sec.material.G * sec.A
-            stiffness = np.diag([e.EA[i], shear, shear, e.GJ[i], 0.0, 0.0])
-            stiffness[4:, 4:] = T @ np.diag([e.EIy[i], e.EIz[i]]) @ T.T
-            density = e.mass_per_length[i] / sec.A
-            inertia = np.diag([e.torsional_inertia[i], 0.0, 0.0])
-            inertia[1:, 1:] = T @ np.diag([density * sec.Iy, density * sec.Iz]) @ T.T
-            stiffness, inertia = _clean(stiffness), _clean(inertia)
-            data = exu.BeamSection()
-            data.stiffnessMatrix = stiffness
-            data.massPerLength = float(e.mass_per_length[i])
-            data.inertia = inertia
-            mbs.AddObject(items.ObjectBeamGeometricallyExact(
-                nodeNumbers=[nodes[e.node1[i]], nodes[e.node2[i]]], length=float(e.length[i]),
-                sectionData=data))
+            self.add_beam_element(e, i, sections[i], T, nodes[e.node1[i]], nodes[e.node2[i]])
         for m in rotor.masses:
             n = comp.index(m.node)
             J = frames[n] @ np.diag(m.inertia) @ frames[n].T
@@ -652,7 +837,8 @@ def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0) 
     for ri in range(len(model.rotors)):
         b.build_rotor(ri)
     out = ExudynSystem(b.SC, b.mbs, model, float(speed), b.P, b.stationary, b.drives, b.rigid,
-                       b.flexible, b.springs, b.hinge_springs, exudyn_version=_exudyn.version())
+                       b.flexible, b.springs, b.hinge_springs, b.rotational_springs,
+                       exudyn_version=_exudyn.version())
     states = steady_state(out)
     apply_perturbation(out, states, dict(perturbation or {}))
     set_initial_state(out, states)
@@ -679,10 +865,17 @@ def steady_state(system: ExudynSystem) -> dict[int, _NodeState]:
     P, speed, model = system.P, system.speed, system.model
     states: dict[int, _NodeState] = {}
     for s in system.stationary.values():
-        states[s.node] = _NodeState("point", np.zeros(3), np.zeros(3))
+        if s.rigid:
+            states[s.node] = _NodeState("rxyz", np.zeros(3), np.zeros(3), s.frame, s.frame,
+                                        np.zeros(3))
+        else:
+            states[s.node] = _NodeState("point", np.zeros(3), np.zeros(3))
     for d in system.drives:
         omega = speed * (P @ d.axis)
         states[d.node] = _NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0, omega)
+        if d.frame_node is not None:
+            states[d.frame_node] = _NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0,
+                                              np.zeros(3))
     for b in system.rigid_blades:
         d = system.drive(b.rotor)
         omega = speed * (P @ d.axis)
@@ -715,11 +908,12 @@ def rotation_matrix(vector) -> np.ndarray:
 
 
 def centrifugal_deflection(model, rotor: int, blade: int, speed: float) -> dict[str, float]:
-    """The FE blade's rotating steady state ``(K − Ω² K₁) q₀ = Ω² f₁`` by label (m, rad)."""
-    rs = fem_system.fixed_hub_system(model, rotor, blade)
-    K = rs.stiffness - speed ** 2 * rs.softening
-    q0 = np.linalg.lstsq(K, speed ** 2 * np.asarray(rs.centrifugal).ravel(), rcond=1e-12)[0]
-    return dict(zip(rs.labels, q0))
+    """The FE blade's rotating steady state ``(K − Ω² K₁) q₀ = Ω² f₁`` by label (m, rad),
+    in the hub frame (the steady state of a moving hub too: the hub at rest)."""
+    b = fem_system.blade_model(model, rotor, blade)      # hub frame; the hub at rest
+    K = b.stiffness - speed ** 2 * b.softening
+    q0 = np.linalg.lstsq(K, speed ** 2 * np.asarray(b.centrifugal).ravel(), rcond=1e-12)[0]
+    return dict(zip(b.labels, q0))
 
 
 _BLADE_LABEL = re.compile(r"^(?P<rotor>[^\[\]]+)\[(?P<blade>\d+)\]\.(?P<node>.+)\.(?P<dof>[a-z]+)$")
@@ -765,16 +959,12 @@ def apply_perturbation(system: ExudynSystem, states: dict, perturbation: dict) -
             _, name, dof = parsed
             s = system.stationary.get(name)
             j = DOFS.index(dof)
-            if s is None or j >= 3 or j not in s.free:
+            if s is None or (j < 3 and j not in s.free) or (j >= 3 and j - 3 not in s.rotations):
                 raise ValueError(f"perturbation {label!r}: not a free stationary DOF")
-            dv = value * P[:, j]
-            states[s.node].velocity = states[s.node].velocity + dv
-            for d in system.drives:
-                if d.hub != name:
-                    continue
-                states[d.node].velocity = states[d.node].velocity + dv
-                for n in system.rotor_nodes(d.rotor):
-                    states[n].velocity = states[n].velocity + dv
+            if j < 3:
+                _move_stationary(system, states, s, value * P[:, j], np.zeros(3))
+            else:
+                _move_stationary(system, states, s, np.zeros(3), value * P[:, j - 3])
             continue
         _, rotor, blade, node, dof = parsed
         b = blade_handle(system, rotor, blade, node)
@@ -793,6 +983,28 @@ def apply_perturbation(system: ExudynSystem, states: dict, perturbation: dict) -
             states[n].velocity = states[n].velocity + value * direction
         else:
             states[n].angular_velocity = states[n].angular_velocity + value * direction
+
+
+def _move_stationary(system: ExudynSystem, states: dict, s: StationaryNode, dv, dw) -> None:
+    """Velocity ``dv`` and angular velocity ``dw`` (Exudyn axes) of a stationary node, and
+    the same rigid motion of every rotor on it: translations for every coupling, the hub's
+    rotation (about the hub) only where the rotor frame tilts with it (full coupling)."""
+    state = states[s.node]
+    state.velocity = state.velocity + dv
+    if state.kind == "rxyz":
+        state.angular_velocity = state.angular_velocity + dw
+    hub = system.P @ s.position
+    for d in system.drives:
+        if d.hub != s.name:
+            continue
+        w = dw if d.frame_node is not None else np.zeros(3)
+        nodes = [d.node] + ([d.frame_node] if d.frame_node is not None else [])
+        for n in nodes + system.rotor_nodes(d.rotor):
+            ns = states[n]
+            reference = np.asarray(system.mbs.GetNodeParameter(n, "referenceCoordinates")[:3])
+            arm = reference + ns.displacement - hub
+            ns.velocity = ns.velocity + dv + np.cross(w, arm)
+            ns.angular_velocity = ns.angular_velocity + w
 
 
 def set_initial_state(system: ExudynSystem, states: dict) -> None:
@@ -820,8 +1032,10 @@ def add_sensors(system: ExudynSystem) -> None:
     """Position and velocity of every node, and rotation matrix and angular velocity of every
     rigid-body node (global, Exudyn axes), stored internally at every step."""
     mbs = system.mbs
-    points = [s.node for s in system.stationary.values()]
-    rigid = [d.node for d in system.drives]
+    points = [s.node for s in system.stationary.values() if not s.rigid]
+    rigid = [s.node for s in system.stationary.values() if s.rigid]
+    rigid += [d.node for d in system.drives]
+    rigid += [d.frame_node for d in system.drives if d.frame_node is not None]
     for d in system.drives:
         rigid += system.rotor_nodes(d.rotor)
     for n in points + rigid:

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from crosscheck.builder import DOFS, build
+from crosscheck.builder import DOFS, beam_nodes, build
 from crosscheck.identify import (blade_relabelling, dmd, envelope_growth, fold_frequency,
                                  lifted_snapshots, stroboscopic_growth)
 from crosscheck.simulate import coordinates, simulate
@@ -119,15 +119,19 @@ class CrosscheckResult:
 
 def default_perturbation(model, amplitude: float = DEFAULT_AMPLITUDE) -> dict[str, float]:
     """Initial velocities that excite every kind of mode: each free stationary translation
-    and each released hinge rotation of blade 1 of every rotor at ``amplitude`` (m/s,
-    rad/s); for flexible blades, the in-plane and out-of-plane velocity of blade 1's node
-    farthest from its root."""
+    and rotation (of the rotor hubs only, on stationary beams) and each released hinge
+    rotation of blade 1 of every rotor at ``amplitude`` (m/s, rad/s); for flexible blades,
+    :func:`cantilever_perturbation` of blade 1."""
     out = {}
     fixed = {n: set() for n in model.nodes}
     for s in model.supports:
         fixed[s.node].update(s.dofs)
+    on_beams = beam_nodes(model)
+    hubs = {r.hub for r in model.rotors}
     for name in model.nodes:
-        for dof in DOFS[:3]:
+        if name in on_beams and name not in hubs:
+            continue
+        for dof in DOFS:
             if dof not in fixed[name]:
                 out[f"{name}.{dof}"] = amplitude
     for rotor in model.rotors:

@@ -99,8 +99,13 @@ def check_rotor_turns(system: ExudynSystem, history: TimeHistory) -> None:
 
 
 def drive_angle(system: ExudynSystem, history: TimeHistory, drive) -> np.ndarray:
-    """Unwrapped spin angle (rad) of a drive: ``R0ᵀ R(t) = Rz(θ(t))``."""
-    R = np.einsum("ji,tjk->tik", drive.R0, history.get(drive.node, "rotation"))
+    """Unwrapped spin angle (rad) of a drive relative to its hub frame: ``R_Hᵀ R(t) =
+    Rz(θ(t))`` with ``R_H`` the tilting hub frame (full coupling) or ``R0``."""
+    if drive.frame_node is None:
+        R = np.einsum("ji,tjk->tik", drive.R0, history.get(drive.node, "rotation"))
+    else:
+        R = np.einsum("tji,tjk->tik", history.get(drive.frame_node, "rotation"),
+                      history.get(drive.node, "rotation"))
     return np.unwrap(np.arctan2(R[:, 1, 0], R[:, 0, 0]))
 
 
@@ -123,6 +128,12 @@ def coordinates(system: ExudynSystem, history: TimeHistory) -> tuple[tuple[str, 
         for j in s.free:
             labels.append(f"{s.name}.{DOFS[j]}")
             columns.append(displacement[:, j])
+        if s.rotations:
+            # rotation from the reference, global (inertial) axes: exp(θ̃) = R(t) R_refᵀ
+            theta = rotation_vector(history.get(s.node, "rotation") @ s.frame.T) @ P
+            for j in s.rotations:
+                labels.append(f"{s.name}.{DOFS[3 + j]}")
+                columns.append(theta[:, j])
     for b in system.rigid_blades:
         rotor = model.rotors[b.rotor]
         G = _rotating_axes(system, history, b)

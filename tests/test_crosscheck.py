@@ -239,7 +239,7 @@ def test_quiet_and_headless(thesis_model, capfd, tmp_path):
     assert captured.out == "" and captured.err == ""
 
 
-def _tilting_hub(data):
+def _massless_hub_tilt(data):
     data["supports"][0]["fix"] = ["z"]
     data["springs"][0]["k"] = [1e6, 1e6, 0.0, 1e6, 1e6, 0.0]
 
@@ -252,12 +252,20 @@ def _anisotropic_blade_mass(data):
     data["rotors"][0]["masses"][0]["m"] = [94.9, 94.9, 0.0]
 
 
-@pytest.mark.parametrize("edit, key", [(_tilting_hub, "nodes.hub"),
+def _stationary_rigid_link(data):
+    data["nodes"]["base"] = [0.0, 0.0, -1.0]
+    data["masses"].append({"node": "base", "m": 100.0})
+    data["rigid"] = [{"from": "hub", "to": "base"}]
+
+
+@pytest.mark.parametrize("edit, key", [(_massless_hub_tilt, "nodes.hub"),
+                                       (_stationary_rigid_link, "rigid"),
                                        (_modal_damping, "damping"),
                                        (_anisotropic_blade_mass, "rotors[1].masses[1].m")])
 def test_unsupported_models_are_refused(edit, key):
-    """Tilting hub (full coupling with hub rotations), modal damping, direction-dependent
-    blade mass: one clear ModelError naming the key."""
+    """Free hub rotations without inertia under a partially coupled rotor (nothing holds
+    them), stationary rigid links, modal damping, direction-dependent blade mass: one clear
+    ModelError naming the key."""
     data = model_data("hammond-rigid.toml")
     edit(data)
     with pytest.raises(UnsupportedModel) as error:
@@ -265,15 +273,6 @@ def test_unsupported_models_are_refused(edit, key):
     assert isinstance(error.value, ModelError)
     assert error.value.key == key
     assert "not supported by the Exudyn cross-check" in str(error.value)
-
-
-def test_flexible_blade_on_a_moving_hub_is_refused():
-    data = model_data("rotating-blade.toml")
-    data["supports"][0]["fix"] = ["z", "rx", "ry", "rz"]
-    data["masses"] = [{"node": "hub", "m": [100.0, 100.0, 0.0]}]
-    data["springs"] = [{"node": "hub", "k": [1e6, 1e6, 0, 0, 0, 0]}]
-    with pytest.raises(UnsupportedModel, match="flexible blades on a moving hub"):
-        build(model_from(data), 20.0)
 
 
 def test_non_finite_values_become_null():
