@@ -554,21 +554,19 @@ class _Builder:
         ends = [h if h is not None and h.rigid else None for h in ends]
         if ends[0] is None and ends[1] is None:
             return                          # rotational spring on supported rotations
-        markers, rotations = [], []
+        markers = []
         for name, h in zip((s.node_b or s.node_a, s.node_a), (ends[1], ends[0])):
             if h is None:
                 markers.append(mbs.AddMarker(items.MarkerBodyRigid(
-                    bodyNumber=self.ground, localPosition=self.exu(model.nodes[name]))))
-                rotations.append(np.eye(3))
-            else:
-                markers.append(mbs.AddMarker(items.MarkerNodeRigid(nodeNumber=h.node)))
-                rotations.append(h.frame.T)
+                    bodyNumber=self.ground, localHT=exu.HT(
+                        rotation=_matrix(np.eye(3)), translation=self.exu(model.nodes[name])))))
+            else:                   # marker axes = global axes at rest
+                markers.append(self.blade_marker(node=h.node, rotation=h.frame.T))
         K6, C6 = np.zeros((6, 6)), np.zeros((6, 6))
         K6[3:, 3:] = self.P @ np.diag(kr) @ self.P.T
         C6[3:, 3:] = self.P @ np.diag(cr) @ self.P.T
         mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=markers, stiffness=K6, damping=C6,
-            rotationMarker0=_matrix(rotations[0]), rotationMarker1=_matrix(rotations[1])))
+            markerNumbers=markers, stiffness=K6, damping=C6))
         self.rotational_springs.append((s.node_a, s.node_b, kr, cr))
 
     def position_marker(self, name: str):
@@ -642,10 +640,8 @@ class _Builder:
             referenceCoordinates=self.exu(hub.position) + [a, b, 0.0]))
         mbs.AddObject(items.ObjectRigidBody(nodeNumber=node, mass=0.0, inertia=[0.0] * 6))
         mbs.AddObject(items.ObjectJointGeneric(
-            markerNumbers=[mbs.AddMarker(items.MarkerNodeRigid(nodeNumber=hub.node)),
-                           mbs.AddMarker(items.MarkerNodeRigid(nodeNumber=node))],
-            constrainedAxes=[1] * 6, rotationMarker0=_matrix(hub.frame.T @ R0),
-            rotationMarker1=_matrix(np.eye(3))))
+            markerNumbers=[self.blade_marker(node=hub.node, rotation=hub.frame.T @ R0),
+                           self.blade_marker(node=node)], constrainedAxes=[1] * 6))
         return node
 
     def _section_turn(self, drive: Drive, psi: float, D, frames, key) -> np.ndarray:
@@ -681,7 +677,7 @@ class _Builder:
                                                   translation=[float(x) for x in position])))
 
     def blade_marker(self, body=None, node=None, rotation=np.eye(3)) -> int:
-        """A rigid marker at a blade body's reference point or on a beam node, rotated."""
+        """A rigid marker at a body's reference point or on a rigid node, rotated."""
         if body is not None:
             return self.mbs.AddMarker(items.MarkerBodyRigid(
                 bodyNumber=body, localHT=exu.HT(rotation=_matrix(rotation), translation=[0.0] * 3)))

@@ -234,12 +234,24 @@ def _channels(system, labels) -> list[int]:
     return sorted(keep)
 
 
-def reference_exponents(model, speed: float, floquet_options=None) -> tuple[np.ndarray, str]:
-    """The linear analysis to compare with: Floquet exponents of
-    ``periodic_system(model, Ω)``, or — all hubs fixed — the poles of each distinct blade's
-    time-invariant ``fixed_hub_system(model).poles(Ω)`` (the same exponents, without a
-    period integration of a stiff beam model)."""
-    if _hubs_fixed(model):
+def reference_exponents(model, speed: float, floquet_options=None,
+                        method: str | None = None) -> tuple[np.ndarray, str]:
+    """The linear analysis to compare with (``method``; default: ``"fixed-hub-lti"`` when
+    all hubs are fixed, else ``"floquet"``):
+
+    * ``"floquet"`` — Floquet exponents of ``periodic_system(model, Ω)``;
+    * ``"coleman"`` — eigenvalues of the Coleman (multi-blade) transform of the same
+      system, which is exact (time-invariant) for identical blades on an isotropic support
+      and then equals Floquet modulo Ω (tests/test_ground_resonance.py checks it); the
+      choice for stiff flexible models whose period integration is slow; refused
+      (ValueError) when the transform leaves periodic terms;
+    * ``"fixed-hub-lti"`` — the poles of each distinct blade's time-invariant
+      ``fixed_hub_system(model).poles(Ω)`` (the same exponents, without a period
+      integration of a stiff beam model).
+    """
+    if method is None:
+        method = "fixed-hub-lti" if _hubs_fixed(model) else "floquet"
+    if method == "fixed-hub-lti":
         values = []
         for ri, rotor in enumerate(model.rotors):
             distinct = {}
@@ -247,10 +259,20 @@ def reference_exponents(model, speed: float, floquet_options=None) -> tuple[np.n
                 distinct.setdefault(tuple((root.k[k], root.c[k]) for root in rotor.roots), k)
             for k in distinct.values():
                 values.append(fem_system.fixed_hub_system(model, ri, k).poles(speed).values)
-        return np.concatenate(values), "fixed-hub-lti"
+        return np.concatenate(values), method
+    ps = fem_system.periodic_system(model, speed)
+    if method == "coleman":
+        from whirlmb.stability.coleman import coleman
+        result = coleman(ps)
+        if not result.exact:
+            raise ValueError(f"Coleman transform of {model.name!r} leaves periodic terms "
+                             f"({result.periodicity:.1e}): use the Floquet reference")
+        return np.asarray(result.exponents), method
+    if method != "floquet":
+        raise ValueError(f"reference {method!r}: choose floquet, coleman or fixed-hub-lti")
     from whirlmb.stability.floquet import floquet
-    result = floquet(fem_system.periodic_system(model, speed), **(floquet_options or {}))
-    return np.asarray(result.exponents), "floquet"
+    result = floquet(ps, **(floquet_options or {}))
+    return np.asarray(result.exponents), method
 
 
 def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
@@ -258,7 +280,8 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
                    spectral_radius: float = 0.9, perturbation: dict | None = None,
                    amplitude: float = DEFAULT_AMPLITUDE, phases: int = 2,
                    threshold: float = 1e-3, floquet_options: dict | None = None,
-                   shear_factor: float = 1.0) -> CrosscheckResult:
+                   shear_factor: float = 1.0, reference: str | None = None,
+                   max_frequency: float | None = None) -> CrosscheckResult:
     """Cross-check the Floquet analysis of ``model`` at ``speed`` (rad/s) against an Exudyn
     simulation.
 
@@ -282,6 +305,11 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
         Relative amplitude below which identified modes are ignored.
     floquet_options : dict, optional
         Passed to :func:`whirlmb.stability.floquet.floquet`.
+    reference : str, optional
+        The linear analysis compared with (:func:`reference_exponents`).
+    max_frequency : float, optional
+        Compare only reference exponents with ``|Im γ|`` up to this (rad/s): stiff beam
+        models have modes far above what the step resolves (their growth is round-off).
 
     Raises :class:`crosscheck.builder.UnsupportedModel` for models outside the builder's
     scope (see :mod:`crosscheck.builder`).
@@ -312,7 +340,9 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
                                                    max(interval, 2.0 * np.pi / speed))
     except ValueError:
         envelope, envelope_error = math.nan, math.nan
-    exponents, method = reference_exponents(model, speed, floquet_options)
+    exponents, method = reference_exponents(model, speed, floquet_options, reference)
+    if max_frequency is not None:
+        exponents = exponents[np.abs(exponents.imag) <= max_frequency]
     ident = estimate.identification
     modes = _match_modes(ident, exponents, speed, threshold)
     return CrosscheckResult(
