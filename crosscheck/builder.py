@@ -2,13 +2,18 @@
 
 The same model object the FE path uses is rebuilt as a nonlinear multibody system:
 
-* **Stationary nodes** (inertial frame) are ``NodePoint`` nodes (three translations). Their
-  lumped masses go into an ``ObjectGenericODE2`` with the constant mass matrix
-  ``diag(mx, my, mz)`` on the node's coordinates, so direction-dependent (effective) masses
-  are represented exactly. Springs and dampers (to ground or between two nodes) are
-  ``ObjectConnectorCartesianSpringDamper``; supports are ``CoordinateConstraint``s to ground.
-  A fully supported node is not modelled (it is ground). Every stationary node must have all
-  three rotations supported (see *Not supported* below).
+* **Stationary nodes** (inertial frame) are ``NodePoint`` nodes (three translations), or
+  ``NodeRigidBodyRxyz`` nodes where a rotation is free or the node is on a stationary beam.
+  Their lumped masses go into an ``ObjectGenericODE2`` with the constant mass matrix
+  ``diag(mx, my, mz)`` on the node's translations, so direction-dependent (effective)
+  masses are represented exactly; rotary inertia is a zero-mass ``ObjectRigidBody``.
+  Springs and dampers (to ground or between two nodes) are
+  ``ObjectConnectorCartesianSpringDamper`` (translations) and
+  ``ObjectConnectorRigidBodySpringDamper`` (rotations); supports are
+  ``CoordinateConstraint``s to ground. A fully supported node off the beams is not
+  modelled (it is ground). **Stationary beams** are ``ObjectBeamGeometricallyExact``
+  elements as for flexible blades (below), node axes turned about the beam axis to stay
+  clear of the Tait–Bryan singularity.
 * **A rotor** gets a *drive* node (``NodeRigidBodyRxyz`` with a massless ``ObjectRigidBody``
   for its markers). Its translations are tied to the hub node's by coordinate constraints
   (the rotor frame translates with the hub) and its rotations are prescribed: Tait–Bryan
@@ -16,7 +21,10 @@ The same model object the FE path uses is rebuilt as a nonlinear multibody syste
   the spin angle is the last coordinate — the frame turns at the constant speed Ω and does
   not tilt (partial coupling). The angle is prescribed by a ``CoordinateConstraint`` with
   position and velocity offset user functions (``Ωt`` and ``Ω``), so it works with the
-  index-3 and the index-2 (velocity-level) solvers.
+  index-3 and the index-2 (velocity-level) solvers. **Full coupling on a hub with free
+  rotations**: a massless hub-frame node glued to the hub node (generic joint, all six
+  axes locked, reference angles ``(a, b, 0)``) tilts with the hub, and the drive's angles
+  are tied to the hub frame's plus ``(0, 0, Ωt)`` — exactly ``R_drive = R_H Rz(Ωt)``.
 * **Rigid blades** (no beams in the rotor): every set of rotor nodes joined by
   ``[[rotors.rigid]]`` links is one ``ObjectRigidBody`` on a ``NodeRigidBodyRxyz`` at its
   root node, with the total mass, mass centre and inertia (about the root, including each
@@ -32,7 +40,7 @@ The same model object the FE path uses is rebuilt as a nonlinear multibody syste
   shear-deformable; the FE beam is Euler–Bernoulli, the difference is ~1e-4 for slender
   blades) and rotary inertia ``diag(I_torsion, ρ Iy, ρ Iz)`` per length (the FE beam has no
   bending rotary inertia; again ~1e-5). The root is clamped to the drive body (or hinged, as
-  above). Only on a fully supported hub.
+  above), on a fixed or a moving hub.
 
 Axes: Exudyn's global axes are a cyclic permutation ``P`` of the model's (a proper
 rotation) chosen so that the first rotor's spin axis is closest to Exudyn's z; then all
@@ -45,10 +53,9 @@ with the rigid rotation; on top of it, initial velocity *perturbations* given on
 coordinate labels (``"hub.x"``, ``"main[2].hinge.rz"``, ``"blade[1].tip.z"``; blade numbers
 from 1, rotating-frame axes for blade DOFs).
 
-Not supported (raise :class:`UnsupportedModel`): free rotations of stationary nodes (tilting
-hub, i.e. full coupling with rotational hub DOFs; wings), stationary beams and rigid links,
-flexible blades on a moving hub, rigid links inside flexible blades, beam sections with a
-mass-centre offset, direction-dependent masses on blades, modal damping (``[damping]``),
+Not supported (raise :class:`UnsupportedModel`): stationary rigid links, rigid links
+inside flexible blades, kinked beams, beam sections with a mass-centre offset,
+direction-dependent masses on blades, massless free DOFs, modal damping (``[damping]``),
 aerodynamics (``[aero]``), several rotors at different speeds.
 """
 

@@ -214,22 +214,27 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     return interval, per_phase * phases, reduced, interval / (per_phase * phases)
 
 
-def _channels(system, labels) -> list[int]:
+def _channels(system, labels, blade_dofs=("x", "y", "z"), blade_nodes: int = 4) -> list[int]:
     """Columns used for identification: everything, except that a flexible blade
-    contributes only the translations of up to four nodes (tip included) — enough to see
-    its modes, and a small snapshot matrix keeps the DMD cheap."""
+    contributes only the translations ``blade_dofs`` (rotating axes) of up to
+    ``blade_nodes`` nodes (tip included) — enough to see its modes, and a small snapshot matrix keeps the DMD
+    cheap — and only the hub node's coordinates of a stationary beam."""
     keep = set(range(len(labels)))
+    on_beams = beam_nodes(system.model) - {r.hub for r in system.model.rotors}
+    for i, label in enumerate(labels):
+        if "[" not in label and label.rsplit(".", 1)[0] in on_beams:
+            keep.discard(i)
     for b in system.flexible_blades:
         rotor = system.model.rotors[b.rotor]
         distance = np.linalg.norm(b.positions - b.positions[b.names.index(b.root)], axis=1)
         order = np.argsort(distance)[1:]
-        picks = order[np.unique(np.round(np.linspace(len(order) - 1, 0, 4)).astype(int))]
+        picks = order[np.unique(np.round(np.linspace(len(order) - 1, 0, blade_nodes)).astype(int))]
         chosen = {b.names[i] for i in picks}
         prefix = f"{rotor.name}[{b.blade + 1}]."
         for i, label in enumerate(labels):
             if label.startswith(prefix):
                 node, dof = label[len(prefix):].rsplit(".", 1)
-                if node not in chosen or dof not in ("x", "y", "z"):
+                if node not in chosen or dof not in blade_dofs:
                     keep.discard(i)
     return sorted(keep)
 
@@ -245,12 +250,16 @@ def reference_exponents(model, speed: float, floquet_options=None,
       and then equals Floquet modulo Ω (tests/test_ground_resonance.py checks it); the
       choice for stiff flexible models whose period integration is slow; refused
       (ValueError) when the transform leaves periodic terms;
+    * ``"none"`` — no reference (``floquet_max_growth`` is NaN): for models whose Floquet
+      analysis is too slow to repeat, compared with a value computed apart;
     * ``"fixed-hub-lti"`` — the poles of each distinct blade's time-invariant
       ``fixed_hub_system(model).poles(Ω)`` (the same exponents, without a period
       integration of a stiff beam model).
     """
     if method is None:
         method = "fixed-hub-lti" if _hubs_fixed(model) else "floquet"
+    if method == "none":            # simulate and identify only (a reference known apart)
+        return np.zeros(0, dtype=complex), method
     if method == "fixed-hub-lti":
         values = []
         for ri, rotor in enumerate(model.rotors):
@@ -269,7 +278,7 @@ def reference_exponents(model, speed: float, floquet_options=None,
                              f"({result.periodicity:.1e}): use the Floquet reference")
         return np.asarray(result.exponents), method
     if method != "floquet":
-        raise ValueError(f"reference {method!r}: choose floquet, coleman or fixed-hub-lti")
+        raise ValueError(f"reference {method!r}: choose floquet, coleman, fixed-hub-lti or none")
     from whirlmb.stability.floquet import floquet
     result = floquet(ps, **(floquet_options or {}))
     return np.asarray(result.exponents), method
@@ -281,7 +290,9 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
                    amplitude: float = DEFAULT_AMPLITUDE, phases: int = 2,
                    threshold: float = 1e-3, floquet_options: dict | None = None,
                    shear_factor: float = 1.0, reference: str | None = None,
-                   max_frequency: float | None = None) -> CrosscheckResult:
+                   max_frequency: float | None = None,
+                   blade_dofs: tuple = ("x", "y", "z"),
+                   blade_nodes: int = 4) -> CrosscheckResult:
     """Cross-check the Floquet analysis of ``model`` at ``speed`` (rad/s) against an Exudyn
     simulation.
 
@@ -310,6 +321,12 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     max_frequency : float, optional
         Compare only reference exponents with ``|Im γ|`` up to this (rad/s): stiff beam
         models have modes far above what the step resolves (their growth is round-off).
+    blade_dofs : tuple
+        Rotating-frame translations of flexible blades used for identification, e.g.
+        ``("y",)`` for the in-plane (lag) motion that ground resonance couples with the
+        in-plane hub: a smaller snapshot needs fewer samples.
+    blade_nodes : int
+        Nodes per flexible blade used for identification (tip first).
 
     Raises :class:`crosscheck.builder.UnsupportedModel` for models outside the builder's
     scope (see :mod:`crosscheck.builder`).
@@ -329,7 +346,7 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     history = simulate(system, duration + 0.5 * step, step, solver=solver,
                        spectral_radius=spectral_radius)
     labels, response = coordinates(system, history)
-    columns = _channels(system, labels)
+    columns = _channels(system, labels, blade_dofs, blade_nodes)
     used = tuple(labels[i] for i in columns)
     relabel = blade_relabelling(used, model.rotors[0].blades, reduced)
     estimate = stroboscopic_growth(response[:, columns], step, per_interval, phases=phases,
@@ -346,7 +363,8 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     ident = estimate.identification
     modes = _match_modes(ident, exponents, speed, threshold)
     return CrosscheckResult(
-        model=model.name, speed=speed, floquet_max_growth=float(np.max(exponents.real)),
+        model=model.name, speed=speed,
+        floquet_max_growth=float(np.max(exponents.real)) if len(exponents) else math.nan,
         simulated_growth=estimate.growth, uncertainty=estimate.uncertainty,
         envelope_growth=envelope, envelope_uncertainty=envelope_error, frequencies=modes,
         floquet_exponents=exponents, simulated_exponents=ident.exponents,
@@ -359,6 +377,8 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
 def _match_modes(ident, floquet_exponents, speed, threshold) -> tuple[ModeComparison, ...]:
     """Significant identified modes (one of each conjugate pair), each with the Floquet
     exponent nearest to it after folding both frequencies modulo Ω."""
+    if len(floquet_exponents) == 0:
+        return ()
     fl_growth = np.asarray(floquet_exponents).real
     fl_freq = fold_frequency(np.asarray(floquet_exponents).imag, speed)
     out, seen = [], []
