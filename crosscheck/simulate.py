@@ -182,21 +182,46 @@ class Energy:
     jacobi: np.ndarray
 
 
+def _rotary(s, history: TimeHistory, P) -> tuple[np.ndarray, np.ndarray]:
+    """Kinetic energy (J) and angular momentum (N m s, Exudyn axes) of a stationary node's
+    rotary inertia."""
+    if not (s.rigid and np.any(s.inertia)):
+        return 0.0, np.zeros((len(history.time), 3))
+    A = history.get(s.node, "rotation") @ s.frame.T          # rotation from rest
+    J = np.einsum("tij,jk,tlk->til", A, P @ np.diag(s.inertia) @ P.T, A)
+    w = history.get(s.node, "angular_velocity")
+    Jw = np.einsum("tij,tj->ti", J, w)
+    return 0.5 * np.einsum("ti,ti->t", w, Jw), Jw
+
+
 def energy(system: ExudynSystem, history: TimeHistory) -> Energy:
-    """Kinetic and potential energy, angular momentum and Jacobi integral (rigid blades only)."""
-    if system.flexible_blades:
-        raise NotImplementedError("energy() covers stationary masses and rigid blades only")
+    """Kinetic and potential energy, angular momentum about the first rotor's spin axis and
+    Jacobi integral (rigid blades, stationary point masses, rotary inertia and springs; not
+    beams). With full coupling the spin axis tilts with the hub: ``L`` is then the *rotor's*
+    angular momentum about the drive's current axis, and ``J = T + V − Ω L = T₂ − T₀ + V``
+    is the Jacobi integral of the inertial tilt coordinates of an axisymmetric rotor (the
+    spin angle relative to the hub is prescribed and cyclic)."""
+    if system.flexible_blades or system.model.beams:
+        raise NotImplementedError("energy() covers point masses, rigid bodies and springs only")
     P = system.P
-    axis = P @ system.drives[0].axis
-    origin = P @ system.drives[0].hub_position       # moments about the hub's rest position
-    T = np.zeros(len(history.time))
-    L = np.zeros(len(history.time))
+    d = system.drives[0]
+    count = len(history.time)
+    tilting = d.frame_node is not None
+    if not tilting:
+        axis = np.tile(P @ d.axis, (count, 1))
+    else:
+        axis = history.get(d.node, "rotation")[:, :, 2]      # R_drive e_z: the tilted axis
+    origin = P @ d.hub_position                    # moments about the hub's rest position
+    T = np.zeros(count)
+    L = np.zeros(count)
     for s in system.stationary.values():
         M = P @ np.diag(s.mass) @ P.T
         x, v = history.get(s.node, "position"), history.get(s.node, "velocity")
         p = v @ M
-        T += 0.5 * np.einsum("ti,ti->t", v, p)
-        L += np.cross(x - origin, p) @ axis
+        rotary_energy, rotary_momentum = _rotary(s, history, P)
+        T += 0.5 * np.einsum("ti,ti->t", v, p) + rotary_energy
+        if not tilting:             # tilting: the rotor's momentum alone (docstring)
+            L += np.einsum("ti,ti->t", np.cross(x - origin, p) + rotary_momentum, axis)
     for b in system.rigid_blades:
         x, v = history.get(b.node, "position"), history.get(b.node, "velocity")
         R, w = history.get(b.node, "rotation"), history.get(b.node, "angular_velocity")
@@ -207,7 +232,7 @@ def energy(system: ExudynSystem, history: TimeHistory) -> Energy:
         xc, vc = x + c, v + np.cross(w, c)
         Jw = np.einsum("tij,jk,tlk,tl->ti", R, J_local, R, w)
         T += 0.5 * b.mass * np.einsum("ti,ti->t", vc, vc) + 0.5 * np.einsum("ti,ti->t", w, Jw)
-        L += (b.mass * np.cross(xc - origin, vc) + Jw) @ axis
+        L += np.einsum("ti,ti->t", b.mass * np.cross(xc - origin, vc) + Jw, axis)
     V = np.zeros(len(history.time))
     for node_a, node_b, k, _ in system.springs:
         def displacement(name):
@@ -218,6 +243,13 @@ def energy(system: ExudynSystem, history: TimeHistory) -> Energy:
         du = displacement(node_a) - (displacement(node_b) if node_b else 0.0)
         V += 0.5 * du ** 2 @ np.asarray(k)
     labels, q = coordinates(system, history)
+    for node_a, node_b, kr, _ in system.rotational_springs:
+        def rotation(name):
+            label = [f"{name}.r{c}" for c in "xyz"]
+            return np.column_stack([q[:, labels.index(x)] if x in labels else np.zeros(count)
+                                    for x in label])
+        dtheta = rotation(node_a) - (rotation(node_b) if node_b else 0.0)
+        V += 0.5 * dtheta ** 2 @ np.asarray(kr)
     for handle, axis_index, k in system.hinge_springs:
         rotor = system.model.rotors[handle.rotor]
         label = f"{rotor.name}[{handle.blade + 1}].{handle.root}.{DOFS[3 + axis_index]}"

@@ -95,3 +95,28 @@ def test_run_crosscheck_on_the_pivot_is_neutral():
     assert abs(result.floquet_max_growth) < 1e-8
     assert abs(result.simulated_growth) < 1e-4 and result.uncertainty < 1e-4
     assert not math.isnan(result.simulated_growth)
+
+
+@pytest.mark.parametrize("hub_inertia", [0.0, 0.7])
+def test_jacobi_integral_of_the_tilting_rotor_is_conserved(hub_inertia):
+    """Undamped, stable: with the spin prescribed relative to the tilting hub, the Jacobi
+    integral of the tilt coordinates, J = T + V − Ω L (L: the rotor's angular momentum
+    about its current, tilted axis; = T₂ − T₀ + V for this axisymmetric rotor), is
+    conserved while T + V is not. The perturbation's share (the unperturbed run removes the
+    constraint drift) stays within 1e-4 over 10 revolutions (measured 5e-7): the
+    trapezoidal rule adds no damping."""
+    from crosscheck.builder import build
+    from crosscheck.compare import default_perturbation
+    from crosscheck.simulate import energy, simulate
+    model = pivot_rotor(hub_inertia=hub_inertia)
+    speed, step = 100.0, 2.5e-4
+    duration = 10 * 2 * np.pi / speed
+    steady = build(model, speed, perturbation={})
+    reference = energy(steady, simulate(steady, duration, step))
+    system = build(model, speed, perturbation=default_perturbation(model, 0.1))
+    result = energy(system, simulate(system, duration, step))
+    share = result.jacobi - reference.jacobi
+    assert share[0] > 0.01
+    assert np.ptp(share) < 1e-4 * share[0], f"J varied by {np.ptp(share) / share[0]:.2e}"
+    mechanical = result.kinetic + result.potential - reference.kinetic - reference.potential
+    assert np.ptp(mechanical) > share[0]
