@@ -415,16 +415,15 @@ class _Builder:
             rotations = tuple(j for j in range(3) if DOFS[3 + j] not in dofs)
             m = mass.get(name, np.zeros(3))
             J = inertia.get(name, np.zeros(3))
-            if name in frames or rotations:
-                node = self.rigid_stationary_node(name, position, frames.get(name, np.eye(3)),
-                                                  free, rotations, m, J)
+            frame = frames.get(name, np.eye(3)) if (name in frames or rotations) else None
+            if frame is not None:
+                node = self.rigid_stationary_node(name, position, frame, free, rotations, m, J)
             elif free:
                 node = self.point_stationary_node(position, free, m)
             else:
-                continue
-            self.stationary[name] = StationaryNode(
-                name, node, np.asarray(position, float), free, m, rotations,
-                frames.get(name, np.eye(3)) if (name in frames or rotations) else None, J)
+                continue                                # fully supported: ground
+            self.stationary[name] = StationaryNode(name, node, np.asarray(position, float),
+                                                   free, m, rotations, frame, J)
         if comp is not None:
             self.build_stationary_beams(comp, frames)
         for s in model.springs:
