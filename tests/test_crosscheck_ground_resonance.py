@@ -10,7 +10,9 @@ study: the FE growth at 34 rad/s rises with the mesh (4, 8, 16 elements: 0.452, 
 0.585), the linear geometrically exact beam's falls (8, 16: 0.737, 0.666) — the
 regressing lag mode's coincidence with the hub mode makes the growth very sensitive to the
 blade's lag frequency, which the two element types approach from opposite sides (about
-±1 % at 8 elements). Hence a 25 % tolerance at 16 Exudyn elements and the bracket check.
+±1 % at 8 elements); with 32 elements on both sides they agree to 4 % (FE 0.595, Exudyn
+0.620; too slow for a test). Hence a 25 % tolerance at 16 Exudyn elements and the bracket
+check.
 """
 
 import tomllib
