@@ -17,6 +17,7 @@ Speeds in rad/s, frequencies in Hz, growth rates in 1/s.
 from __future__ import annotations
 
 import time
+import tomllib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,7 +27,7 @@ from studies import MODELS
 from studies.common import run, save, table
 from whirlmb.analysis import run_stability
 from whirlmb.campbell import run_campbell
-from whirlmb.model import load_model
+from whirlmb.model import load_model, parse_model
 from whirlmb.stability.coleman import floquet_residual
 from whirlmb.stability.floquet import floquet
 
@@ -34,7 +35,8 @@ MODEL = MODELS / "rotating-shaft.toml"
 SPEEDS = np.linspace(0.0, 500.0, 51)          # rad/s: 10 rad/s grid from rest
 STEPS = 200                                   # Newmark steps per period T
 CONVERGENCE_SPEEDS = (50.0, 150.0, 250.0, 350.0, 450.0)
-CROSSCHECK_SPEEDS = (100.0, 250.0, 400.0)
+CROSSCHECK_SPEEDS = (50.0, 100.0, 200.0)
+CROSSCHECK_BLADE_ELEMENTS = 8
 MATCHED_MODES = 16                            # lowest Coleman modes compared with Floquet
 
 
@@ -60,15 +62,23 @@ def convergence(model, speeds=CONVERGENCE_SPEEDS, steps=STEPS):
     return rows
 
 
-def crosscheck(model, speeds=CROSSCHECK_SPEEDS):
-    """The Exudyn comparison at ``speeds``, or why the builder cannot represent the model."""
-    from crosscheck import UnsupportedModel, run_crosscheck
+def crosscheck(model, speeds=CROSSCHECK_SPEEDS, blade_elements=CROSSCHECK_BLADE_ELEMENTS):
+    """Exudyn at ``speeds``: the simulated response in multi-blade coordinates, identified
+    by DMD, against the FE's exact Coleman eigenvalues (:func:`crosscheck.whirl.multiblade_modes`;
+    Coleman equals Floquet here, see :func:`convergence`). ``blade_elements`` per blade on
+    both sides (the linear geometrically exact beam needs more than the file's 4)."""
+    from crosscheck.whirl import multiblade_modes
+    with open(MODEL, "rb") as handle:
+        data = tomllib.load(handle)
+    data["rotors"][0]["beams"][0]["elements"] = blade_elements
+    fine = parse_model(data, "rotating-shaft-crosscheck")
     out = []
     for speed in speeds:
-        try:
-            out.append(run_crosscheck(model, speed).to_dict())
-        except UnsupportedModel as exc:
-            out.append({"speed": speed, "unsupported": exc.reason})
+        modes = multiblade_modes(fine, speed, step=5e-4, duration=0.5, max_frequency=500.0)
+        keep = [i for i, a in enumerate(modes.amplitudes) if a > 0.3]
+        out.append({"speed": float(speed), "exudyn_version": modes.to_dict()["exudyn_version"],
+                    "modes": [(complex(modes.simulated[i]), complex(modes.reference[i]))
+                              for i in keep]})
     return out
 
 
@@ -111,11 +121,11 @@ def figures(result: RotatingShaftResult, out):
 def _crosscheck_rows(items):
     rows = []
     for item in items:
-        if "unsupported" in item:
-            rows.append((f"{item['speed']:g}", "—", "—", "not supported: " + item["unsupported"]))
-        else:
-            rows.append((f"{item['speed']:g}", f"{item['floquet_max_growth']:.3e}",
-                         f"{item['simulated_growth']:.3e}", item.get("exudyn_version", "")))
+        for simulated, reference in sorted(item["modes"], key=lambda m: m[1].imag):
+            scale = max(reference.imag, item["speed"])
+            rows.append((f"{item['speed']:g}", f"{reference.imag:.2f}", f"{simulated.imag:.2f}",
+                         f"{abs(simulated.imag - reference.imag) / scale:.1e}",
+                         f"{simulated.real:.1e}"))
     return rows
 
 
@@ -162,8 +172,15 @@ def report(result: RotatingShaftResult, figures) -> str:
         "error (eq. 1.32, see `docs/integrators.md`). Its ANSYS table (3.4) is for a different "
         "(unknown) blade length, so its frequencies are not compared.",
         "## Exudyn",
-        table(["Ω (rad/s)", "Floquet max Re γ (1/s)", "simulated (1/s)", "note"],
+        "The same structure in Exudyn (geometrically exact beams for the shaft and the blades, "
+        f"{CROSSCHECK_BLADE_ELEMENTS} elements per blade on both sides, the hub frame tilting "
+        "with the shaft, spin prescribed relative to it; generalized-α ρ∞ = 0.9, step 5e-4 s, "
+        "0.5 s), its response turned into multi-blade coordinates and identified by DMD, "
+        "against the FE's Coleman eigenvalues (rad/s; error relative to max(ω, Ω)):",
+        table(["Ω (rad/s)", "FE Coleman Im γ", "Exudyn Im γ", "error", "Exudyn Re γ (1/s)"],
               _crosscheck_rows(result.crosscheck)),
+        "Exudyn " + (result.crosscheck[0]["exudyn_version"] if result.crosscheck else "") +
+        "; convergence of both beams with the mesh in `docs/crosscheck.md`.",
         "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
     ])
 
