@@ -5,7 +5,9 @@ Units: speeds in rad/s, exponents ``[Re γ, Im γ]`` in 1/s and rad/s, frequenci
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
+from functools import partial
 
 import numpy as np
 
@@ -13,6 +15,7 @@ from fem import modal, system
 from fem.assembly import StructureError
 from whirlmb.errors import ModelError
 from whirlmb.model import Model
+from whirlmb.sweep import Codec, run_sweep
 
 
 UNSTABLE_TOLERANCE = 1e-9
@@ -110,7 +113,9 @@ METHODS = ("floquet", "lti", "coleman")
 
 
 def run_stability(model: Model, speeds, method: str = "floquet", integrator: str | None = None,
-                  progress=None, **options) -> StabilityResult:
+                  progress=None, *, workers: int | None = None, scheduler=None,
+                  journal=None, resume: bool = False, reduction=None,
+                  **options) -> StabilityResult:
     """Stability over ``speeds`` (rad/s) by ``method``:
 
     * ``lti`` — a rotor on a fully supported hub: its blades in the rotating frame (exact);
@@ -120,22 +125,85 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
       averaged and flagged otherwise).
     * ``floquet`` — monodromy of the coupled periodic system (``integrator`` and its
       ``options`` passed on), with the Liouville self-check.
+
+    The speeds of the coupled system are independent points run by :func:`whirlmb.sweep.
+    run_sweep`: ``workers`` processes or a Dask ``scheduler``, finished points appended to
+    ``journal`` (JSON lines), ``resume`` skipping those already there. ``reduction`` — a
+    :class:`fem.reduction.Reduction` (default: the model's ``[reduction]`` table, if any)
+    reduces each periodic system to modal coordinates and adds ``reduction_error``.
     """
     if method not in METHODS:
         raise ModelError(model.path, "", f"unknown method '{method}'")
-    progress = progress or (lambda iterable: iterable)
+    reduction = reduction if reduction is not None else getattr(model, "reduction", None)
     try:
         if method == "lti" and all(system.hub_is_fixed(model, r) for r in model.rotors):
-            points = _fixed_hub_points(model, speeds, progress)
+            points = _fixed_hub_points(model, speeds, progress or (lambda iterable: iterable))
         else:
-            analyse = {"lti": _averaged_point, "coleman": _coleman_point,
-                       "floquet": _floquet_point}[method]
-            points = [analyse(system.periodic_system(model, float(s)), float(s), integrator, options)
-                      for s in progress(speeds)]
+            task = partial(stability_point, model, method, integrator, reduction, options)
+            signature = {"command": "stability", "model": model.name, "method": method,
+                         "integrator": integrator, "options": options,
+                         "reduction": None if reduction is None else reduction.to_dict()}
+            with _counter(progress, len(speeds)) as report:
+                points = run_sweep(task, [float(s) for s in speeds], workers=workers,
+                                   scheduler=scheduler, journal=journal, resume=resume,
+                                   signature=signature, codec=POINT_CODEC, progress=report)
     except StructureError as exc:
         raise structure_error(model, exc) from None
     return StabilityResult(model.name, method, tuple(points),
                            integrator if method == "floquet" else None)
+
+
+def stability_point(model: Model, method: str, integrator, reduction, options,
+                    speed: float) -> StabilityPoint:
+    """One point of :func:`run_stability` (a picklable task for the sweep executors)."""
+    analyse = {"lti": _averaged_point, "coleman": _coleman_point, "floquet": _floquet_point}[method]
+    ps = system.periodic_system(model, speed)
+    if reduction is None:
+        return analyse(ps, speed, integrator, options)
+    from fem.reduction import reduce_system
+    reduced = reduce_system(ps, reduction)
+    point = analyse(reduced.system, speed, integrator, options)
+    return replace(point, checks=point.checks + (("reduction_error", reduced.error),
+                                                 ("reduced_size", reduced.system.size)))
+
+
+@contextmanager
+def _counter(progress, total: int):
+    """A ``report(count)`` callback advancing the iterable wrapper ``progress`` (a tqdm bar
+    on a terminal)."""
+    if progress is None:
+        yield None
+        return
+    ticks = iter(progress(range(total)))
+    seen = [0]
+
+    def report(count):
+        while seen[0] < count:
+            next(ticks, None)
+            seen[0] += 1
+    try:
+        yield report
+    finally:
+        for _ in ticks:
+            pass
+
+
+def _encode_point(p: StabilityPoint) -> dict:
+    def pairs(values):
+        return None if values is None else [[float(v.real), float(v.imag)] for v in values]
+    return {"speed": p.speed, "exponents": pairs(p.exponents), "checks": [list(c) for c in p.checks],
+            "multipliers": pairs(p.multipliers),
+            "harmonics": None if p.harmonics is None else [int(k) for k in p.harmonics],
+            "participation": None if p.participation is None else p.participation.tolist()}
+
+
+def _decode_point(d: dict) -> StabilityPoint:
+    def values(pairs):
+        return None if pairs is None else np.array([complex(a, b) for a, b in pairs])
+    return StabilityPoint(d["speed"], values(d["exponents"]), tuple(tuple(c) for c in d["checks"]),
+                          values(d["multipliers"]),
+                          None if d["harmonics"] is None else np.array(d["harmonics"], dtype=int),
+                          None if d["participation"] is None else np.array(d["participation"]))
 
 
 def run_lti(model: Model, speeds, progress=None) -> StabilityResult:
@@ -206,3 +274,6 @@ def _distinct_blades(model: Model):
 
 def _all_poles(blade_systems, speed) -> np.ndarray:
     return _sorted(np.concatenate([b.poles(speed).values for b in blade_systems]))
+
+
+POINT_CODEC = Codec(_encode_point, _decode_point)

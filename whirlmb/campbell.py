@@ -10,13 +10,15 @@ Speeds in rad/s, frequencies in Hz, growth rates in 1/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from fem import modal, system
 from fem.assembly import StructureError
-from whirlmb.analysis import _distinct_blades, structure_error
+from whirlmb.analysis import _counter, _distinct_blades, structure_error
 from whirlmb.model import Model
+from whirlmb.sweep import Codec, run_sweep
 
 
 @dataclass(frozen=True)
@@ -112,28 +114,58 @@ def _whirl(shapes, labels, axis) -> list[str]:
 
 
 def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = None,
-                 progress=None) -> CampbellResult:
-    """Track the lowest ``count`` modes (default 8) over ``speeds`` (rad/s)."""
-    progress = progress or (lambda iterable: iterable)
+                 progress=None, *, workers: int | None = None, scheduler=None, journal=None,
+                 resume: bool = False) -> CampbellResult:
+    """Track the lowest ``count`` modes (default 8) over ``speeds`` (rad/s).
+
+    The modes at each speed are independent points (:func:`whirlmb.sweep.run_sweep`:
+    ``workers``, ``scheduler``, ``journal``, ``resume``); the tracking runs afterwards.
+    """
     count = count or 8
     axis = model.rotors[0].axis if model.rotors else (0.0, 0.0, 1.0)
     frequency, growth, damping, whirl = [], [], [], []
     previous = None
+    speeds = [float(s) for s in speeds]
+    signature = {"command": "campbell", "model": model.name, "method": method}
     try:
-        for speed in progress(list(speeds)):
-            values, shapes, labels = _modes_at(model, float(speed), method)
-            if previous is None:
-                order = np.argsort(np.abs(values.imag))[:count]
-            else:
-                order = modal.track(previous, shapes)
-            values, shapes = values[order], shapes[:, order]
-            previous = shapes
-            poles = modal.Poles(values, shapes)
-            frequency.append(poles.frequency_hz)
-            growth.append(values.real)
-            damping.append(poles.damping_ratio)
-            whirl.append(tuple(_whirl(shapes, labels, axis)))
+        with _counter(progress, len(speeds)) as report:
+            points = run_sweep(partial(modes_at, model, method), speeds, workers=workers,
+                               scheduler=scheduler, journal=journal, resume=resume,
+                               signature=signature, codec=MODES_CODEC, progress=report)
     except StructureError as exc:
         raise structure_error(model, exc) from None
+    for values, shapes, labels in points:
+        if previous is None:
+            order = np.argsort(np.abs(values.imag))[:count]
+        else:
+            order = modal.track(previous, shapes)
+        values, shapes = values[order], shapes[:, order]
+        previous = shapes
+        poles = modal.Poles(values, shapes)
+        frequency.append(poles.frequency_hz)
+        growth.append(values.real)
+        damping.append(poles.damping_ratio)
+        whirl.append(tuple(_whirl(shapes, labels, axis)))
     return CampbellResult(model.name, method, np.asarray(speeds, dtype=float), np.array(frequency),
                           np.array(growth), np.array(damping), tuple(whirl))
+
+
+def modes_at(model: Model, method: str, speed: float):
+    """:func:`_modes_at` as a picklable sweep task."""
+    return _modes_at(model, speed, method)
+
+
+def _encode_modes(point) -> dict:
+    values, shapes, labels = point
+    return {"values": [values.real.tolist(), values.imag.tolist()],
+            "shapes": [shapes.real.tolist(), shapes.imag.tolist()], "labels": list(labels)}
+
+
+def _decode_modes(d: dict):
+    def complex_array(parts):
+        return np.array(parts[0], dtype=float) + 1j * np.array(parts[1], dtype=float)
+    shapes = complex_array(d["shapes"]).reshape(len(d["labels"]), -1)
+    return complex_array(d["values"]), shapes, list(d["labels"])
+
+
+MODES_CODEC = Codec(_encode_modes, _decode_modes)

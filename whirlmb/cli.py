@@ -115,7 +115,8 @@ def cmd_stability(args) -> dict:
         except ValueError as exc:
             raise UsageError("--integrator", "", str(exc)) from None
     result = run_stability(model, speeds, args.method, args.integrator,
-                           progress=lambda s: _progress(s, args.method), **options)
+                           progress=lambda s: _progress(s, args.method), **_sweep_options(args),
+                           reduction=_reduction(args.reduce), **options)
     if args.plot:
         result.plot(args.plot)
     if not args.quiet:
@@ -137,11 +138,12 @@ def cmd_campbell(args) -> dict:
     _check_plot_path(args.plot)
     model = load_model(args.model)
     result = run_campbell(model, speeds, args.method, args.count,
-                          progress=lambda s: _progress(s, "campbell"))
+                          progress=lambda s: _progress(s, "campbell"), **_sweep_options(args))
     if args.plot and args.method == "floquet":
         from whirlmb.analysis import run_stability
         from whirlmb.plots import periodic_campbell_plot
-        sweep = run_stability(model, speeds, "floquet", progress=lambda s: _progress(s, "floquet"))
+        sweep = run_stability(model, speeds, "floquet", progress=lambda s: _progress(s, "floquet"),
+                              workers=args.workers, scheduler=args.scheduler)
         periodic_campbell_plot(sweep, args.plot)
     elif args.plot:
         result.plot(args.plot)
@@ -152,6 +154,54 @@ def cmd_campbell(args) -> dict:
             print(f"  mode {m + 1:2d}: {result.frequency_hz[0, m]:9.4f} → "
                   f"{result.frequency_hz[-1, m]:9.4f} Hz {result.whirl[-1][m]}")
     return result.to_dict()
+
+
+# --- sweeps: executor, journal, reduction (whirlmb/sweep.py, fem/reduction.py) -----------
+def _sweep_options(args) -> dict:
+    """Executor and journal keywords of ``run_stability`` / ``run_campbell``; the journal is
+    ``OUT.partial.jsonl`` next to ``--json OUT``, removed once OUT is written."""
+    from whirlmb.sweep import journal_path
+    if args.workers is not None and args.workers < 1:
+        raise UsageError("--workers", "", f"must be at least 1, got {args.workers}")
+    if args.resume and not args.json:
+        raise UsageError("--resume", "", "needs --json OUT: the partial results it continues "
+                                         "are kept next to OUT")
+    args.journal = journal_path(args.json) if args.json else None
+    if args.journal is not None and not args.journal.parent.is_dir():
+        raise UsageError("--json", "", f"directory '{args.journal.parent}' does not exist")
+    return {"workers": args.workers, "scheduler": args.scheduler, "journal": args.journal,
+            "resume": args.resume}
+
+
+def _reduction(text):
+    """``--reduce S,B`` → Reduction(S stationary modes, B modes per blade); 'all' keeps a block."""
+    if text is None:
+        return None
+    from fem.assembly import StructureError
+    from fem.reduction import Reduction
+    parts = text.split(",")
+    try:
+        counts = [None if p.strip() == "all" else int(p) for p in parts]
+        if len(counts) != 2:
+            raise ValueError
+        return Reduction(*counts)
+    except ValueError:
+        raise UsageError("--reduce", "", f"expected STATIONARY,BLADE mode counts (whole numbers "
+                                         f"or 'all'), e.g. 12,4; got '{text}'") from None
+    except StructureError as exc:
+        raise UsageError("--reduce", "", exc.reason) from None
+
+
+def _sweep_arguments(p, reduce: bool):
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes for the sweep (default 1)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the sweep on a Dask distributed scheduler (needs whirlmb[dask])")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run from OUT.partial.jsonl (needs --json OUT)")
+    if reduce:
+        p.add_argument("--reduce", default=None, metavar="S,B",
+                       help="modal reduction: S stationary modes, B modes per blade ('all' keeps)")
 
 
 def _check_plot_path(path):
@@ -214,6 +264,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Floquet integrator (default dop853; see docs/integrators.md)")
     p.add_argument("--steps", type=int, default=None, help="steps per period (fixed-step integrators)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
+    _sweep_arguments(p, reduce=True)
     _common(p, cmd_stability)
 
     p = sub.add_parser("campbell", help="Campbell diagram over a speed sweep")
@@ -223,6 +274,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="floquet draws the periodic diagram (every harmonic, sized by participation)")
     p.add_argument("--count", type=int, default=None, help="modes to track (default 8)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
+    _sweep_arguments(p, reduce=False)
     _common(p, cmd_campbell)
 
     p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
@@ -257,6 +309,8 @@ def main(argv=None) -> int:
         payload = args.handler(args)
         if args.json:
             write_json_atomic(args.json, payload)
+            if getattr(args, "journal", None) is not None and args.journal.exists():
+                args.journal.unlink()       # the sweep's partial results, now in OUT
     except ModelError as exc:
         print(f"whirlmb: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -18,6 +18,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping
 
+from fem.reduction import Reduction
 from whirlmb.errors import ModelError
 from whirlmb.reader import TableReader
 
@@ -193,13 +194,14 @@ class Model:
     damping: Damping | None = None
     rotors: tuple[Rotor, ...] = ()
     aero: Aero | None = None
+    reduction: Reduction | None = None      # [reduction]: modal reduction (fem.reduction)
 
     def rotor(self, name: str) -> Rotor:
         return next(r for r in self.rotors if r.name == name)
 
 
 TOP_LEVEL = ("model", "materials", "sections", "nodes", "beams", "rigid", "masses", "springs",
-             "supports", "damping", "rotors", "aero")
+             "supports", "damping", "rotors", "aero", "reduction")
 PROPELLER_DERIVATIVES = ("C_mq", "C_zr", "C_zpsi", "C_ztheta", "C_mpsi")
 
 
@@ -243,6 +245,7 @@ def parse_model(data: dict, file: str = "<model>") -> Model:
         supports=tuple(_support(t, nodes) for t in top.tables("supports")),
         damping=_damping(top.table_at("damping")),
         rotors=rotors,
+        reduction=_reduction(top.table_at("reduction")),
     )
     aero = top.table_at("aero")
     return model if aero is None else replace(model, aero=_aero(aero, model))
@@ -447,6 +450,17 @@ def _damping(t: TableReader | None) -> Damping | None:
     if ratio >= 1.0:
         t.fail("ratio", f"must be below 1 (critical damping), got {ratio:g}")
     return Damping(ratio, t.integer("modes", minimum=1))
+
+
+def _reduction(t: TableReader | None) -> Reduction | None:
+    """``[reduction]``: ``stationary_modes`` and/or ``blade_modes`` (fem/reduction.py)."""
+    if t is None:
+        return None
+    t.check_keys(("stationary_modes", "blade_modes"))
+    counts = [t.integer(name, minimum=1, default=None) for name in ("stationary_modes", "blade_modes")]
+    if counts == [None, None]:
+        t.fail(None, "give stationary_modes, blade_modes or both")
+    return Reduction(*counts)
 
 
 # --- rotors ----------------------------------------------------------------------------

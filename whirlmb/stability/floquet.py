@@ -353,7 +353,8 @@ def periodic_parts(result: MonodromyResult, vectors: np.ndarray,
                    exponents: np.ndarray) -> np.ndarray:
     """``p_k(t_j) = Φ(t_j) v_k e^{−γ_k t_j}`` at the sample times, shape (m, 2n, modes)."""
     decay = np.exp(-np.outer(result.sample_times, exponents))            # (m, modes)
-    return (result.samples @ vectors) * decay[:, None, :]
+    m, k, _ = result.samples.shape      # one 2-D product: numpy's stacked complex matmul is slow
+    return (result.samples.reshape(m * k, k) @ vectors).reshape(m, k, -1) * decay[:, None, :]
 
 
 def harmonic_participation(parts: np.ndarray, dofs: int) -> tuple[np.ndarray, np.ndarray]:
