@@ -130,12 +130,17 @@ def _check_workers(workers):
         raise SweepError("--workers", "", f"must be a whole number of at least 1, got {workers!r}")
 
 
-def _dask_client(scheduler):
+def _distributed():
     try:
-        from dask.distributed import Client
+        import dask.distributed
     except ImportError:
         raise SweepError("--scheduler", "", "needs dask.distributed, which is not installed "
                                             "(pip install 'whirlmb[dask]')") from None
+    return dask.distributed
+
+
+def _dask_client(scheduler):
+    Client = _distributed().Client
     if isinstance(scheduler, Client):
         return scheduler, False
     try:
@@ -165,7 +170,7 @@ def _run_pool(task, pending, items, done, workers):
 
 
 def _run_dask(task, pending, items, done, scheduler):
-    from dask.distributed import as_completed
+    as_completed = _distributed().as_completed
     client, owned = _dask_client(scheduler)
     try:
         futures = [client.submit(task, items[i], key=f"whirlmb-point-{i}-{os.getpid()}-{id(task)}",
