@@ -20,10 +20,18 @@ All five harmonics of M, C, K and the forcing are projected on the block-diagona
 (``q = V η``): the time-periodic coupling is kept exactly within the retained subspace.
 Identical blades share one basis, so the ``T/N`` permutation symmetry carries over.
 
-**Error estimate.** :func:`reduce_system` also reduces with twice the mode counts and reports
-the largest change of the tracked poles (the ``track`` lowest of the averaged system), relative
-to ``max(|s|, Ω)``. It is an estimate: the Floquet exponents against the full model are measured
-in ``benchmarks/run.py`` and ``tests/test_reduction.py``. SI units: s, rad/s.
+**Static corrections** (``static=True``): each block's basis is enriched by the static
+responses to the loads its modes leave out (coupling to the other blocks, its own gyroscopic
+terms), then re-diagonalised. This makes the reduction exact in the quasi-static limit (e.g.
+the blade's axial stretch under Coriolis loads of lag motion) at the price of bringing back
+the stiff frequencies that the truncation removed; off by default.
+
+**Error estimate.** :func:`reduce_system` compares the ``track`` lowest poles of the reduced
+time-averaged system with the poles of the unreduced averaged system (one eigen-analysis of
+the full averaged system, i.e. the LTI cost) and reports the largest distance relative to
+``max(|s|, Ω)``. The reduction error of the Floquet exponents themselves is measured
+against the full model in ``benchmarks/run.py`` and ``tests/test_reduction.py``.
+SI units: s, rad/s.
 """
 
 from __future__ import annotations
@@ -50,6 +58,8 @@ class Reduction:
     stationary_modes: int | None = None
     blade_modes: int | None = None
     track: int = DEFAULT_TRACK
+    static: bool = False
+    estimate: bool = True
 
     def __post_init__(self):
         for name in ("stationary_modes", "blade_modes", "track"):
@@ -58,14 +68,10 @@ class Reduction:
                 raise StructureError(f"reduction.{name}", f"must be a whole number of at least 1, "
                                                           f"got {value!r}")
 
-    def doubled(self) -> "Reduction":
-        def twice(count):
-            return None if count is None else 2 * count
-        return Reduction(twice(self.stationary_modes), twice(self.blade_modes), self.track)
-
     def to_dict(self) -> dict:
         return {"stationary_modes": self.stationary_modes, "blade_modes": self.blade_modes,
-                "track": self.track}
+                "track": self.track, "static": self.static,
+                "estimate": self.estimate}
 
 
 @dataclass(frozen=True)
@@ -103,16 +109,57 @@ def block_modes(mass: np.ndarray, stiffness: np.ndarray, count: int | None) -> n
     return vectors
 
 
+def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) -> np.ndarray:
+    """Static responses ``K₀⁻¹ F`` of a block to the loads its retained ``modes`` do not
+    represent: the coupling to every other coordinate (all harmonics of M, C and K) and its
+    own damping/gyroscopic and time-varying terms acting on the modes. Deflated against the
+    modes (mass inner product) and compressed by an SVD (relative tolerance 1e-8)."""
+    rows = np.arange(system.size)[index]
+    others = np.setdiff1d(np.arange(system.size), rows)
+    loads = [system.damping[0][index, index] @ modes]
+    loads += [c[index, index] @ modes for X in (system.mass, system.damping, system.stiffness)
+              for c in X[1:]]
+    loads += [c[np.ix_(rows, others)] for X in (system.mass, system.damping, system.stiffness)
+              for c in X]
+    F = np.hstack(loads)
+    F = F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
+    M, K = system.mass[0][index, index], system.stiffness[0][index, index]
+    if F.shape[1] == 0 or modes.shape[1] >= modes.shape[0]:
+        return np.zeros((modes.shape[0], 0))
+    try:
+        S = la.solve(0.5 * (K + K.T), F, assume_a="sym")
+    except la.LinAlgError:
+        return np.zeros((modes.shape[0], 0))
+    S -= modes @ (modes.T @ (M @ S))                     # M-orthogonal to the modes
+    u, sigma, _ = la.svd(S, full_matrices=False)
+    keep = sigma > 1e-8 * max(sigma[0] if sigma.size else 0.0, 1e-300)
+    return u[:, keep]
+
+
+def ritz_basis(system: PeriodicSystem, index: slice, count: int | None, static: bool) -> np.ndarray:
+    """Modes of a block, with its static corrections when ``static``, re-diagonalised
+    (Rayleigh–Ritz on the averaged M, K: columns mass-normalised, ascending frequency)."""
+    M0, K0 = system.mass[0][index, index], system.stiffness[0][index, index]
+    modes = block_modes(M0, K0, count)
+    if not static or modes.shape[1] >= modes.shape[0]:
+        return modes
+    extra = static_corrections(system, index, modes)
+    if extra.shape[1] == 0:
+        return modes
+    basis = np.hstack([modes, extra])
+    _, vectors = la.eigh(basis.T @ (0.5 * (K0 + K0.T)) @ basis, basis.T @ (0.5 * (M0 + M0.T)) @ basis)
+    return basis @ vectors
+
+
 def reduction_basis(system: PeriodicSystem, reduction: Reduction):
     """Block-diagonal basis ``V`` (n × r) and, per reduced coordinate, its label, rotor and
     blade; the reduced ``T/N`` permutation (or None)."""
-    M0, K0 = system.mass[0], system.stiffness[0]
     parts, shared = [], {}
     for rotor, blade, index in blocks(system):
         count = reduction.stationary_modes if rotor < 0 else reduction.blade_modes
         key = (rotor, index.stop - index.start) if system.permutation is not None else (rotor, blade)
         if rotor < 0 or key not in shared:
-            vectors = block_modes(M0[index, index], K0[index, index], count)
+            vectors = ritz_basis(system, index, count, reduction.static)
             if rotor >= 0:
                 shared[key] = vectors
         parts.append((rotor, blade, index, vectors if rotor < 0 else shared[key]))
@@ -124,7 +171,7 @@ def reduction_basis(system: PeriodicSystem, reduction: Reduction):
         V[index, column:column + vectors.shape[1]] = vectors
         first[index.start] = column
         prefix = "stationary" if rotor < 0 else system.labels[index.start].split(".")[0]
-        reduced = vectors.shape[1] < vectors.shape[0]
+        reduced = vectors.shape[1] < vectors.shape[0] or not np.array_equal(vectors, np.eye(len(vectors)))
         labels += [f"{prefix}.mode{j + 1}" if reduced else system.labels[index.start + j]
                    for j in range(vectors.shape[1])]
         rotor_of += [rotor] * vectors.shape[1]
@@ -175,19 +222,20 @@ def tracked_poles(system: PeriodicSystem, count: int) -> np.ndarray:
     return upper[np.argsort(np.abs(upper))][:count]
 
 
-def estimate_error(reduced: PeriodicSystem, finer: PeriodicSystem, track: int) -> float:
-    """max over the tracked poles of ``reduced`` of the distance to the nearest pole of
-    ``finer``, relative to ``max(|s|, Ω)``."""
+def estimate_error(reduced: PeriodicSystem, full: PeriodicSystem, track: int) -> float:
+    """max over the tracked poles of ``reduced`` of the distance to the nearest pole of the
+    unreduced ``full`` system (both time-averaged), relative to ``max(|s|, Ω)``."""
     ours = tracked_poles(reduced, track)
     if ours.size == 0:
         return 0.0
-    theirs = modal.poles(*finer.averaged()).values
+    theirs = modal.poles(*full.averaged()).values
     distance = np.min(np.abs(ours[:, None] - theirs[None, :]), axis=1)
     return float(np.max(distance / np.maximum(np.abs(ours), reduced.speed)))
 
 
 def reduce_system(system: PeriodicSystem, reduction: Reduction) -> ReducedSystem:
-    """Reduce ``system`` (module docstring), with the doubled-modes error estimate."""
+    """Reduce ``system`` (module docstring), with the error estimate (``nan`` when
+    ``reduction.estimate`` is False)."""
     reduced, V = project(system, reduction)
-    finer, _ = project(system, reduction.doubled())
-    return ReducedSystem(reduced, V, estimate_error(reduced, finer, reduction.track))
+    error = estimate_error(reduced, system, reduction.track) if reduction.estimate else float("nan")
+    return ReducedSystem(reduced, V, error)
