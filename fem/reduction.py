@@ -28,7 +28,7 @@ the stiff frequencies that the truncation removed; off by default.
 
 **Error estimate.** :func:`reduce_system` compares the ``track`` lowest poles of the reduced
 time-averaged system with the poles of the unreduced averaged system (one eigen-analysis of
-the full averaged system, i.e. the LTI cost) and reports the largest distance relative to
+the full averaged system: the poles nearest the origin by shift-invert Arnoldi) and reports the largest distance relative to
 ``max(|s|, Ω)``. The reduction error of the Floquet exponents themselves is measured
 against the full model in ``benchmarks/run.py`` and ``tests/test_reduction.py``.
 SI units: s, rad/s.
@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
+from scipy.sparse.linalg import eigs
 
 from fem import modal
 from fem.assembly import StructureError
@@ -222,13 +223,28 @@ def tracked_poles(system: PeriodicSystem, count: int) -> np.ndarray:
     return upper[np.argsort(np.abs(upper))][:count]
 
 
+def lowest_poles(system: PeriodicSystem, count: int) -> np.ndarray:
+    """The ``count`` poles of the averaged system nearest to the origin (shift-invert Arnoldi
+    near ``s = 0.01 i max(Ω, 1)``; all poles by dense eig for small systems)."""
+    size = 2 * system.size
+    if count >= size - 2 or size <= 200:
+        return modal.poles(*system.averaged()).values
+    M, C, K = system.averaged()
+    A = np.zeros((size, size))
+    n = system.size
+    A[:n, n:] = np.eye(n)
+    A[n:] = -la.solve(M, np.hstack([K, C]), assume_a="sym")
+    shift = 0.01j * max(system.speed, 1.0)
+    return eigs(A.astype(complex), k=count, sigma=shift, return_eigenvectors=False)
+
+
 def estimate_error(reduced: PeriodicSystem, full: PeriodicSystem, track: int) -> float:
     """max over the tracked poles of ``reduced`` of the distance to the nearest pole of the
     unreduced ``full`` system (both time-averaged), relative to ``max(|s|, Ω)``."""
     ours = tracked_poles(reduced, track)
     if ours.size == 0:
         return 0.0
-    theirs = modal.poles(*full.averaged()).values
+    theirs = lowest_poles(full, 2 * track + 4)
     distance = np.min(np.abs(ours[:, None] - theirs[None, :]), axis=1)
     return float(np.max(distance / np.maximum(np.abs(ours), reduced.speed)))
 
