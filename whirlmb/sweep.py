@@ -65,11 +65,11 @@ def journal_path(json_path: str | os.PathLike) -> Path:
 
 
 # --- journal -------------------------------------------------------------------------------
-def read_journal(path: Path, signature: dict) -> dict[int, Any]:
-    """Encoded results by item index from a journal written with ``signature``; ``{}`` when
-    the file does not exist."""
+def read_journal(path: Path, signature: dict) -> dict[int, Any] | None:
+    """Encoded results by item index from a journal written with ``signature``; ``None``
+    when there is no journal (no file, or killed before its header was written)."""
     if not path.exists():
-        return {}
+        return None
     with open(path) as handle:
         lines = handle.read().split("\n")
     records = []
@@ -83,7 +83,9 @@ def read_journal(path: Path, signature: dict) -> dict[int, Any]:
                 break
             raise SweepError(str(path), "", f"line {number + 1} is not JSON: the journal is "
                                             "damaged; delete it to start again") from None
-    if not records or records[0].get("format") != JOURNAL_FORMAT:
+    if not records:
+        return None
+    if records[0].get("format") != JOURNAL_FORMAT:
         raise SweepError(str(path), "", "not a whirlmb sweep journal")
     if records[0].get("signature") != _plain(signature):
         raise SweepError(str(path), "", "written by a different sweep (model, method, speeds "
@@ -207,10 +209,10 @@ def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=No
     items = list(items)
     signature = dict(signature or {}, items=[_plain(i) for i in items])
     path = None if journal is None else Path(journal)
-    stored = read_journal(path, signature) if (resume and path is not None) else {}
-    results = {i: codec.decode(v) for i, v in stored.items() if 0 <= i < len(items)}
+    stored = read_journal(path, signature) if (resume and path is not None) else None
+    results = {i: codec.decode(v) for i, v in (stored or {}).items() if 0 <= i < len(items)}
     pending = [i for i in range(len(items)) if i not in results]
-    log = _Journal(path, signature, fresh=not (resume and path is not None and path.exists()))
+    log = _Journal(path, signature, fresh=stored is None)
     report = progress or (lambda count: None)
     report(len(results))
 
