@@ -235,7 +235,8 @@ def lowest_poles(system: PeriodicSystem, count: int) -> np.ndarray:
     A[:n, n:] = np.eye(n)
     A[n:] = -la.solve(M, np.hstack([K, C]), assume_a="sym")
     shift = 0.01j * max(system.speed, 1.0)
-    return eigs(A.astype(complex), k=count, sigma=shift, return_eigenvectors=False)
+    start = np.ones(size, dtype=complex)          # fixed start vector: reproducible results
+    return eigs(A.astype(complex), k=count, sigma=shift, v0=start, return_eigenvectors=False)
 
 
 def estimate_error(reduced: PeriodicSystem, full: PeriodicSystem, track: int) -> float:
