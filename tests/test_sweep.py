@@ -132,3 +132,20 @@ def test_killed_sweep_resumes_to_the_same_json(tmp_path):
     subprocess.run(command, env=env, check=True, timeout=300)
     assert json.loads(broken.read_text()) == json.loads(whole.read_text())
     assert not partial_file.exists()
+
+
+def test_cli_executor_errors_are_one_line(monkeypatch, capsys, tmp_path):
+    from whirlmb.cli import main, parse_speeds
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)       # dask not installed
+    assert main(["stability", str(HAMMOND), "--speeds", "5:6:2", "--scheduler", "tcp://x:1"]) == 2
+    assert main(["campbell", str(HAMMOND), "--speeds", "5:6:2", "--workers", "0"]) == 2
+    assert main(["campbell", str(HAMMOND), "--speeds", "5:6:2", "--resume"]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 3 and "not installed" in lines[0] and "--workers" in lines[1] \
+        and "--resume" in lines[2]
+    out = tmp_path / "c.json"
+    assert main(["campbell", str(HAMMOND), "--speeds", "5:40:4", "--workers", "2", "--quiet",
+                 "--json", str(out)]) == 0
+    serial = run_campbell(load_model(HAMMOND), parse_speeds("5:40:4"), "lti").to_dict()
+    assert json.loads(out.read_text()) == json.loads(json.dumps(serial))
+    assert not journal_path(out).exists()
