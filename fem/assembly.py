@@ -27,6 +27,9 @@ class StructureError(ValueError):
         self.reason = reason
         super().__init__(f"{key}: {reason}" if key else reason)
 
+    def __reduce__(self):                 # picklable: sweeps send errors back from workers
+        return type(self), (self.key, self.reason)
+
 
 @dataclass(frozen=True)
 class BeamElements:

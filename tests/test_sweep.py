@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fem.assembly import StructureError
 from whirlmb.analysis import run_stability
 from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model
@@ -26,6 +27,10 @@ from whirlmb.sweep import SweepError, journal_path, run_sweep
 REPO = Path(__file__).resolve().parents[1]
 HAMMOND = REPO / "studies" / "models" / "hammond-rigid.toml"
 SPEEDS = list(np.linspace(4.0, 40.0, 7))
+
+
+def _refuse(x):
+    raise StructureError("rotors[1].blades", f"cannot analyse speed {x}")
 
 
 def _square(log, x):
@@ -149,3 +154,10 @@ def test_cli_executor_errors_are_one_line(monkeypatch, capsys, tmp_path):
     serial = run_campbell(load_model(HAMMOND), parse_speeds("5:40:4"), "lti").to_dict()
     assert json.loads(out.read_text()) == json.loads(json.dumps(serial))
     assert not journal_path(out).exists()
+
+
+def test_worker_errors_come_back_whole(tmp_path):
+    """A bad point in a worker raises the same one-line error as in the main process."""
+    with pytest.raises(StructureError) as info:
+        run_sweep(_refuse, [1.0, 2.0, 3.0], workers=2)
+    assert info.value.key == "rotors[1].blades" and "cannot analyse" in info.value.reason

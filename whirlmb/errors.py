@@ -23,6 +23,9 @@ class ModelError(Exception):
         self.reason = reason
         super().__init__(str(self))
 
+    def __reduce__(self):                 # picklable: sweeps send errors back from workers
+        return type(self), (self.file, self.key, self.reason)
+
     def __str__(self) -> str:
         where = f"{self.file}: {self.key}" if self.key else self.file
         return f"{where}: {self.reason}"

@@ -26,6 +26,7 @@ import copyreg
 import json
 import os
 import types
+import uuid
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -175,7 +176,7 @@ def _run_dask(task, pending, items, done, scheduler):
     as_completed = _distributed().as_completed
     client, owned = _dask_client(scheduler)
     try:
-        futures = [client.submit(task, items[i], key=f"whirlmb-point-{i}-{os.getpid()}-{id(task)}",
+        futures = [client.submit(task, items[i], key=f"whirlmb-point-{i}-{uuid.uuid4().hex}",
                                  pure=False) for i in pending]
         index = {f.key: i for f, i in zip(futures, pending)}
         try:
