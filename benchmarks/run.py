@@ -28,6 +28,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import subprocess
 import sys
 import time
@@ -72,6 +73,12 @@ def timed(function, *args, **kwargs):
     start = time.perf_counter()
     value = function(*args, **kwargs)
     return value, time.perf_counter() - start
+
+
+def cpu_seconds() -> float:
+    """CPU time (user + system) of this process and its finished worker processes."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def load() -> list[float]:
@@ -246,10 +253,14 @@ def parallel(speeds) -> dict:
                                                                 steps=WING_STEPS))}
     rows = {}
     for name, (args, options) in sweeps.items():
+        cpu = cpu_seconds()
         one, t_one = timed(run_stability, model, speeds, *args, workers=1, **options)
+        cpu_one, cpu = cpu_seconds() - cpu, cpu_seconds()
         two, t_two = timed(run_stability, model, speeds, *args, workers=2, **options)
+        cpu_two = cpu_seconds() - cpu
         rows[name] = {"one_worker_seconds": t_one, "two_workers_seconds": t_two,
-                      "speedup": t_one / t_two, "identical": one.to_dict() == two.to_dict()}
+                      "speedup": t_one / t_two, "identical": one.to_dict() == two.to_dict(),
+                      "cores_obtained_one": cpu_one / t_one, "cores_obtained_two": cpu_two / t_two}
     return {"model": model.name, "points": len(speeds), "sweeps": rows, "load_before": before,
             "load_after": load()}
 
@@ -359,16 +370,19 @@ def markdown(results: dict) -> str:
         "## 5. Parallel sweep", "",
         f"`{p['model']}` (refined, factor 2), {p['points']} speeds; `run_stability(..., workers=N)` "
         "(ProcessPoolExecutor).", "",
-        "| sweep | 1 worker s | 2 workers s | speed-up | identical results |", "|---|---|---|---|---|"]
+        "| sweep | 1 worker s | 2 workers s | speed-up | cores obtained (1 → 2 workers) | identical results |",
+        "|---|---|---|---|---|---|"]
     lines += [f"| {name} | {g(w['one_worker_seconds'])} | {g(w['two_workers_seconds'])} | "
-              f"{g(w['speedup'])}× | {w['identical']} |" for name, w in p["sweeps"].items()]
+              f"{g(w['speedup'])}× | {w['cores_obtained_one']:.2f} → {w['cores_obtained_two']:.2f} | "
+              f"{w['identical']} |" for name, w in p["sweeps"].items()]
     best = max(w["speedup"] for w in p["sweeps"].values())
     lines += [
         "", f"Load average before {p['load_before']}, after {p['load_after']} (1, 5, 15 min). "
         f"Goal ≥ 1.7×: {'met' if best >= 1.7 else 'NOT met'}. A second worker only helps when a "
         "core is free: with a load average near or above 2 the other jobs on the machine hold "
         "the cores, and the speed-up measures the share of CPU the sweep gets, not the "
-        "executor. Light points (the reduced Floquet sweep) also pay the process start-up and "
+        "executor; \"cores obtained\" (CPU seconds of the sweep's processes / wall seconds) "
+        "shows how much CPU the sweep actually got. Light points (the reduced Floquet sweep) also pay the process start-up and "
         "the model's transfer to the workers.", ""]
     return "\n".join(lines)
 
