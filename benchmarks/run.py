@@ -120,7 +120,7 @@ def floquet_vs_lti(speeds) -> dict:
     ps = reduce_system(system.periodic_system(model, speeds[-1]), WING_REDUCTION).system
     for n in (60, 120, 240):
         result = floquet(ps, "magnus", steps=n)
-        steps[n] = {"step_error": result.step_error, "converged": result.converged}
+        steps[str(n)] = {"step_error": result.step_error, "converged": result.converged}
     return {"model": model.name, "dofs": size, "reduced_dofs": checks[0]["reduced_size"],
             "speeds": list(map(float, speeds)), "lti_seconds": t_lti, "floquet_seconds": t_flo,
             "ratio": t_flo / t_lti, "integrator": "magnus", "steps": WING_STEPS,
@@ -206,7 +206,7 @@ def reduction_accuracy(speed: float) -> dict:
                for e in (full[200][0].exponents, ref)]
     ga_change = float(np.max(np.abs(nearest[0] - nearest[1]) / np.maximum(np.abs(tracked), speed)))
     return {"model": model.name, "speed": speed, "dofs": full_ps.size, "build_seconds": t_build,
-            "full": {"integrator": "generalized-alpha", "steps_seconds": {n: s for n, (_, s) in full.items()},
+            "full": {"integrator": "generalized-alpha", "steps_seconds": {str(n): s for n, (_, s) in full.items()},
                      "tracked_change_200_vs_400": ga_change},
             "reduced_integrator": f"magnus, {WING_STEPS} steps, with the step-halving self-check",
             "rows": rows, "tracked_modes": TRACK, "load_before": before}
@@ -289,8 +289,9 @@ def markdown(results: dict) -> str:
         "  default (DOP853) take tiny steps; the reduction removes them. Check `reduction_error`",
         "  and `converged` in the JSON.", "",
         "## Machine", "",
-        f"{m['cores']} CPUs ({m['cpu'].get('Model name', '?')}, {m['cpu'].get('Thread(s) per core', '?')} "
-        f"thread(s) per core), {m['memory_gib']} GiB RAM, Python {m['python']}, numpy {m['numpy']}.",
+        f"{m['cores']} CPUs, {m['memory_gib']} GiB RAM, Python {m['python']}, numpy {m['numpy']}, "
+        f"OPENBLAS_NUM_THREADS={m['blas_threads']}. `lscpu`: "
+        + "; ".join(f"{k}: {v}" for k, v in m["cpu"].items()) + ".",
         f"Benchmark started {results['started']}, took {g(results['total_seconds'])} s.", "",
         "## 1. Floquet sweep against the LTI eigen-sweep", "",
         f"`{f['model']}` ({f['dofs']} DOFs), {len(f['speeds'])} speeds "
@@ -305,6 +306,11 @@ def markdown(results: dict) -> str:
         "Both timings include building the periodic system at every speed; the Floquet timing "
         "includes the reduction and its error estimate (the full averaged system's poles "
         "nearest the origin by shift-invert Arnoldi).", "",
+        "Without the reduction the cheapest full-model Floquet run (generalized-α, 200 steps, no "
+        "self-check, and not converged in the stiff modes) costs "
+        + "; ".join(f"{g(w['full_generalized_alpha_200_seconds'] / w['lti_seconds'])}× the LTI eig at "
+                    f"{w['dofs']} DOFs" for w in s["rows"] if "full_generalized_alpha_200_seconds" in w)
+        + " (section 4): the reduction is what keeps Floquet near the LTI cost.", "",
         "Step convergence of the reduced system at the last speed (Magnus, estimated exponent error "
         "relative to max(|γ|, Ω) must be < 1e-5 for `converged`):", "",
         "| steps | step_error 1/s | converged |", "|---|---|---|"]
@@ -335,7 +341,7 @@ def markdown(results: dict) -> str:
         f"`{r['model']}` ({r['dofs']} DOFs) at Ω = {r['speed']:g} rad/s; load {r['load_before'][0]}. "
         f"Reference: the full model, generalized-α 400 steps (the tracked exponents change by "
         f"{g(r['full']['tracked_change_200_vs_400'])} relative from 200 to 400 steps; "
-        f"{g(r['full']['steps_seconds'][200])} s for 200 steps without self-check). Error: the "
+        f"{g(r['full']['steps_seconds']['200'])} s for 200 steps without self-check). Error: the "
         f"{r['tracked_modes']} lowest-frequency exponents, distance to the nearest full-model "
         "exponent / max(|γ|, Ω). Reduced: "
         f"{r['reduced_integrator']}.", "",
