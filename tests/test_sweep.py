@@ -161,3 +161,14 @@ def test_worker_errors_come_back_whole(tmp_path):
     with pytest.raises(StructureError) as info:
         run_sweep(_refuse, [1.0, 2.0, 3.0], workers=2)
     assert info.value.key == "rotors[1].blades" and "cannot analyse" in info.value.reason
+
+
+@pytest.mark.parametrize("method", ["coleman", "lti", "floquet"])
+def test_cli_json_of_every_method_through_the_journal(method, tmp_path):
+    """Every method's checks (numpy bools and floats among them) go through the journal."""
+    from whirlmb.cli import main, parse_speeds
+    out = tmp_path / "s.json"
+    assert main(["stability", str(HAMMOND), "--speeds", "5:40:3", "--method", method,
+                 "--workers", "2", "--quiet", "--json", str(out)]) == 0
+    serial = run_stability(load_model(HAMMOND), parse_speeds("5:40:3"), method).to_dict()
+    assert json.loads(out.read_text()) == json.loads(json.dumps(serial, default=bool))

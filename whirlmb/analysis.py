@@ -191,10 +191,22 @@ def _counter(progress, total: int):
 def _encode_point(p: StabilityPoint) -> dict:
     def pairs(values):
         return None if values is None else [[float(v.real), float(v.imag)] for v in values]
-    return {"speed": p.speed, "exponents": pairs(p.exponents), "checks": [list(c) for c in p.checks],
+    return {"speed": p.speed, "exponents": pairs(p.exponents),
+            "checks": [[name, _json_value(value)] for name, value in p.checks],
             "multipliers": pairs(p.multipliers),
             "harmonics": None if p.harmonics is None else [int(k) for k in p.harmonics],
             "participation": None if p.participation is None else p.participation.tolist()}
+
+
+def _json_value(value):
+    """A check's value as a JSON scalar (numpy bools and numbers become Python ones)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return float(value)
+    return value
 
 
 def _decode_point(d: dict) -> StabilityPoint:
