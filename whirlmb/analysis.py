@@ -5,6 +5,7 @@ Units: speeds in rad/s, exponents ``[Re γ, Im γ]`` in 1/s and rad/s, frequenci
 
 from __future__ import annotations
 
+import hashlib
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from functools import partial
@@ -140,7 +141,7 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
             points = _fixed_hub_points(model, speeds, progress or (lambda iterable: iterable))
         else:
             task = partial(stability_point, model, method, integrator, reduction, options)
-            signature = {"command": "stability", "model": model.name, "method": method,
+            signature = {"command": "stability", "model": model_digest(model), "method": method,
                          "integrator": integrator, "options": options,
                          "reduction": None if reduction is None else reduction.to_dict()}
             with _counter(progress, len(speeds)) as report:
@@ -151,6 +152,13 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
         raise structure_error(model, exc) from None
     return StabilityResult(model.name, method, tuple(points),
                            integrator if method == "floquet" else None)
+
+
+def model_digest(model: Model) -> str:
+    """The model's name and a digest of its content (not its path): a sweep journal is only
+    resumed for the same model."""
+    content = repr(replace(model, path=""))
+    return f"{model.name}:{hashlib.sha256(content.encode()).hexdigest()[:16]}"
 
 
 def stability_point(model: Model, method: str, integrator, reduction, options,

@@ -16,7 +16,7 @@ import numpy as np
 
 from fem import modal, system
 from fem.assembly import StructureError
-from whirlmb.analysis import _counter, _distinct_blades, structure_error
+from whirlmb.analysis import _counter, _distinct_blades, model_digest, structure_error
 from whirlmb.model import Model
 from whirlmb.sweep import Codec, run_sweep
 
@@ -126,7 +126,7 @@ def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = 
     frequency, growth, damping, whirl = [], [], [], []
     previous = None
     speeds = [float(s) for s in speeds]
-    signature = {"command": "campbell", "model": model.name, "method": method}
+    signature = {"command": "campbell", "model": model_digest(model), "method": method}
     try:
         with _counter(progress, len(speeds)) as report:
             points = run_sweep(partial(modes_at, model, method), speeds, workers=workers,
