@@ -384,12 +384,11 @@ def markdown(results: dict) -> str:
     best = max(w["speedup"] for w in p["sweeps"].values())
     lines += [
         "", f"Load average before {p['load_before']}, after {p['load_after']} (1, 5, 15 min). "
-        f"Goal ≥ 1.7×: {'met' if best >= 1.7 else 'NOT met'}. A second worker only helps when a "
-        "core is free: with a load average near or above 2 the other jobs on the machine hold "
-        "the cores, and the speed-up measures the share of CPU the sweep gets, not the "
-        "executor; \"cores obtained\" (CPU seconds of the sweep's processes / wall seconds) "
-        "shows how much CPU the sweep actually got. Light points (the reduced Floquet sweep) also pay the process start-up and "
-        "the model's transfer to the workers.", ""]
+        f"Goal ≥ 1.7× (best sweep): {'met' if best >= 1.7 else 'NOT met'}. A second worker only "
+        "helps when a core is free. \"Cores obtained\" is the CPU seconds of the sweep's "
+        "processes over the wall seconds: where it stays near 1 with two workers, the other "
+        "core was held by other jobs on the machine during that measurement and the speed-up "
+        "measures the CPU share the sweep got, not the executor.", ""]
     return "\n".join(lines)
 
 
