@@ -147,3 +147,19 @@ def test_coleman_campbell_matches_floquet_frequencies():
         assert np.min(np.abs(floquet_growth - row.max())) < 1e-6
     fig = run_stability(model, speeds, "floquet").plot()
     assert "damping ratio −Re γ/|γ| (%)" in [ax.get_ylabel() for ax in fig.axes]
+
+
+def test_rayleigh_frequency_of_floquet_modes_is_the_undamped_frequency():
+    """A structure without rotors is time-invariant: each Floquet mode is an undamped mode,
+    whose Rayleigh quotient sqrt(qᴴKq/qᴴMq) is its frequency exactly (the estimate the
+    periodic Campbell diagram uses to pick a frequency band)."""
+    from whirlmb.analysis import run_stability
+    from whirlmb.model import load_model
+    from studies import MODELS
+    model = load_model(MODELS / "cantilever.toml")
+    # a short period (Ω = 500 rad/s) and fine Newmark steps: (ωh)²/12 < 1e-6 below 2000 rad/s
+    point = run_stability(model, [500.0], "floquet", integrator="newmark", steps=4000,
+                          check=False).points[0]
+    low = np.flatnonzero(point.rayleigh < 2000.0)
+    assert low.size >= 4
+    np.testing.assert_allclose(point.rayleigh[low], np.abs(point.exponents.imag[low]), rtol=1e-5)

@@ -53,6 +53,7 @@ class StabilityPoint(modal.ExponentSummary):
     multipliers: np.ndarray | None = None      # Floquet only, aligned with exponents
     harmonics: np.ndarray | None = None        # Floquet only: harmonic numbers k
     participation: np.ndarray | None = None    # Floquet only: (exponents, harmonics)
+    rayleigh: np.ndarray | None = None         # Floquet only: mode frequency estimate (rad/s)
 
     @property
     def unstable(self) -> bool:
@@ -203,7 +204,8 @@ def _encode_point(p: StabilityPoint) -> dict:
             "checks": [[name, _json_value(value)] for name, value in p.checks],
             "multipliers": pairs(p.multipliers),
             "harmonics": None if p.harmonics is None else [int(k) for k in p.harmonics],
-            "participation": None if p.participation is None else p.participation.tolist()}
+            "participation": None if p.participation is None else p.participation.tolist(),
+            "rayleigh": None if p.rayleigh is None else p.rayleigh.tolist()}
 
 
 def _json_value(value):
@@ -223,7 +225,8 @@ def _decode_point(d: dict) -> StabilityPoint:
     return StabilityPoint(d["speed"], values(d["exponents"]), tuple(tuple(c) for c in d["checks"]),
                           values(d["multipliers"]),
                           None if d["harmonics"] is None else np.array(d["harmonics"], dtype=int),
-                          None if d["participation"] is None else np.array(d["participation"]))
+                          None if d["participation"] is None else np.array(d["participation"]),
+                          None if d.get("rayleigh") is None else np.array(d["rayleigh"]))
 
 
 def run_lti(model: Model, speeds, progress=None) -> StabilityResult:
@@ -269,7 +272,18 @@ def _floquet_point(ps, speed, integrator, options):
     order = _order(result.exponents)
     multipliers = None if result.multipliers is None else result.multipliers[order]
     return StabilityPoint(speed, result.exponents[order], tuple(checks), multipliers,
-                          result.harmonics, result.participation[order])
+                          result.harmonics, result.participation[order],
+                          rayleigh_frequencies(ps, result.eigenvectors[:ps.size, order]))
+
+
+def rayleigh_frequencies(ps, shapes) -> np.ndarray:
+    """``sqrt(|qᴴ K̄ q| / |qᴴ M̄ q|)`` (rad/s) of each column of ``shapes`` with the
+    period-averaged M̄, K̄: a mode's frequency magnitude that, unlike ``Im γ``, is not
+    ambiguous modulo Ω (used to keep the modes of a frequency band in plots)."""
+    M, _, K = ps.averaged()
+    kinetic = np.abs(np.einsum("ij,ik,kj->j", shapes.conj(), M, shapes))
+    strain = np.abs(np.einsum("ij,ik,kj->j", shapes.conj(), K, shapes))
+    return np.sqrt(strain / np.where(kinetic > 0, kinetic, np.inf))
 
 
 def _order(values: np.ndarray) -> np.ndarray:

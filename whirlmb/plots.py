@@ -115,8 +115,9 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
     """Periodic Campbell diagram (Riva / Bottasso; thesis Fig. 1.4) of a Floquet sweep:
     every harmonic ``|Im γ + kΩ|/2π`` of every mode, marker area proportional to its
     participation (harmonics below ``min_participation`` left out); red where unstable.
-    ``max_frequency_hz``: only modes whose principal frequency is below it, and the
-    frequency axis up to it (a fine FE model has hundreds of modes, most of them far above
+    ``max_frequency_hz``: only modes whose frequency (the Rayleigh estimate of
+    ``StabilityPoint.rayleigh`` where present, else the principal ``Im γ``) is below it, and
+    the frequency axis up to it (a fine FE model has hundreds of modes, most of them far above
     the range of interest and aliased by the fixed-step integration)."""
     from whirlmb.analysis import UNSTABLE_TOLERANCE
     plt = _pyplot()
@@ -128,7 +129,8 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
         threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(point.exponents))), 1.0)
         upper = point.exponents.imag >= 0
         if max_frequency_hz is not None:
-            upper &= point.exponents.imag <= 2 * np.pi * max_frequency_hz
+            band = point.rayleigh if point.rayleigh is not None else point.exponents.imag
+            upper &= band <= 2 * np.pi * max_frequency_hz
         for gamma, weights in zip(point.exponents[upper], point.participation[upper]):
             keep = weights >= min_participation
             frequency = np.abs(gamma.imag + point.harmonics[keep] * point.speed) / (2 * np.pi)
