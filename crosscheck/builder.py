@@ -53,10 +53,15 @@ with the rigid rotation; on top of it, initial velocity *perturbations* given on
 coordinate labels (``"hub.x"``, ``"main[2].hinge.rz"``, ``"blade[1].tip.z"``; blade numbers
 from 1, rotating-frame axes for blade DOFs).
 
-Not supported (raise :class:`UnsupportedModel`): stationary rigid links, rigid links
+Stationary rigid links: every node of a link is a ``NodeRigidBodyRxyz`` with its own
+point masses; the slave is glued to a marker on the master's body by a generic joint
+locking all six relative coordinates.
+
+Not supported (raise :class:`UnsupportedModel`): rigid links
 inside flexible blades, kinked beams, beam sections with a mass-centre offset,
 direction-dependent masses on blades, massless free DOFs, modal damping (``[damping]``),
-aerodynamics (``[aero]``), several rotors at different speeds.
+several rotors at different speeds. Aerodynamic loads (``[aero]``) are not built here:
+:mod:`crosscheck.aero` adds them (``run_crosscheck(..., velocity=V)``).
 """
 
 from __future__ import annotations
@@ -283,12 +288,13 @@ def _unsupported(model, key: str, reason: str):
 
 def check_supported(model) -> None:
     """Raise :class:`UnsupportedModel` for anything the builder cannot represent."""
-    if model.aero is not None:
-        _unsupported(model, "aero", "aerodynamic loads")
     if model.damping is not None:
         _unsupported(model, "damping", "modal damping (use discrete dampers)")
-    if model.rigid:
-        _unsupported(model, "rigid", "stationary rigid links")
+    supported = {s.node for s in model.supports}
+    for i, link in enumerate(model.rigid):
+        if link.slave in supported:
+            _unsupported(model, f"rigid[{i + 1}].to", f"a support on the rigid-link slave "
+                         f"'{link.slave}'")
     if not model.rotors:
         _unsupported(model, "rotors", "a model without a rotor")
     if len({r.speed for r in model.rotors}) > 1:
@@ -319,17 +325,15 @@ def check_supported(model) -> None:
 
 
 def _check_massless(model, fixed):
-    mass = {n: np.zeros(3) for n in model.nodes}
-    inertia = {n: np.zeros(3) for n in model.nodes}
-    for m in model.masses:
-        mass[m.node] += np.asarray(m.mass)
-        inertia[m.node] += np.asarray(m.inertia)
+    mass, inertia = cluster_masses(model)
     on_beams = beam_nodes(model)
-    full_hubs = {r.hub for r in model.rotors if r.coupling == "full"}
-    hubs = {r.hub for r in model.rotors}
+    top = rigid_master(model)
+    full_hubs = {top(r.hub) for r in model.rotors if r.coupling == "full"}
+    hubs = {top(r.hub) for r in model.rotors}
+    clusters = {top(n) for n in model.nodes} | on_beams
     for name in model.nodes:
-        if name in on_beams:
-            continue                    # the beam's consistent mass holds every DOF
+        if name in on_beams or name not in clusters:
+            continue                       # the beam's consistent mass holds every DOF
         for j in range(6):
             if DOFS[j] in fixed[name]:
                 continue
@@ -339,6 +343,34 @@ def _check_massless(model, fixed):
                 _unsupported(model, f"nodes.{name}",
                              f"free DOF '{DOFS[j]}' without mass (a massless, statically "
                              "condensed coordinate)")
+
+
+def rigid_master(model):
+    """``top(name)``: the node that ``name`` follows through its chain of stationary rigid
+    links (``name`` itself when it is no rigid-link slave)."""
+    master = {link.slave: link.master for link in model.rigid}
+
+    def top(name):
+        while name in master:
+            name = master[name]
+        return name
+    return top
+
+
+def cluster_masses(model) -> tuple[dict, dict]:
+    """Translational mass (kg, per model direction) and rotary inertia (kg m², diagonal
+    about the model axes) of every node with the point masses of its rigid-link slaves
+    carried to it (parallel-axis terms); slaves themselves get zeros."""
+    top = rigid_master(model)
+    mass = {n: np.zeros(3) for n in model.nodes}
+    inertia = {n: np.zeros(3) for n in model.nodes}
+    for m in model.masses:
+        head = top(m.node)
+        r = np.asarray(model.nodes[m.node], float) - np.asarray(model.nodes[head], float)
+        mass[head] += np.asarray(m.mass, float)
+        inertia[head] += np.asarray(m.inertia, float)
+        inertia[head] += np.diag(np.mean(m.mass) * (r @ r * np.eye(3) - np.outer(r, r)))
+    return mass, inertia
 
 
 def beam_nodes(model) -> set:
@@ -378,6 +410,8 @@ class _Builder:
         self.springs = []
         self.rotational_springs = []
         self.hinge_springs = []
+        self.bodies: dict[str, int] = {}        # stationary rigid node → its rigid body
+        self.linked = {n for link in model.rigid for n in (link.master, link.slave)}
 
     # -- helpers
     def exu(self, v) -> list:
@@ -415,7 +449,9 @@ class _Builder:
             rotations = tuple(j for j in range(3) if DOFS[3 + j] not in dofs)
             m = mass.get(name, np.zeros(3))
             J = inertia.get(name, np.zeros(3))
-            frame = frames.get(name, np.eye(3)) if (name in frames or rotations) else None
+            linked = name in self.linked
+            frame = (frames.get(name, np.eye(3)) if (name in frames or rotations or linked)
+                     else None)
             if frame is not None:
                 node = self.rigid_stationary_node(name, position, frame, free, rotations, m, J)
             elif free:
@@ -426,6 +462,8 @@ class _Builder:
                                                    free, m, rotations, frame, J)
         if comp is not None:
             self.build_stationary_beams(comp, frames)
+        for link in model.rigid:
+            self.add_rigid_link(link)
         for s in model.springs:
             self.add_spring(s)
 
@@ -456,7 +494,7 @@ class _Builder:
                 nodeNumbers=[node], massMatrix=M, stiffnessMatrix=np.zeros((6, 6)),
                 dampingMatrix=np.zeros((6, 6))))
         J = frame.T @ self.P @ np.diag(inertia) @ self.P.T @ frame
-        mbs.AddObject(items.ObjectRigidBody(
+        self.bodies[name] = mbs.AddObject(items.ObjectRigidBody(
             nodeNumber=node, mass=0.0, inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2],
                                                 J[0, 1]]))
         for j in range(3):
@@ -473,6 +511,27 @@ class _Builder:
                 if j not in rotations:
                     self.fix(self.coordinate_marker(node, 3 + self.exu_index(j)))
         return node
+
+    def add_rigid_link(self, link):
+        """A stationary rigid link: the slave's rigid node glued to a marker on the master's
+        body (or on the ground for a fully supported master) at the slave's position, a
+        generic joint locking all six relative coordinates. Each node keeps its own point
+        masses, so the pair moves and carries inertia exactly as the FE's rigid link."""
+        model, mbs = self.model, self.mbs
+        slave = self.stationary[link.slave]
+        offset = np.asarray(model.nodes[link.slave], float) - np.asarray(model.nodes[link.master],
+                                                                        float)
+        master = self.stationary.get(link.master)
+        if master is None:
+            marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=self.ground, localHT=exu.HT(
+                rotation=_matrix(slave.frame), translation=self.exu(model.nodes[link.slave]))))
+        else:
+            marker = mbs.AddMarker(items.MarkerBodyRigid(
+                bodyNumber=self.bodies[link.master], localHT=exu.HT(
+                    rotation=_matrix(master.frame.T @ slave.frame),
+                    translation=[float(x) for x in master.frame.T @ (self.P @ offset)])))
+        mbs.AddObject(items.ObjectJointGeneric(
+            markerNumbers=[marker, self.blade_marker(node=slave.node)], constrainedAxes=[1] * 6))
 
     def exu_index(self, j: int) -> int:
         """Exudyn axis index of model axis ``j``."""
@@ -823,10 +882,12 @@ class _Builder:
         self.flexible.append(handle)
 
 
-def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0) -> ExudynSystem:
+def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0,
+          velocity: float | None = None) -> ExudynSystem:
     """The Exudyn system of ``model`` spinning at ``speed`` (rad/s), at its steady state plus
     the initial-velocity ``perturbation`` (``{label: value}`` in m/s or rad/s, see the module
-    docstring), assembled and ready to simulate.
+    docstring), assembled and ready to simulate. With an airspeed ``velocity`` (m/s) the
+    model's linear quasi-steady aerodynamic loads are added (:mod:`crosscheck.aero`).
 
     Raises :class:`UnsupportedModel` for what the cross-check does not represent.
     """
@@ -846,6 +907,9 @@ def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0) 
     set_initial_state(out, states)
     add_sensors(out)
     out.perturbation = dict(perturbation or {})
+    if velocity is not None:
+        from crosscheck.aero import add_aero
+        add_aero(out, velocity)
     b.mbs.Assemble()
     return out
 
@@ -963,6 +1027,9 @@ def apply_perturbation(system: ExudynSystem, states: dict, perturbation: dict) -
             j = DOFS.index(dof)
             if s is None or (j < 3 and j not in s.free) or (j >= 3 and j - 3 not in s.rotations):
                 raise ValueError(f"perturbation {label!r}: not a free stationary DOF")
+            if any(link.slave == name for link in system.model.rigid):
+                raise ValueError(f"perturbation {label!r}: '{name}' follows a rigid link "
+                                 "(perturb its master)")
             if j < 3:
                 _move_stationary(system, states, s, value * P[:, j], np.zeros(3))
             else:
@@ -995,6 +1062,11 @@ def _move_stationary(system: ExudynSystem, states: dict, s: StationaryNode, dv, 
     state.velocity = state.velocity + dv
     if state.kind == "rxyz":
         state.angular_velocity = state.angular_velocity + dw
+    for link in system.model.rigid:             # the rigid-link slaves move rigidly with it
+        if link.master == s.name:
+            slave = system.stationary[link.slave]
+            arm = system.P @ (slave.position - s.position)
+            _move_stationary(system, states, slave, dv + np.cross(dw, arm), dw)
     hub = system.P @ s.position
     for d in system.drives:
         if d.hub != s.name:

@@ -83,6 +83,7 @@ class CrosscheckResult:
     response: np.ndarray = field(repr=False)
     wall_time: float = 0.0
     reference: str = "floquet"
+    velocity: float | None = None          # airspeed (m/s) of the aerodynamic loads, if any
 
     @property
     def difference(self) -> float:
@@ -110,7 +111,7 @@ class CrosscheckResult:
                "sample_interval": self.sample_interval,
                "fit_residual": _finite(self.fit_residual),
                "perturbation": dict(self.perturbation), "wall_time": self.wall_time,
-               "reference": self.reference}
+               "reference": self.reference, "velocity": self.velocity}
         if history:
             out["history"] = {"time": self.time.tolist(), "labels": list(self.labels),
                               "response": self.response.tolist()}
@@ -128,8 +129,9 @@ def default_perturbation(model, amplitude: float = DEFAULT_AMPLITUDE) -> dict[st
         fixed[s.node].update(s.dofs)
     on_beams = beam_nodes(model)
     hubs = {r.hub for r in model.rotors}
+    slaves = {link.slave for link in model.rigid}          # they move with their master
     for name in model.nodes:
-        if name in on_beams and name not in hubs:
+        if (name in on_beams and name not in hubs) or name in slaves:
             continue
         for dof in DOFS:
             if dof not in fixed[name]:
@@ -214,13 +216,16 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     return interval, per_phase * phases, reduced, interval / (per_phase * phases)
 
 
-def _channels(system, labels, blade_dofs=("x", "y", "z"), blade_nodes: int = 4) -> list[int]:
+def _channels(system, labels, blade_dofs=("x", "y", "z"), blade_nodes: int = 4,
+              stationary_nodes=()) -> list[int]:
     """Columns used for identification: everything, except that a flexible blade
     contributes only the translations ``blade_dofs`` (rotating axes) of up to
     ``blade_nodes`` nodes (tip included) — enough to see its modes, and a small snapshot matrix keeps the DMD
-    cheap — and only the hub node's coordinates of a stationary beam."""
+    cheap — and only the hub node's coordinates of a stationary beam (and those of the
+    beam nodes named in ``stationary_nodes``)."""
     keep = set(range(len(labels)))
-    on_beams = beam_nodes(system.model) - {r.hub for r in system.model.rotors}
+    on_beams = (beam_nodes(system.model) - {r.hub for r in system.model.rotors}
+                - set(stationary_nodes))
     for i, label in enumerate(labels):
         if "[" not in label and label.rsplit(".", 1)[0] in on_beams:
             keep.discard(i)
@@ -240,7 +245,8 @@ def _channels(system, labels, blade_dofs=("x", "y", "z"), blade_nodes: int = 4) 
 
 
 def reference_exponents(model, speed: float, floquet_options=None,
-                        method: str | None = None) -> tuple[np.ndarray, str]:
+                        method: str | None = None,
+                        velocity: float | None = None) -> tuple[np.ndarray, str]:
     """The linear analysis to compare with (``method``; default: ``"fixed-hub-lti"`` when
     all hubs are fixed, else ``"floquet"``):
 
@@ -255,12 +261,19 @@ def reference_exponents(model, speed: float, floquet_options=None,
     * ``"fixed-hub-lti"`` — the poles of each distinct blade's time-invariant
       ``fixed_hub_system(model).poles(Ω)`` (the same exponents, without a period
       integration of a stiff beam model).
+
+    With an airspeed ``velocity`` (m/s) the quasi-steady aerodynamic terms
+    ``whirlmb.aero.aero_terms(model, velocity, Ω)`` are added to the periodic system
+    (not to ``"fixed-hub-lti"``, which then raises ValueError).
     """
     if method is None:
         method = "fixed-hub-lti" if _hubs_fixed(model) else "floquet"
     if method == "none":            # simulate and identify only (a reference known apart)
         return np.zeros(0, dtype=complex), method
     if method == "fixed-hub-lti":
+        if velocity is not None:
+            raise ValueError("the fixed-hub reference has no aerodynamic loads: use coleman "
+                             "or floquet")
         values = []
         for ri, rotor in enumerate(model.rotors):
             distinct = {}
@@ -269,7 +282,11 @@ def reference_exponents(model, speed: float, floquet_options=None,
             for k in distinct.values():
                 values.append(fem_system.fixed_hub_system(model, ri, k).poles(speed).values)
         return np.concatenate(values), method
-    ps = fem_system.periodic_system(model, speed)
+    added = None
+    if velocity is not None:
+        from whirlmb.aero import aero_terms
+        added = aero_terms(model, float(velocity), speed)
+    ps = fem_system.periodic_system(model, speed, added=added)
     if method == "coleman":
         from whirlmb.stability.coleman import coleman
         result = coleman(ps)
@@ -292,7 +309,11 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
                    shear_factor: float = 1.0, reference: str | None = None,
                    max_frequency: float | None = None,
                    blade_dofs: tuple = ("x", "y", "z"),
-                   blade_nodes: int = 4) -> CrosscheckResult:
+                   blade_nodes: int = 4,
+                   velocity: float | None = None,
+                   stationary_nodes: tuple = (),
+                   tolerances: tuple = (1e-6, 1e-8),
+                   max_rank: int | None = None) -> CrosscheckResult:
     """Cross-check the Floquet analysis of ``model`` at ``speed`` (rad/s) against an Exudyn
     simulation.
 
@@ -327,6 +348,18 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
         in-plane hub: a smaller snapshot needs fewer samples.
     blade_nodes : int
         Nodes per flexible blade used for identification (tip first).
+    velocity : float, optional
+        Airspeed (m/s): the model's linear quasi-steady aerodynamic loads act in the
+        simulation (:mod:`crosscheck.aero`) and in the reference.
+    stationary_nodes : tuple
+        Stationary beam nodes whose coordinates are used for identification too (by
+        default only non-beam nodes and hubs), e.g. a wing tip for wing modes.
+    tolerances : tuple
+        Newton's (absolute, relative) tolerances; a growing response needs a tight relative
+        one (its round-off grows with it and shows up as spurious growing modes).
+    max_rank : int, optional
+        Largest DMD rank (default twice the number of recorded coordinates). A record with
+        few snapshots per channel needs a smaller one, or the fit takes noise for modes.
 
     Raises :class:`crosscheck.builder.UnsupportedModel` for models outside the builder's
     scope (see :mod:`crosscheck.builder`).
@@ -342,22 +375,24 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
         revolutions = DEFAULT_REVOLUTIONS if identical or _hubs_fixed(model) else 30
     duration = revolutions * 2.0 * np.pi / speed
     interval, per_interval, reduced, step = _sampling(model, speed, step, phases, duration)
-    system = build(model, speed, perturbation=perturbation, shear_factor=shear_factor)
+    system = build(model, speed, perturbation=perturbation, shear_factor=shear_factor,
+                   velocity=velocity)
     history = simulate(system, duration + 0.5 * step, step, solver=solver,
-                       spectral_radius=spectral_radius)
+                       spectral_radius=spectral_radius, absolute_tolerance=tolerances[0],
+                       relative_tolerance=tolerances[1])
     labels, response = coordinates(system, history)
-    columns = _channels(system, labels, blade_dofs, blade_nodes)
+    columns = _channels(system, labels, blade_dofs, blade_nodes, stationary_nodes)
     used = tuple(labels[i] for i in columns)
     relabel = blade_relabelling(used, model.rotors[0].blades, reduced)
     estimate = stroboscopic_growth(response[:, columns], step, per_interval, phases=phases,
-                                   relabel=relabel, max_rank=2 * len(labels),
+                                   relabel=relabel, max_rank=max_rank or 2 * len(labels),
                                    threshold=threshold)
     try:
         envelope, envelope_error = envelope_growth(history.time, response[:, columns],
                                                    max(interval, 2.0 * np.pi / speed))
     except ValueError:
         envelope, envelope_error = math.nan, math.nan
-    exponents, method = reference_exponents(model, speed, floquet_options, reference)
+    exponents, method = reference_exponents(model, speed, floquet_options, reference, velocity)
     if max_frequency is not None:
         exponents = exponents[np.abs(exponents.imag) <= max_frequency]
     ident = estimate.identification
@@ -371,7 +406,8 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
         exudyn_version=system.exudyn_version, solver=solver, step=step, duration=duration,
         sample_interval=interval, fit_residual=ident.residual,
         perturbation=dict(perturbation), labels=labels, time=history.time,
-        response=response, wall_time=history.wall_time, reference=method)
+        response=response, wall_time=history.wall_time, reference=method,
+        velocity=None if velocity is None else float(velocity))
 
 
 def _match_modes(ident, floquet_exponents, speed, threshold) -> tuple[ModeComparison, ...]:

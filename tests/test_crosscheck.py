@@ -256,15 +256,16 @@ def _stationary_rigid_link(data):
     data["nodes"]["base"] = [0.0, 0.0, -1.0]
     data["masses"].append({"node": "base", "m": 100.0})
     data["rigid"] = [{"from": "hub", "to": "base"}]
+    data["supports"].append({"node": "base", "fix": ["z"]})
 
 
 @pytest.mark.parametrize("edit, key", [(_massless_hub_tilt, "nodes.hub"),
-                                       (_stationary_rigid_link, "rigid"),
+                                       (_stationary_rigid_link, "rigid[1].to"),
                                        (_modal_damping, "damping"),
                                        (_anisotropic_blade_mass, "rotors[1].masses[1].m")])
 def test_unsupported_models_are_refused(edit, key):
     """Free hub rotations without inertia under a partially coupled rotor (nothing holds
-    them), stationary rigid links, modal damping, direction-dependent blade mass: one clear
+    them), a support on a stationary rigid-link slave, modal damping, direction-dependent blade mass: one clear
     ModelError naming the key."""
     data = model_data("hammond-rigid.toml")
     edit(data)

@@ -1,0 +1,117 @@
+"""Exudyn time simulation of the wing–propeller WITH the linear quasi-steady aerodynamic
+loads (issue 7, last item), against the Coleman (multi-blade) system with the same loads,
+which is exact for the 3 identical blades (docs/crosscheck.md, "Aerodynamic loads").
+
+Model: studies/models/wing-propeller.toml (stationary rigid links for the nacelle, full
+coupling, flexible blades), Ω = 500 rad/s. Generalized-α (ρ∞ = 0.9) at 0.26 ms (0.5 ms
+stops Newton), 30 revolutions, wing tip / mid and nacelle channels, DMD rank 24. ~60 s.
+"""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("exudyn")
+
+from crosscheck.aero import coordinate_map                       # noqa: E402
+from crosscheck.builder import build, rotation_matrix, tait_bryan  # noqa: E402
+from crosscheck.builder import rot_x, rot_y, rot_z                # noqa: E402
+from crosscheck.compare import run_crosscheck                     # noqa: E402
+from whirlmb.model import load_model                              # noqa: E402
+from whirlmb.rotor_flutter import coleman_poles                   # noqa: E402
+
+SPEED = 500.0
+OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman", max_frequency=3000.0,
+               blade_dofs=(), stationary_nodes=("wing_tip", "wing_mid"), max_rank=24)
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model("studies/models/wing-propeller.toml")
+
+
+def test_rotation_map_is_the_small_rotation(model):
+    """The aero coordinate map's rotation block of every Exudyn rigid node is the global
+    small rotation: R(φ₀ + δ) R(φ₀)ᵀ = exp(θ̃) with θ = P T δ to O(|δ|²) (checked against
+    the rotation matrices of the Tait–Bryan angles, an independent computation)."""
+    system = build(model, SPEED)
+    nodes, T = coordinate_map(system)
+    rng = np.random.default_rng(1)
+    column = 0
+    checked = 0
+    for s in system.stationary.values():
+        if s.node not in nodes:
+            continue
+        size = 6 if s.rigid else 3
+        block = T[:, column:column + size]
+        column += size
+        if not s.rigid:
+            continue
+        phi0 = np.array(tait_bryan(s.frame))
+        delta = 1e-6 * rng.standard_normal(3)
+        angles = phi0 + delta
+        R = rot_x(angles[0]) @ rot_y(angles[1]) @ rot_z(angles[2])
+        theta_model = block[:, 3:] @ delta
+        row = np.flatnonzero(np.any(block[:, 3:] != 0.0, axis=1))
+        expected = rotation_matrix(system.P @ theta_model[row]) @ s.frame
+        np.testing.assert_allclose(R, expected, atol=1e-11)
+        checked += 1
+    assert checked >= 20
+
+
+def test_reference_is_the_quasi_steady_coleman_system(model):
+    """run_crosscheck's reference (coleman of periodic_system with aero_terms added) and
+    whirlmb.rotor_flutter.coleman_poles (quasi-steady strips + propeller on the Coleman
+    system) are two assemblies of the same linear system."""
+    from crosscheck.compare import reference_exponents
+    exponents, _ = reference_exponents(model, SPEED, method="coleman", velocity=130.0)
+    poles = coleman_poles(model, 130.0, SPEED)
+    a = np.max(exponents.real[np.abs(exponents.imag) < 3000])
+    b = np.max(poles.real[np.abs(poles.imag) < 3000])
+    np.testing.assert_allclose(a, b, rtol=1e-6)
+    assert a > 10.0                     # 12.515 1/s at 83.13 rad/s
+
+
+def test_unstable_point_growth(model):
+    """V = 130 m/s: the Exudyn simulation with the same aerodynamic loads grows like the
+    dominant root of the linear quasi-steady Coleman system (12.515 1/s at 83.13 rad/s;
+    measured 12.446 at 83.136, −0.6 %), the divergence root (4.660) shows as well."""
+    result = run_crosscheck(model, SPEED, velocity=130.0, **OPTIONS)
+    reference = result.floquet_max_growth
+    assert 12.0 < reference < 13.0
+    np.testing.assert_allclose(result.simulated_growth, reference, rtol=0.10,
+                               err_msg="Exudyn growth against the quasi-steady Coleman root")
+    dominant = next(m for m in result.frequencies if abs(m.simulated.real
+                                                         - result.simulated_growth) < 1e-12)
+    np.testing.assert_allclose(abs(dominant.simulated.imag), 83.13, rtol=0.01)
+    real_roots = [m.simulated.real for m in result.frequencies
+                  if abs(m.simulated.imag) < 1e-9 and m.amplitude > 0.05]
+    assert any(abs(g - 4.66) < 0.5 for g in real_roots), real_roots
+    assert result.velocity == 130.0 and result.to_dict()["velocity"] == 130.0
+
+
+def test_stable_point_and_still_air_do_not_grow(model):
+    """V = 60 m/s (reference max growth 0.15 1/s: the spurious quasi-steady wing-torsion
+    mode at 680 rad/s, below what a 0.38 s record resolves) and no aerodynamics (neutral):
+    no growth beyond the identification's resolution (~1 1/s), far below the 12.5 1/s of
+    the unstable point."""
+    for velocity in (60.0, None):
+        result = run_crosscheck(model, SPEED, velocity=velocity,
+                                **{**OPTIONS, "revolutions": 20})
+        assert result.floquet_max_growth < 0.2
+        assert result.simulated_growth < 1.0, (velocity, result.simulated_growth)
+
+
+def test_stationary_rigid_link_carries_its_mass():
+    """Hammond's rotor (thesis parameters) with 100 kg hung from the hub by a stationary
+    rigid link (slave 1 m below, offset sideways): the Exudyn slave node glued to the hub by
+    a locking joint grows like Floquet of the FE model, where the link is eliminated
+    (the 100 kg join the hub's 2×8026.6 kg; Floquet 26 rad/s of the plain model 1.85129)."""
+    from tests.helpers import model_data, model_from
+    data = model_data("hammond-rigid.toml")
+    data["nodes"]["base"] = [0.3, 0.2, -1.0]
+    data["masses"].append({"node": "base", "m": 100.0})
+    data["rigid"] = [{"from": "hub", "to": "base"}]
+    result = run_crosscheck(model_from(data), 26.0)
+    assert 1.0 < result.floquet_max_growth < 2.0
+    assert abs(result.floquet_max_growth - 1.85129) > 1e-3        # the mass matters
+    np.testing.assert_allclose(result.simulated_growth, result.floquet_max_growth, rtol=1e-3)
