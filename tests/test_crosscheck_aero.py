@@ -80,11 +80,11 @@ def test_unstable_point_growth(model):
     assert 12.0 < reference < 13.0
     np.testing.assert_allclose(result.simulated_growth, reference, rtol=0.10,
                                err_msg="Exudyn growth against the quasi-steady Coleman root")
-    dominant = next(m for m in result.frequencies if abs(m.simulated.real
-                                                         - result.simulated_growth) < 1e-12)
-    np.testing.assert_allclose(abs(dominant.simulated.imag), 83.13, rtol=0.01)
-    real_roots = [m.simulated.real for m in result.frequencies
-                  if abs(m.simulated.imag) < 1e-9 and m.amplitude > 0.05]
+    dominant = next(m for m in result.frequencies
+                    if abs(m.simulated_growth - result.simulated_growth) < 1e-12)
+    np.testing.assert_allclose(dominant.simulated_frequency, 83.13, rtol=0.01)
+    real_roots = [m.simulated_growth for m in result.frequencies
+                  if m.simulated_frequency < 1e-9 and m.amplitude > 0.05]
     assert any(abs(g - 4.66) < 0.5 for g in real_roots), real_roots
     assert result.velocity == 130.0 and result.to_dict()["velocity"] == 130.0
 
