@@ -91,12 +91,13 @@ def test_unstable_point_growth(model):
 
 def test_stable_point_and_still_air_do_not_grow(model):
     """V = 60 m/s (reference max growth 0.15 1/s: the spurious quasi-steady wing-torsion
-    mode at 680 rad/s, below what a 0.38 s record resolves) and no aerodynamics (neutral):
+    mode at 680 rad/s, below what a 0.38 s record resolves; 30 revolutions) and no
+    aerodynamics (neutral; 20 revolutions):
     no growth beyond the identification's resolution (~1 1/s), far below the 12.5 1/s of
     the unstable point."""
-    for velocity in (60.0, None):
+    for velocity, revolutions in ((60.0, 30), (None, 20)):   # measured −0.68, −0.46 1/s
         result = run_crosscheck(model, SPEED, velocity=velocity,
-                                **{**OPTIONS, "revolutions": 20})
+                                **{**OPTIONS, "revolutions": revolutions})
         assert result.floquet_max_growth < 0.2
         assert result.simulated_growth < 1.0, (velocity, result.simulated_growth)
 
