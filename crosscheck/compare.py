@@ -355,8 +355,8 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
         Stationary beam nodes whose coordinates are used for identification too (by
         default only non-beam nodes and hubs), e.g. a wing tip for wing modes.
     tolerances : tuple
-        Newton's (absolute, relative) tolerances; a growing response needs a tight relative
-        one (its round-off grows with it and shows up as spurious growing modes).
+        Newton's (absolute, relative) tolerances (1e-9, 1e-11 left the identified growth
+        of the wing–propeller at 130 m/s unchanged to 1e-3: the defaults suffice there).
     max_rank : int, optional
         Largest DMD rank (default twice the number of recorded coordinates). A record with
         few snapshots per channel needs a smaller one, or the fit takes noise for modes.
