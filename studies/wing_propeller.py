@@ -38,7 +38,6 @@ MODEL = MODELS / "wing-propeller.toml"
 SPEEDS = np.linspace(400.0, 600.0, 41)       # rad/s (the thesis had 6)
 STEPS = 100                                  # Newmark steps per period
 CHECK_SPEEDS = (400.0, 600.0)
-CROSSCHECK_SPEEDS = (450.0, 550.0)
 MODES = 10                                   # tracked in the Campbell diagrams
 MOUNT_STIFFNESS = 70.0e3                     # N m/rad, pitch and yaw (Table 4.4)
 MOUNT_INERTIA = 36.65                        # kg m² about the pivot (Table 4.5: point masses)
@@ -117,18 +116,23 @@ def residual_check(model, speeds=CHECK_SPEEDS, steps=STEPS):
     return rows
 
 
-def crosscheck(model, speeds=CROSSCHECK_SPEEDS):
-    from crosscheck import UnsupportedModel, run_crosscheck
-    out = []
-    for speed in speeds:
-        try:
-            out.append(run_crosscheck(model, speed).to_dict())
-        except UnsupportedModel as exc:
-            out.append({"speed": speed, "unsupported": exc.reason})
-    return out
+CROSSCHECK_OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman",
+                          max_frequency=3000.0, blade_dofs=(),
+                          stationary_nodes=("wing_tip", "wing_mid"), max_rank=24)
+CROSSCHECK_POINTS = ((500.0, None), (500.0, 130.0))      # (Ω rad/s, airspeed m/s; None: still air)
 
 
-def compute(speeds=SPEEDS, crosscheck_speeds=CROSSCHECK_SPEEDS, check_speeds=CHECK_SPEEDS):
+def crosscheck(points=CROSSCHECK_POINTS):
+    """Exudyn at (Ω, V) points, the quasi-steady aerodynamic loads of ``aero_terms`` applied
+    in the simulation and in the reference alike (the exact Coleman system): still air, and
+    an unstable airspeed (``docs/crosscheck.md``, "Aerodynamic loads")."""
+    from crosscheck import run_crosscheck
+    model = load_model(MODEL)
+    return [run_crosscheck(model, speed, velocity=velocity, **CROSSCHECK_OPTIONS).to_dict()
+            for speed, velocity in points]
+
+
+def compute(speeds=SPEEDS, crosscheck_points=CROSSCHECK_POINTS, check_speeds=CHECK_SPEEDS):
     full, partial = model_variant("full"), model_variant("partial")
     seconds = {}
     start = time.perf_counter()
@@ -143,7 +147,7 @@ def compute(speeds=SPEEDS, crosscheck_speeds=CROSSCHECK_SPEEDS, check_speeds=CHE
     residuals = residual_check(full, check_speeds)
     seconds["residual check"] = time.perf_counter() - start
     start = time.perf_counter()
-    checks = crosscheck(full, crosscheck_speeds)
+    checks = crosscheck(crosscheck_points)
     seconds["exudyn"] = time.perf_counter() - start
     return WingPropellerResult(campbell_full, campbell_partial, campbell_stiff, sweep, residuals,
                                model_inertia(full), checks, seconds)
@@ -169,14 +173,10 @@ def figures(result: WingPropellerResult, out):
 
 
 def _crosscheck_rows(items):
-    rows = []
-    for item in items:
-        if "unsupported" in item:
-            rows.append((f"{item['speed']:g}", "—", "—", "not supported: " + item["unsupported"]))
-        else:
-            rows.append((f"{item['speed']:g}", f"{item['floquet_max_growth']:.3e}",
-                         f"{item['simulated_growth']:.3e}", item.get("exudyn_version", "")))
-    return rows
+    return [(f"{item['speed']:g}", f"{item.get('velocity') or 0.0:g}",
+             f"{item['floquet_max_growth']:.3f}", f"{item['simulated_growth']:.3f}",
+             f"{item['uncertainty']:.2g}" if item.get("uncertainty") is not None else "—",
+             item.get("exudyn_version", "")) for item in items]
 
 
 def report(result: WingPropellerResult, figures) -> str:
@@ -236,8 +236,19 @@ def report(result: WingPropellerResult, figures) -> str:
         "about fourfold when the step is halved (Newmark is second order): the two methods "
         "describe the same modes.",
         "## Exudyn",
-        table(["Ω (rad/s)", "Floquet max Re γ (1/s)", "simulated (1/s)", "note"],
-              _crosscheck_rows(result.crosscheck)),
+        "The same model in Exudyn (geometrically exact beams for wing and blades, the nacelle's "
+        "rigid links, the hub frame tilting with the gimbal), in still air and at 130 m/s with "
+        "the quasi-steady aerodynamic loads of `whirlmb.aero.aero_terms` applied in the "
+        "simulation and in the reference (the exact Coleman system with the same terms) alike; "
+        "step 0.25 ms, 30 revolutions, growth identified by DMD:",
+        table(["Ω (rad/s)", "V (m/s)", "reference max Re γ (1/s)", "Exudyn (1/s)",
+               "uncertainty", "Exudyn"], _crosscheck_rows(result.crosscheck)),
+        "At 130 m/s both see the same unstable root (≈ 12.5 1/s at 83 rad/s). It belongs to "
+        "the quasi-steady strips: with Theodorsen's C(k) (p-k, `whirl-flutter` study) the only "
+        "instability at this point is the divergence (4.66 1/s, onset 109.4 m/s at 500 rad/s), "
+        "which the simulation also contains (`docs/crosscheck.md`). The check is of the "
+        "simulated structure and loads, like for like. In still air the identified growth is "
+        "zero within its (large) uncertainty: nothing grows.",
         "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
     ])
 

@@ -376,3 +376,14 @@ def test_flutter_floquet_without_rotors_is_one_line(capsys):
 def test_flutter_bad_options(capsys, argv):
     status, _, err = run(["flutter", GOLAND, *argv], capsys)
     assert_one_error_line(status, err)
+
+
+@pytest.mark.parametrize("argv, mentions", [
+    (["--velocity", "50"], ("aero", "--velocity")),
+    (["--velocity", "-5"], ("--velocity",)),
+])
+def test_crosscheck_velocity_errors(capsys, argv, mentions):
+    """--velocity needs an [aero] table and a non-negative airspeed: one line, exit 2."""
+    status, _, err = run(["crosscheck", str(MODELS / "hammond-rigid.toml"), "--speed", "26",
+                          *argv], capsys)
+    assert_one_error_line(status, err, *mentions)

@@ -230,8 +230,17 @@ def cmd_crosscheck(args) -> dict:
     model = load_model(args.model)
     if not math.isfinite(args.speed) or args.speed <= 0:
         raise UsageError("--speed", "", f"must be a positive rotor speed in rad/s, got {args.speed}")
+    options = {}
+    if args.velocity is not None:
+        if not math.isfinite(args.velocity) or args.velocity < 0:
+            raise UsageError("--velocity", "", f"must be an airspeed >= 0 in m/s, got {args.velocity}")
+        if model.aero is None:
+            raise ModelError(model.path, "aero", "--velocity needs an [aero] table in the model")
+        options["velocity"] = args.velocity
+    if args.reference is not None:
+        options["reference"] = args.reference
     from crosscheck import plot_crosscheck, run_crosscheck
-    result = run_crosscheck(model, args.speed)
+    result = run_crosscheck(model, args.speed, **options)
     if args.plot:
         plot_crosscheck(result, args.plot)
     if not args.quiet:
@@ -305,6 +314,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
     p.add_argument("model")
     p.add_argument("--speed", type=float, required=True, help="rotor speed Ω (rad/s)")
+    p.add_argument("--velocity", type=float, default=None,
+                   help="airspeed (m/s): apply the model's quasi-steady aerodynamic loads "
+                        "in the simulation and the reference (default: none)")
+    p.add_argument("--reference", choices=("floquet", "coleman"), default=None,
+                   help="linear reference: Floquet (default) or the exact Coleman system "
+                        "(identical blades; fast for stiff flexible models)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _common(p, cmd_crosscheck)
 
