@@ -119,7 +119,7 @@ def residual_check(model, speeds=CHECK_SPEEDS, steps=STEPS):
 CROSSCHECK_OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman",
                           max_frequency=3000.0, blade_dofs=(),
                           stationary_nodes=("wing_tip", "wing_mid"), max_rank=24)
-CROSSCHECK_POINTS = ((500.0, None), (500.0, 130.0))      # (Ω rad/s, airspeed m/s; None: still air)
+CROSSCHECK_POINTS = ((400.0, None), (500.0, None), (500.0, 130.0))   # (Ω rad/s, V m/s; None: still air)
 
 
 def crosscheck(points=CROSSCHECK_POINTS):
@@ -237,7 +237,7 @@ def report(result: WingPropellerResult, figures) -> str:
         "describe the same modes.",
         "## Exudyn",
         "The same model in Exudyn (geometrically exact beams for wing and blades, the nacelle's "
-        "rigid links, the hub frame tilting with the gimbal), in still air and at 130 m/s with "
+        "rigid links, the hub frame tilting with the gimbal), in still air (400 and 500 rad/s) and at 130 m/s with "
         "the quasi-steady aerodynamic loads of `whirlmb.aero.aero_terms` applied in the "
         "simulation and in the reference (the exact Coleman system with the same terms) alike; "
         "step 0.25 ms, 30 revolutions, growth identified by DMD:",
