@@ -237,8 +237,8 @@ def report(result: WingPropellerResult, figures) -> str:
         "describe the same modes.",
         "## Exudyn",
         "The same model in Exudyn (geometrically exact beams for wing and blades, the nacelle's "
-        "rigid links, the hub frame tilting with the gimbal), in still air (400 and 500 rad/s) and at 130 m/s with "
-        "the quasi-steady aerodynamic loads of `whirlmb.aero.aero_terms` applied in the "
+        "rigid links, the hub frame tilting with the gimbal), in still air (400 and 500 "
+        "rad/s) and at 130 m/s with the quasi-steady aerodynamic loads of `whirlmb.aero.aero_terms` applied in the "
         "simulation and in the reference (the exact Coleman system with the same terms) alike; "
         "step 0.25 ms, 30 revolutions, growth identified by DMD:",
         table(["Ω (rad/s)", "V (m/s)", "reference max Re γ (1/s)", "Exudyn (1/s)",
