@@ -28,7 +28,7 @@ from studies.common import run, save, table
 from whirlmb.analysis import run_stability
 from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model, parse_model
-from whirlmb.stability.coleman import floquet_residual
+from whirlmb.stability.coleman import coleman, floquet_residual
 from whirlmb.stability.floquet import floquet
 
 MODEL = MODELS / "rotating-shaft.toml"
@@ -55,10 +55,12 @@ def convergence(model, speeds=CONVERGENCE_SPEEDS, steps=STEPS):
     rows = []
     for speed in speeds:
         ps = system.periodic_system(model, speed)
+        transformed = coleman(ps)
         a = floquet(ps, integrator="newmark", steps=steps, check=False)
         b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
         rows.append((speed, steps, a.max_growth, b.max_growth,
-                     floquet_residual(ps, a, MATCHED_MODES), floquet_residual(ps, b, MATCHED_MODES)))
+                     floquet_residual(ps, a, MATCHED_MODES, transformed),
+                     floquet_residual(ps, b, MATCHED_MODES, transformed)))
     return rows
 
 

@@ -31,7 +31,7 @@ from studies.common import run, save, table
 from whirlmb.analysis import run_stability
 from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model, parse_model
-from whirlmb.stability.coleman import floquet_residual
+from whirlmb.stability.coleman import coleman, floquet_residual
 from whirlmb.stability.floquet import floquet
 
 MODEL = MODELS / "wing-propeller.toml"
@@ -112,7 +112,9 @@ def residual_check(model, speeds=CHECK_SPEEDS, steps=STEPS):
         ps = system.periodic_system(model, speed)
         a = floquet(ps, integrator="newmark", steps=steps, check=False)
         b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
-        rows.append((speed, steps, floquet_residual(ps, a, MODES), floquet_residual(ps, b, MODES)))
+        transformed = coleman(ps)
+        rows.append((speed, steps, floquet_residual(ps, a, MODES, transformed),
+                     floquet_residual(ps, b, MODES, transformed)))
     return rows
 
 

@@ -33,7 +33,9 @@ def test_shaft_floquet_agrees_with_coleman(shaft):
     ps = system.periodic_system(shaft, 250.0)
     coarse = floquet(ps, integrator="newmark", steps=200, check=False)
     fine = floquet(ps, integrator="newmark", steps=400, check=False)
-    r_coarse, r_fine = floquet_residual(ps, coarse, 16), floquet_residual(ps, fine, 16)
+    transformed = coleman(ps)
+    r_coarse = floquet_residual(ps, coarse, 16, transformed)
+    r_fine = floquet_residual(ps, fine, 16, transformed)
     assert r_fine < 0.02
     assert 3.0 < r_coarse / r_fine < 5.0, (r_coarse, r_fine)
     assert abs(fine.max_growth) < 1e-6

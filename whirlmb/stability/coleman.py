@@ -126,14 +126,17 @@ def coleman(system: PeriodicSystem) -> TransformedResult:
     return _transform(system, basis, max_harmonic, "coleman")
 
 
-def floquet_residual(system: PeriodicSystem, result, modes: int = 16) -> float:
+def floquet_residual(system: PeriodicSystem, result, modes: int = 16,
+                     transformed: TransformedResult | None = None) -> float:
     """Check a Floquet result against the Coleman eigenpairs of the same system.
 
     Largest relative residual ``|Φ(T) x − e^{λT} x| / |x|`` of the ``modes`` lowest Coleman
     modes (upper half plane), each mapped to the original state ``x = S(0) [u, λu]`` at
     t = 0 and pushed through the Floquet monodromy Φ(T) (the reduced base matrix applied N
-    times). No matching of multipliers is needed: each Coleman eigenpair is tested directly."""
-    transformed = coleman(system)
+    times). No matching of multipliers is needed: each Coleman eigenpair is tested directly.
+    ``transformed``: ``coleman(system)`` when already at hand (checking several Floquet
+    results of one system)."""
+    transformed = transformed if transformed is not None else coleman(system)
     poles = modal.poles(transformed.mass, transformed.damping, transformed.stiffness)
     upper = np.flatnonzero(poles.values.imag > 0)
     lowest = upper[np.argsort(poles.values[upper].imag)[:modes]]
