@@ -31,9 +31,28 @@ def damping_ratio(values: np.ndarray, at_zero: float = 0.0) -> np.ndarray:
         return np.where(magnitude > 0.0, -values.real / magnitude, at_zero)
 
 
+UNSTABLE_TOLERANCE = 1e-9
+"""A growth rate counts as unstable above this × ``max(max |γ|, 1)`` (1/s): below it is the
+round-off of an eigen-analysis or monodromy of the whole spectrum. The one definition of
+"unstable" (:attr:`ExponentSummary.unstable`, :func:`growth_threshold`)."""
+
+
+def growth_threshold(values) -> float:
+    """The growth rate (1/s) above which exponents ``values`` count as unstable:
+    :data:`UNSTABLE_TOLERANCE` × ``max(max |γ|, 1)``."""
+    values = np.asarray(values)
+    scale = float(np.max(np.abs(values))) if values.size else 0.0
+    return UNSTABLE_TOLERANCE * max(scale, 1.0)
+
+
 class ExponentSummary:
     """Growth rates, stability, frequencies and damping ratios of ``self.exponents``."""
     damping_at_zero = 0.0
+
+    @property
+    def unstable(self) -> bool:
+        """The largest growth rate is positive beyond round-off (:func:`growth_threshold`)."""
+        return bool(self.exponents.size) and self.max_growth > growth_threshold(self.exponents)
 
     @property
     def growth_rates(self) -> np.ndarray:
@@ -42,8 +61,8 @@ class ExponentSummary:
 
     @property
     def max_growth(self) -> float:
-        """max Re γ (1/s)."""
-        return float(np.max(self.exponents.real))
+        """max Re γ (1/s); ``-inf`` without exponents."""
+        return float(np.max(self.exponents.real)) if self.exponents.size else float("-inf")
 
     @property
     def is_stable(self) -> bool:
@@ -72,28 +91,68 @@ class Modes:
 
 
 @dataclass(frozen=True)
-class Poles:
+class Poles(ExponentSummary):
     """Eigenvalues ``s`` of ``M q'' + C q' + K q = 0`` with their (displacement-part) shapes.
 
-    Sorted by |Im s| then Re s. ``frequency_hz = |Im s|/2π``, ``damping_ratio = −Re s/|s|``.
+    Sorted by |Im s| then Re s. ``frequency_hz = |Im s|/2π``, ``damping_ratio = −Re s/|s|``
+    (:class:`ExponentSummary`, with ``exponents`` the poles).
     """
     values: np.ndarray
     shapes: np.ndarray
 
     @property
-    def frequency_hz(self) -> np.ndarray:
-        return np.abs(self.values.imag) / (2.0 * np.pi)
+    def exponents(self) -> np.ndarray:
+        """The poles ``s`` (1/s, rad/s)."""
+        return self.values
 
-    @property
-    def damping_ratio(self) -> np.ndarray:
-        magnitude = np.abs(self.values)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(magnitude > 0.0, -self.values.real / magnitude, 0.0)
 
-    @property
-    def max_growth(self) -> float:
-        """Largest real part (1/s); positive means unstable."""
-        return float(np.max(self.values.real)) if self.values.size else float("-inf")
+# --- whirl sense ------------------------------------------------------------------------------
+FORWARD, BACKWARD, UNDETERMINED = 1, -1, 0
+WHIRL_TOLERANCE = 1e-6      # |orbit normal| below this × orbit size: no whirl sense
+
+
+def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE) -> np.ndarray:
+    """Whirl sense of modes ``e^{st}``: +1 forward (turning with the rotor), −1 backward, 0
+    undetermined.
+
+    ``orbits`` — complex amplitudes ``(k, 3, m)``: k triplets (a node's translations, or its
+    rotation vector) of m modes, in one frame with ``spin``; ``(k, 3)`` for a single mode.
+    ``spin`` — the rotor's angular-velocity direction (its axis, times the sign of Ω).
+    ``frequency`` — ``Im s`` of each mode (rad/s; default +1 for all): the orbit
+    ``Re(u e^{iωt})`` runs from ``Re u`` towards ``−sign(ω) Im u``, so its sense about
+    ``spin`` is ``−sign(ω) Σ (Re u × Im u)·spin``.
+
+    Undetermined (0): no orbit amplitude (``Σ|u|²`` zero relative to the largest of the
+    modes), a line or planar motion across the axis (``|normal| < tolerance × Σ|u|²``), or a
+    non-oscillating root (``|Im s| ≤ 1e-9 max(|s|, 1)``, when ``frequency`` is complex
+    poles)."""
+    u = np.asarray(orbits, dtype=complex)
+    single = u.ndim == 2
+    if single:
+        u = u[..., None]
+    a = np.asarray(spin, dtype=float)
+    normal = -np.einsum("kdm,d->m", np.cross(u.real, u.imag, axis=1), a)
+    size = np.sum(np.abs(u) ** 2, axis=(0, 1))
+    sense = np.where(normal > 0, FORWARD, BACKWARD)
+    if frequency is not None:
+        f = np.broadcast_to(np.asarray(frequency), size.shape)
+        omega = f.imag if np.iscomplexobj(f) else f
+        sense = np.where(omega < 0, -sense, sense)
+        scale = np.maximum(np.abs(f), 1.0)
+        sense = np.where(np.abs(omega) <= 1e-9 * scale, UNDETERMINED, sense)
+    largest = np.max(size, initial=0.0)
+    sense = np.where((size <= 1e-24 * largest) | (size == 0)
+                     | (np.abs(normal) < tolerance * size), UNDETERMINED, sense)
+    return int(sense[0]) if single else sense.astype(int)
+
+
+def whirl_label(sense) -> str | list[str]:
+    """``"FW"``, ``"BW"`` or ``""`` for a :func:`whirl_sense` value (or a list of labels for
+    an array of them)."""
+    names = {FORWARD: "FW", BACKWARD: "BW", UNDETERMINED: ""}
+    if np.ndim(sense) == 0:
+        return names[int(sense)]
+    return [names[int(s)] for s in np.asarray(sense).ravel()]
 
 
 def undamped_modes(mass, stiffness, count: int | None = None) -> Modes:

@@ -70,7 +70,10 @@ def _dense(a) -> np.ndarray:
     return np.asarray(a.toarray() if sp.issparse(a) else a, dtype=float)
 
 
-def _project(T, matrix) -> np.ndarray:
+def project(T, matrix) -> np.ndarray:
+    """``Tᵀ A T`` as a dense array: the matrix ``A`` on the DOFs that ``T`` (sparse or dense,
+    full ← reduced) maps from, expressed on the reduced coordinates (a congruence: symmetric
+    stays symmetric, skew stays skew)."""
     return _dense(T.T @ matrix @ T)
 
 
@@ -161,9 +164,9 @@ def rest_system(model) -> StructuralSystem:
     if not names:
         raise StructureError("nodes", "the model has no nodes: nothing to analyse")
     T, labels, hinges = builder.build()
-    M = _project(T, sp.block_diag([b.mass for b in blocks]))
-    K = _project(T, sp.block_diag([b.stiffness for b in blocks]))
-    C = _project(T, sp.block_diag([b.damping for b in blocks]))
+    M = project(T, sp.block_diag([b.mass for b in blocks]))
+    K = project(T, sp.block_diag([b.stiffness for b in blocks]))
+    C = project(T, sp.block_diag([b.damping for b in blocks]))
     for key, k, c in hinge_values:
         K[hinges[key], hinges[key]] += k
         C[hinges[key], hinges[key]] += c
@@ -214,14 +217,14 @@ def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
     T, labels, _ = builder.build()
     comp = replace(comp, stiffness=K_full.tocsr(), damping=C_full.tocsr())
     _, G1, K1, f1 = coupling.rotating_frame_terms(comp)
-    K, M = _project(T, comp.stiffness), _project(T, comp.mass)
+    K, M = project(T, comp.stiffness), project(T, comp.mass)
     q0 = prestress.static_solve(K, T.T @ f1, key=key)
-    Kg = _project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1))
-    softening = _project(T, K1)
+    Kg = project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1))
+    softening = project(T, K1)
     if labels:                  # a rigid blade (all its DOFs constrained) is fine too
         _check_restrained(M, K + Kg + softening, labels)
-    C = _apply_model_damping(model, M, K, _project(T, comp.damping))
-    return BladeModel(comp, T, labels, M, C, K, Kg, _project(T, G1), softening,
+    C = _apply_model_damping(model, M, K, project(T, comp.damping))
+    return BladeModel(comp, T, labels, M, C, K, Kg, project(T, G1), softening,
                       np.asarray(T.T @ f1))
 
 
@@ -246,18 +249,46 @@ def fixed_hub_system(model, rotor_index: int = 0, blade: int = 0) -> RotatingSys
 
 
 # --- the coupled, time-periodic system ----------------------------------------------------
-def _stationary_reduced(model):
-    """Stationary component, its constraint map and reduced (M, C, K), with the rotors' roots
-    still to attach (blades are coupled through their hub's full DOFs)."""
+@dataclass(frozen=True)
+class StationarySystem:
+    """The stationary structure alone, on its reduced coordinates: supports and rigid links
+    applied, the rotors' roots not yet attached (blades couple through their hub's full DOFs).
+
+    ``component`` — the assembled stationary component (6 unreduced DOFs per node, in the
+    order of ``model.nodes``); ``transform`` — ``T``, unreduced ← reduced (sparse);
+    ``labels`` — the reduced coordinates; ``mass``, ``damping`` (with the model's modal
+    damping), ``stiffness`` — dense, on the reduced coordinates (SI units).
+    """
+    component: Component
+    transform: sp.csr_matrix
+    labels: tuple[str, ...]
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+
+    def project(self, matrix) -> np.ndarray:
+        """A matrix on the unreduced stationary DOFs (e.g. aerodynamic terms), on the reduced
+        coordinates: ``Tᵀ A T``."""
+        return project(self.transform, matrix)
+
+
+def stationary_system(model) -> StationarySystem:
+    """:class:`StationarySystem` of ``model`` (StructureError when it cannot be built)."""
     stationary = stationary_component(model)
     builder = ConstraintBuilder(stationary.node_names)
     _supports(builder, stationary, model.supports)
     for slave, link in _internal_links(stationary, model.rigid, "rigid").items():
         builder.link(slave, link)
     T, labels, _ = builder.build()
-    M, K = _project(T, stationary.mass), _project(T, stationary.stiffness)
-    C = _apply_model_damping(model, M, K, _project(T, stationary.damping))
-    return stationary, T, labels, M, C, K
+    M, K = project(T, stationary.mass), project(T, stationary.stiffness)
+    C = _apply_model_damping(model, M, K, project(T, stationary.damping))
+    return StationarySystem(stationary, T, tuple(labels), M, C, K)
+
+
+def _stationary_reduced(model):
+    """Deprecated tuple form of :func:`stationary_system` (removed once no caller is left)."""
+    s = stationary_system(model)
+    return s.component, s.transform, list(s.labels), s.mass, s.damping, s.stiffness
 
 
 def _check_common_speed(model):
@@ -282,9 +313,11 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
     aerodynamic terms (minus the aerodynamic load derivatives) at one airspeed.
     """
     _check_common_speed(model)
-    stationary, T_stat, labels, M_s, C_s, K_s = _stationary_reduced(model)
+    base = stationary_system(model)
+    stationary, T_stat, labels = base.component, base.transform, base.labels
+    M_s, C_s, K_s = base.mass, base.damping, base.stiffness
     if added is not None:
-        M_s, C_s, K_s = (X + _project(T_stat, A) for X, A in zip((M_s, C_s, K_s), added))
+        M_s, C_s, K_s = (X + base.project(A) for X, A in zip((M_s, C_s, K_s), added))
     labels = list(labels)
     blocks = []                       # (rotor index, blade index, BladeModel, first column)
     offset = len(labels)
