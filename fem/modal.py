@@ -37,22 +37,28 @@ round-off of an eigen-analysis or monodromy of the whole spectrum. The one defin
 "unstable" (:attr:`ExponentSummary.unstable`, :func:`growth_threshold`)."""
 
 
-def growth_threshold(values) -> float:
+def growth_threshold(values, tolerance: float = UNSTABLE_TOLERANCE) -> float:
     """The growth rate (1/s) above which exponents ``values`` count as unstable:
-    :data:`UNSTABLE_TOLERANCE` × ``max(max |γ|, 1)``."""
+    ``tolerance`` (default :data:`UNSTABLE_TOLERANCE`; a wider, named neutral band for
+    exponents that carry a measured error larger than round-off) × ``max(max |γ|, 1)``."""
     values = np.asarray(values)
     scale = float(np.max(np.abs(values))) if values.size else 0.0
-    return UNSTABLE_TOLERANCE * max(scale, 1.0)
+    return tolerance * max(scale, 1.0)
 
 
 class ExponentSummary:
-    """Growth rates, stability, frequencies and damping ratios of ``self.exponents``."""
+    """Growth rates, stability, frequencies and damping ratios of ``self.exponents``.
+    ``unstable_tolerance``: the relative neutral band of :attr:`unstable` (a subclass whose
+    exponents carry a larger, measured error names its own)."""
     damping_at_zero = 0.0
+    unstable_tolerance = UNSTABLE_TOLERANCE
 
     @property
     def unstable(self) -> bool:
-        """The largest growth rate is positive beyond round-off (:func:`growth_threshold`)."""
-        return bool(self.exponents.size) and self.max_growth > growth_threshold(self.exponents)
+        """The largest growth rate is positive beyond round-off (:func:`growth_threshold`
+        with :attr:`unstable_tolerance`)."""
+        return bool(self.exponents.size) and self.max_growth > growth_threshold(
+            self.exponents, self.unstable_tolerance)
 
     @property
     def growth_rates(self) -> np.ndarray:
