@@ -1,5 +1,5 @@
 """p-k flutter of models with rotors on the multi-blade (Coleman) system, and the V–Ω map
-(whirlmb.rotor_flutter, run_flutter with rotors).
+(whirlmb.flutter.rotor, run_flutter with rotors).
 
 Independent references:
 * Goland wing p-k flutter (bare wing, no rotor): 136.86 m/s with 20 elements
@@ -25,8 +25,8 @@ from whirlmb.aero.strips import strip_parts
 from whirlmb.errors import ModelError
 from whirlmb.flutter import run_flutter
 from whirlmb.model import load_model
-from whirlmb.rotor_flutter import (coleman_poles, hub_whirl, rotor_sweep, run_flutter_map,
-                                   stationary_basis)
+from whirlmb.flutter.rotor import (add_stationary, coleman_poles, hub_whirl, rotor_sweep,
+                                   run_flutter_map, stationary_basis, transformed_system)
 from whirlmb.stability.coleman import coleman
 
 SPAN = 6.096                       # Goland semi-span (m)
@@ -78,7 +78,7 @@ def test_negligible_rotor_keeps_the_goland_flutter_speed():
     assert payload["transform"] == "coleman" and payload["points"][0]["velocity"] == 120.0
 
 
-def test_ritz_basis_converges_to_the_full_system():
+def test_complex_mode_basis_converges_to_the_full_system():
     """10 branches on the 10-mode Ritz basis against the same branches on the unreduced
     Coleman system (every coordinate)."""
     model = goland_rotor(elements=5, mass=2.0)
@@ -121,6 +121,22 @@ def test_stationary_basis_maps_the_strips_like_periodic_system():
     S = stationary_basis(model, base)
     np.testing.assert_allclose(S.T @ A @ S, added.stiffness[0] - base.stiffness[0],
                                atol=1e-9 * np.abs(A).max())
+
+
+def test_add_stationary_equals_transforming_periodic_system_with_added():
+    """Quasi-steady strips added in Coleman coordinates (add_stationary: Sᵀ A S on the
+    transformed M, C, K) = the Coleman matrices of periodic_system(added = A): the
+    multi-blade basis is the identity on stationary coordinates."""
+    from whirlmb.aero import aero_terms
+    model, speed = soft_rotor(), 30.0
+    added = aero_terms(model, 70.0, speed)
+    route = transformed_system(model, speed)
+    assert route.transform == "coleman" and route.coleman.exact
+    fast = add_stationary(route.matrices, route.stationary, added)
+    full = transformed_system(model, speed, system.periodic_system(model, speed, added=added))
+    for a, b, A in zip(fast, full.matrices, added):
+        assert np.abs(A).max() > 0
+        np.testing.assert_allclose(a, b, atol=1e-12 * np.abs(b).max())
 
 
 # --- (c) the Coleman path against Floquet, quasi-steady -----------------------------------------

@@ -1,4 +1,5 @@
-"""Strip aerodynamics on beams and the flutter analyses (whirlmb.aero.strips, whirlmb.flutter).
+"""Strip aerodynamics on beams and the flutter analyses (whirlmb.aero.strips, whirlmb.flutter:
+p-k, k and the periodic path).
 
 References:
 * Goland wing flutter with Theodorsen strip theory at ρ = 1.225 kg/m³: 137.2 m/s at
@@ -17,11 +18,11 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from fem import modal, system
-from fem.system import stationary_component
+from fem import modal
+from fem.system import project, stationary_component, stationary_system
 from tests.helpers import model_data, model_from
 from whirlmb.aero import aero_terms
-from whirlmb.aero.strips import project, quasi_steady_matrices, strip_matrices, strip_parts
+from whirlmb.aero.strips import quasi_steady_matrices, strip_matrices, strip_parts
 from whirlmb.aero.theodorsen import theodorsen
 from whirlmb.errors import ModelError
 from whirlmb.flutter import run_flutter
@@ -109,9 +110,9 @@ def test_reversed_span_gives_the_same_system():
     reversed_ = model_from(data)
 
     def poles(model):
-        _, T, _, M, C, K = system._stationary_reduced(model)
-        Ma, Ca, Ka = (project(T, A) for A in quasi_steady_matrices(model, 120.0))
-        values = modal.poles(M + Ma, C + Ca, K + Ka).values
+        s = stationary_system(model)
+        Ma, Ca, Ka = (s.project(A) for A in quasi_steady_matrices(model, 120.0))
+        values = modal.poles(s.mass + Ma, s.damping + Ca, s.stiffness + Ka).values
         return np.sort_complex(values[(np.abs(values) < 500) & (values.imag > 0)])
 
     np.testing.assert_allclose(poles(reversed_), poles(reference), rtol=1e-6)
@@ -121,9 +122,10 @@ def test_torsional_divergence_speed():
     """det(K + K_a(V)) of the clamped Goland wing (steady strips) changes sign at the
     analytic torsional divergence speed (uniform wing, 2D lift slope), within the FE error."""
     model = goland(40)
-    _, T, _, _, _, K = system._stationary_reduced(model)
+    stationary = stationary_system(model)
+    K = stationary.stiffness
     _, _, Ka1 = quasi_steady_matrices(model, 1.0)
-    Ka1 = project(T, Ka1)
+    Ka1 = project(stationary.transform, Ka1)
     q_d = math.pi ** 2 * GJ / (4 * SPAN ** 2 * 2 * math.pi * 2 * SEMICHORD ** 2 * (A_EA + 0.5))
     v_d = math.sqrt(2 * q_d / RHO)                                      # ≈ 252 m/s
     lowest = [np.min(np.linalg.eigvals(np.linalg.solve(K, K + v ** 2 * Ka1)).real)
@@ -209,9 +211,9 @@ def goland_with_rotor(blades, mass=1e-6, speed=30.0, elements=5):
 def bare_wing_poles(velocity, elements=5):
     """Second method: eigenvalues of the bare wing with the constant quasi-steady strips."""
     model = goland(elements)
-    _, T, _, M, C, K = system._stationary_reduced(model)
-    Ma, Ca, Ka = (project(T, A) for A in quasi_steady_matrices(model, velocity))
-    return modal.poles(M + Ma, C + Ca, K + Ka).values
+    s = stationary_system(model)
+    Ma, Ca, Ka = (s.project(A) for A in quasi_steady_matrices(model, velocity))
+    return modal.poles(s.mass + Ma, s.damping + Ca, s.stiffness + Ka).values
 
 
 def test_rotor_model_uses_the_periodic_system():
@@ -222,7 +224,7 @@ def test_rotor_model_uses_the_periodic_system():
     bare = [bare_wing_poles(v).real.max() for v in velocities]
     three = run_flutter(goland_with_rotor(3), velocities, method="floquet")
     np.testing.assert_allclose(three.max_growth, bare, rtol=1e-5, atol=1e-6)
-    assert three.method == "lti" and three.speed == 30.0 and three.aerodynamics == "quasi-steady"
+    assert three.method == "lti" and three.rotor_speed == 30.0 and three.aerodynamics == "quasi-steady"
     two = run_flutter(goland_with_rotor(2), velocities[1:], steps=64)
     assert two.method == "floquet"
     np.testing.assert_allclose(two.max_growth, bare[1:], rtol=1e-5)

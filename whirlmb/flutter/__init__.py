@@ -1,0 +1,103 @@
+"""Flutter: aeroelastic stability of the structure over a sweep of airspeeds.
+
+The dispatch (:func:`run_flutter`) over the methods, each in its own module:
+
+* :mod:`whirlmb.flutter.pk` — ``method="pk"``: p-k iteration (Hassig 1971; thesis §4.1.2)
+  on the undamped modes of the reduced stationary structure with Theodorsen strip
+  aerodynamics (:mod:`whirlmb.aero.strips`);
+* :mod:`whirlmb.flutter.k` — ``method="k"``: the k (V-g) method, flutter at g = 0;
+* :mod:`whirlmb.flutter.rotor` — a model WITH rotors, ``method="pk"`` (default for N >= 3
+  identical blades): the same p-k iteration on the time-invariant multi-blade (Coleman)
+  system with Theodorsen strips and the propeller terms; and the V–Ω map;
+* :mod:`whirlmb.flutter.periodic` — a model WITH rotors, ``method="floquet"``: at each
+  airspeed the time-periodic system with QUASI-STEADY strips (C = 1) and the propeller
+  terms, by Floquet (LTI when time-invariant).
+
+The results (:class:`FlutterResult`, :class:`FlutterPoint`) and the modal system the
+methods share are in :mod:`whirlmb.flutter.results`.
+
+Units: airspeed ``velocity`` m/s, rotor ``speed`` rad/s, ``frequency`` rad/s, exponents
+``[Re, Im]`` in 1/s, rad/s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from whirlmb.errors import ModelError
+from whirlmb.flutter import k, periodic, pk, rotor
+from whirlmb.flutter.results import (DEFAULT_MODES, FlutterPoint, FlutterResult,
+                                     modal_aeroelastic)
+
+__all__ = ["METHODS", "run_flutter", "FlutterResult", "FlutterPoint", "DEFAULT_MODES"]
+
+METHODS = ("pk", "k", "floquet")
+
+
+def run_flutter(model, velocities, speed: float | None = None, method: str | None = None,
+                modes: int = DEFAULT_MODES, refine: bool = True, progress=None,
+                integrator: str | None = None, **options) -> FlutterResult:
+    """Flutter sweep over ``velocities`` (m/s).
+
+    Without rotors: ``method`` "pk" (default) or "k" on ``modes`` structural modes;
+    ``refine`` solves the growth's zero crossing (brentq) instead of interpolating linearly.
+
+    With rotors, at rotor ``speed`` (rad/s; default the model's nominal rotor speed):
+
+    * "pk" (default when N >= 3 identical blades make the multi-blade system exact): p-k
+      with Theodorsen strips and the propeller terms on the Coleman system
+      (:mod:`whirlmb.flutter.rotor`), ``modes`` branches; result ``transform`` "coleman";
+    * "floquet" (default otherwise): the periodic system with QUASI-STEADY strips (C = 1)
+      at each airspeed, Floquet with ``integrator`` and its ``options`` (e.g. ``steps``),
+      exact eigenvalues when it is time-invariant (result method "lti"); the flutter speed
+      is the linearly interpolated zero crossing of the largest growth rate.
+    """
+    if model.aero is None:
+        raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
+                                             "density, flow and strips")
+    if method is not None and method not in METHODS:
+        raise ModelError(model.path, "", f"unknown flutter method '{method}' "
+                                         f"({', '.join(METHODS)})")
+    velocities = np.asarray(velocities, dtype=float)
+    progress = progress or (lambda iterable: iterable)
+    if model.rotors:
+        return _rotor_flutter(model, velocities, speed, method, modes, refine, progress,
+                              integrator, options)
+    method = method or "pk"
+    if method == "floquet":
+        raise ModelError(model.path, "", "method 'floquet' is for models with rotors "
+                                         "(use pk or k)")
+    ae = modal_aeroelastic(model, modes)
+    if method == "pk":
+        roots = pk.pk_sweep(ae, velocities)
+        points = tuple(FlutterPoint(float(v), r) for v, r in zip(velocities, roots))
+        flutter_speed, frequency = pk.first_crossing(lambda v: ae, velocities, roots, refine)
+    else:
+        ks, omega, g, velocity = k.k_sweep(ae, velocities)
+        points = k.k_points(velocities, omega, g, velocity)
+        flutter_speed, frequency = k.k_crossing(ae, ks, omega, g)
+        if flutter_speed is not None and not (velocities.min() <= flutter_speed <= velocities.max()):
+            flutter_speed = frequency = None
+    return FlutterResult(model.name, method, points, flutter_speed, frequency, speed,
+                         ae.mass.shape[0], tracked=(method == "pk"))
+
+
+def _rotor_flutter(model, velocities, speed, method, modes, refine, progress, integrator,
+                   options) -> FlutterResult:
+    """:func:`run_flutter` of a model with rotors: p-k on the Coleman system or the periodic
+    path. The periodic system at ``speed`` is built once, for the choice and the p-k."""
+    speed = float(model.rotors[0].speed if speed is None else speed)
+    if method == "k":
+        raise ModelError(model.path, "", "method 'k' is not available with rotors "
+                                         "(pk on the Coleman system, or floquet)")
+    structure = None
+    if method is None:
+        structure = rotor.periodic_at(model, speed)
+        method = "pk" if rotor.pk_applies(structure) else "floquet"
+    if method == "pk":
+        return rotor.run_rotor_pk(model, velocities, speed, modes, refine, periodic=structure)
+    points, used = periodic.periodic_points(model, velocities, speed, progress, integrator,
+                                            options)
+    flutter_speed, frequency = periodic.linear_crossing(points)
+    return FlutterResult(model.name, used, points, flutter_speed, frequency, speed,
+                         aerodynamics="quasi-steady")

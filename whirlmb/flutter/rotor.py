@@ -1,0 +1,356 @@
+"""Flutter of models with rotors: p-k on the multi-blade (Coleman) system, and V–Ω maps.
+
+With N ≥ 3 identical blades the coupled rotor–wing system is exactly time-invariant in
+multi-blade coordinates (:func:`whirlmb.stability.coleman.coleman`, ``exact``). The
+aerodynamic terms — Theodorsen strips on the wing and the quasi-steady propeller hub loads
+(:func:`whirlmb.aero.propeller.propeller_matrices`) — act on stationary (inertial) DOFs,
+which the Coleman basis leaves as they are, so they are added to the transformed system
+unchanged: ``Sᵀ A S`` with ``S`` the map from the system's coordinates to the unreduced
+stationary DOFs (:func:`stationary_basis`).
+
+The p-k iteration (:mod:`whirlmb.flutter.pk`) then runs on a Ritz basis
+(:func:`complex_mode_basis`): the real and imaginary parts of the lowest ``modes`` complex
+modes of the Coleman system in still air (apparent mass and the propeller terms at V = 0
+included), orthonormalised. Those modes are therefore exact eigenpairs of the projected
+system: at V = 0 the p-k poles are the gyroscopic Coleman poles. Each branch starts at one
+of these modes.
+
+Units: airspeed ``velocity`` m/s, rotor ``speed`` Ω rad/s, ``frequency`` ω rad/s,
+growth 1/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.linalg as la
+
+from fem import modal, system
+from fem.assembly import DOFS_PER_NODE, StructureError
+from fem.periodic import PeriodicSystem
+from whirlmb.aero.propeller import propeller_matrices
+from whirlmb.aero.strips import StripParts, strip_parts
+from whirlmb.errors import ModelError
+from whirlmb.flutter.pk import first_crossing, pk_track
+from whirlmb.flutter.results import (DEFAULT_MODES, PERIODIC_TOLERANCE, FlutterPoint,
+                                     FlutterResult, ModalAeroelastic)
+from whirlmb.stability.coleman import TransformedResult, coleman
+
+RANK_TOLERANCE = 1e-10       # singular values of [Re X, Im X] below this × the largest: dropped
+
+
+@dataclass(frozen=True)
+class RotorAeroelastic:
+    """The rotor–wing system at rotor speed ``rotor_speed`` (rad/s) on a Ritz basis of its
+    still-air modes.
+
+    ``base``: structure (Coleman-transformed) and strips on the basis, the propeller
+    terms at V = 0 included; ``stationary``: unreduced stationary DOFs ← basis coordinates
+    (``S U``); ``transform``: "coleman", or "none" when the periodic system is already
+    time-invariant (Ω = 0, no blade DOFs)."""
+    model: object
+    rotor_speed: float
+    base: ModalAeroelastic
+    stationary: np.ndarray
+    transform: str
+    propeller_rest: tuple
+
+    def at(self, velocity: float) -> ModalAeroelastic:
+        """The p-k system at airspeed ``velocity`` (m/s): the propeller terms at V."""
+        C, K = propeller_terms(self.model, velocity, self.rotor_speed, self.stationary)
+        return replace(self.base, damping=self.base.damping + C - self.propeller_rest[0],
+                       stiffness=self.base.stiffness + K - self.propeller_rest[1])
+
+
+def propeller_terms(model, velocity, speed, basis):
+    """Propeller (C_a, K_a) projected on ``basis`` (unreduced stationary DOFs × r); zeros
+    without ``[[aero.propellers]]``."""
+    r = basis.shape[1]
+    if not model.aero.propellers:
+        return np.zeros((r, r)), np.zeros((r, r))
+    _, C, K = propeller_matrices(model, velocity, speed)
+    return basis.T @ C @ basis, basis.T @ K @ basis
+
+
+def _strips_on(model, basis) -> StripParts:
+    """The strip parts on ``basis`` (unreduced stationary DOFs × r); zero parts when the
+    model has propellers only (no ``[[aero.strips]]``: reference semi-chord 1 m, unused)."""
+    if model.aero.strips:
+        return strip_parts(model).projected(basis)
+    zero = np.zeros((basis.shape[1],) * 2)
+    return StripParts(zero, zero, (), 1.0)
+
+
+def periodic_at(model, speed: float) -> PeriodicSystem:
+    """``periodic_system(model, speed)`` (no aerodynamic terms), ModelError when it cannot be
+    built: the system that :func:`pk_applies` and :func:`transformed_system` share."""
+    try:
+        return system.periodic_system(model, speed)
+    except StructureError as exc:
+        raise ModelError(model.path, exc.key, exc.reason) from None
+
+
+def pk_applies(periodic: PeriodicSystem) -> bool:
+    """True when the p-k path is exact for the periodic system ``periodic``
+    (:func:`periodic_at`): it is time-invariant, or it has N >= 3 identical blades (Coleman
+    exact)."""
+    return periodic.is_time_invariant(1e-12) or (periodic.permutation is not None
+                                                 and periodic.blades >= 3)
+
+
+def stationary_basis(model, ps) -> np.ndarray:
+    """``S``: unreduced stationary DOFs (:func:`fem.system.stationary_component`) ← the
+    coordinates of ``ps``. Stationary coordinates that ``periodic_system`` condensed
+    (massless) are recovered statically from the stationary stiffness."""
+    stationary = system.stationary_system(model)
+    labels, K = stationary.labels, stationary.stiffness
+    position = {label: i for i, label in enumerate(labels)}
+    columns = [i for i, r in enumerate(ps.rotor_of) if r < 0]
+    kept = [position[ps.labels[i]] for i in columns]
+    E = np.zeros((len(labels), ps.size))
+    E[kept, columns] = 1.0
+    dropped = sorted(set(range(len(labels))) - set(kept))
+    if dropped:
+        E[dropped] = -la.solve(K[np.ix_(dropped, dropped)], K[np.ix_(dropped, kept)]) @ E[kept]
+    return np.asarray(stationary.transform @ E)
+
+
+@dataclass(frozen=True)
+class TransformedSystem:
+    """The rotor–wing system at one rotor speed in time-invariant coordinates.
+
+    ``mass``, ``damping``, ``stiffness`` — the multi-blade (Coleman) matrices, or the
+    averaged ones when the periodic system is already time-invariant (``transform``
+    "none"); ``stationary`` — ``S``, the unreduced stationary DOFs ← these coordinates
+    (:func:`stationary_basis`; the Coleman basis leaves stationary coordinates as they
+    are); ``periodic`` — the periodic system transformed; ``coleman`` — the transform's
+    result (exponents, periodicity), None for "none"."""
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    stationary: np.ndarray
+    transform: str
+    periodic: PeriodicSystem
+    coleman: TransformedResult | None = None
+
+    @property
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, C, K) in the transformed coordinates."""
+        return self.mass, self.damping, self.stiffness
+
+
+def transformed_system(model, speed: float, periodic: PeriodicSystem | None = None
+                       ) -> TransformedSystem:
+    """:class:`TransformedSystem` of the rotor–wing system at rotor speed ``speed`` (rad/s)
+    in multi-blade coordinates; ``periodic`` the system :func:`periodic_at` built for it
+    (built here when None). ModelError when Coleman is not exact for the model."""
+    ps = periodic_at(model, speed) if periodic is None else periodic
+    S = stationary_basis(model, ps)
+    if ps.is_time_invariant(1e-12):
+        return TransformedSystem(*ps.averaged(), S, "none", ps)
+    if ps.permutation is None or ps.blades < 3:
+        raise ModelError(model.path, "rotors", "p-k with rotors needs N >= 3 identical blades "
+                                               "(exact multi-blade coordinates); use "
+                                               "method 'floquet' (quasi-steady)")
+    transformed = coleman(ps)
+    if not transformed.exact:
+        raise ModelError(model.path, "rotors", "the multi-blade transform leaves the system "
+                         f"periodic (residual {transformed.periodicity:.2g}); use method "
+                         "'floquet' (quasi-steady)")
+    return TransformedSystem(transformed.mass, transformed.damping, transformed.stiffness, S,
+                             "coleman", ps, transformed)
+
+
+def add_stationary(transformed, basis: np.ndarray, added) -> tuple[np.ndarray, ...]:
+    """``(M + Sᵀ M_a S, C + Sᵀ C_a S, K + Sᵀ K_a S)``: constant terms ``added`` = (M_a, C_a,
+    K_a) on the unreduced stationary DOFs (e.g. ``whirlmb.aero.aero_terms``, SI units, the
+    left-hand-side convention of ``periodic_system(..., added=...)``) added to the matrices
+    ``transformed`` = (M, C, K) of a time-invariant system (:attr:`TransformedSystem.matrices`)
+    through its stationary basis ``basis`` = S (:attr:`TransformedSystem.stationary`). Equal
+    to transforming ``periodic_system(model, speed, added=added)``: the multi-blade basis is
+    the identity on stationary coordinates."""
+    return tuple(X + system.project(basis, A) for X, A in zip(transformed, added))
+
+
+def complex_mode_basis(M, C, K, count: int, span: int | None = None):
+    """Orthonormal real basis spanning the lowest ``span`` complex modes (default
+    ``count``; None and ``full``: the identity, no reduction) of ``M q'' + C q' + K q = 0``:
+    (basis, poles, shapes) of the lowest ``count`` modes (by |p|; real poles, e.g. a
+    divergent mode, included), the branches to track. (Not :func:`fem.reduction`'s Ritz
+    basis of a periodic system: this one spans damped, gyroscopic modes.)"""
+    poles = modal.poles(M, C, K)
+    scale = max(float(np.max(np.abs(poles.values))), 1.0)
+    upper = np.flatnonzero(poles.values.imag >= -1e-12 * scale)
+    ordered = upper[np.argsort(np.abs(poles.values[upper]))]
+    chosen = ordered[:count]
+    if span == "full":
+        return np.eye(M.shape[0]), poles.values[chosen], poles.shapes[:, chosen]
+    X = poles.shapes[:, ordered[:max(span or count, count)]]
+    U, singular, _ = la.svd(np.hstack([X.real, X.imag]), full_matrices=False)
+    return (U[:, singular > RANK_TOLERANCE * singular[0]], poles.values[chosen],
+            poles.shapes[:, chosen])
+
+
+def rotor_aeroelastic(model, speed: float, modes: int = DEFAULT_MODES,
+                      quasi_steady: bool = False, span=None,
+                      periodic: PeriodicSystem | None = None) -> RotorAeroelastic:
+    """:class:`RotorAeroelastic` at rotor speed ``speed`` (rad/s): ``modes`` branches, on
+    the basis of the lowest ``span`` still-air modes (default ``modes``; "full": every
+    coordinate, no reduction — for checks); ``periodic``: see :func:`transformed_system`."""
+    ts = transformed_system(model, speed, periodic)
+    M, C, K, S, transform = ts.mass, ts.damping, ts.stiffness, ts.stationary, ts.transform
+    strips = _strips_on(model, S)
+    rest = propeller_terms(model, 0.0, speed, S)
+    M0, C0, K0 = M + strips.mass, C + rest[0], K + rest[1]
+    U, values, X = complex_mode_basis(M0, C0, K0, modes, span)
+    on = (lambda A: U.T @ A @ U)
+    base = ModalAeroelastic(on(M), on(C0), on(K0), strips.projected(U),   # + apparent mass
+                            values, U.T @ X, quasi_steady)
+    stationary = S @ U
+    return RotorAeroelastic(model, float(speed), base, stationary, transform,
+                            propeller_terms(model, 0.0, speed, stationary))
+
+
+def coleman_poles(model, velocity: float, speed: float) -> np.ndarray:
+    """Every exponent (1/s, rad/s; multi-blade frame) of the Coleman system with
+    QUASI-STEADY strips (C = 1) and the propellers at ``velocity`` (m/s), ``speed`` (rad/s):
+    the system the Floquet path integrates, without the p-k iteration or a reduction."""
+    ts = transformed_system(model, speed)
+    M, C, K, S = ts.mass, ts.damping, ts.stiffness, ts.stationary
+    Ma, Ca, Ka = _strips_on(model, S).matrices(velocity)
+    Cp, Kp = propeller_terms(model, velocity, speed, S)
+    return modal.poles(M + Ma, C + Ca + Cp, K + Ka + Kp).values
+
+
+# --- p-k at one rotor speed --------------------------------------------------------------
+@dataclass(frozen=True)
+class RotorSweep:
+    """p-k branches over airspeed at one rotor speed: roots (V, branch), the stationary
+    shapes of the roots (unreduced stationary DOFs, V, branch) and the crossing."""
+    system: RotorAeroelastic
+    velocities: np.ndarray
+    roots: np.ndarray
+    shapes: np.ndarray
+    flutter_speed: float | None
+    flutter_frequency: float | None
+
+
+def rotor_sweep(model, velocities, speed: float, modes: int = DEFAULT_MODES,
+                refine: bool = True, quasi_steady: bool = False, span=None,
+                periodic: PeriodicSystem | None = None) -> RotorSweep:
+    """p-k over ``velocities`` (m/s) at rotor speed ``speed`` (rad/s), ``modes`` branches
+    (see :func:`rotor_aeroelastic` for ``span`` and ``periodic``)."""
+    rae = rotor_aeroelastic(model, speed, modes, quasi_steady, span, periodic)
+    velocities = np.asarray(velocities, dtype=float)
+    roots, shapes = pk_track(rae.base, velocities, rae.at)
+    # neutral band: the round-off of the still-air eigenvectors of the stiff coupled system
+    # (≈ 1e-7 relative on wing-propeller.toml), as for the periodic path
+    crossing = first_crossing(rae.at, velocities, roots, refine, PERIODIC_TOLERANCE)
+    stationary = np.einsum("dr,vrm->vdm", rae.stationary, shapes)
+    return RotorSweep(rae, velocities, roots, stationary, *crossing)
+
+
+def run_rotor_pk(model, velocities, speed: float, modes: int = DEFAULT_MODES,
+                 refine: bool = True, periodic: PeriodicSystem | None = None) -> FlutterResult:
+    """p-k with Theodorsen strips on the Coleman system (see the module docstring);
+    ``periodic``: the periodic system at ``speed`` when the caller has built it."""
+    sweep = rotor_sweep(model, velocities, speed, modes, refine, periodic=periodic)
+    points = tuple(FlutterPoint(float(v), r) for v, r in zip(sweep.velocities, sweep.roots))
+    return FlutterResult(model.name, "pk", points, sweep.flutter_speed, sweep.flutter_frequency,
+                         float(speed), sweep.roots.shape[1], tracked=True,
+                         transform=sweep.system.transform, aerodynamics="theodorsen")
+
+
+# --- whirl direction -------------------------------------------------------------------------
+def tilt_whirl(model, shapes, speed: float, roots=None, node: str | None = None) -> np.ndarray:
+    """Whirl senses (:func:`fem.modal.whirl_sense`: +1 forward, −1 backward, 0 none) per
+    column of ``shapes`` (unreduced stationary DOFs × m, e.g. ``S @ shapes`` of a
+    :class:`TransformedSystem`): the orbit of the tilt (rotation vector) of ``node``
+    (default the first rotor's hub) about the first rotor's spin (axis × sign of Ω, rad/s).
+    ``roots`` (e^{pt}, one per column): a real root has no orbit (0)."""
+    rotor = model.rotors[0]
+    first = DOFS_PER_NODE * list(model.nodes).index(rotor.hub if node is None else node)
+    tilt = np.asarray(shapes)[first + 3:first + 6]
+    spin = np.asarray(rotor.axis, dtype=float) * (1.0 if speed >= 0 else -1.0)
+    return np.atleast_1d(modal.whirl_sense(tilt[None], spin, roots))
+
+
+def hub_whirl(model, shapes, speed: float, roots) -> list[str]:
+    """"FW"/"BW"/"" (:func:`fem.modal.whirl_label`) per column of ``shapes`` (unreduced
+    stationary DOFs) of the roots ``roots`` (e^{pt}, Im p >= 0): the sense of the orbit of
+    the first rotor's hub tilt relative to the spin (:func:`tilt_whirl`); "" when the hub
+    does not tilt, tilts in a plane, or the root is real (no orbit: divergence)."""
+    return modal.whirl_label(tilt_whirl(model, shapes, speed, roots))
+
+
+# --- the V–Ω map ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FlutterMap:
+    """Least stable p-k root on the grid ``[speed, velocity]``: ``growth`` (1/s),
+    ``frequency`` (rad/s), ``whirl`` of its hub tilt ("FW", "BW", ""), and per rotor speed
+    the flutter boundary ``flutter_speed`` (m/s; NaN: none in the range) and its frequency
+    (first zero crossing of a tracked branch, refined by brentq)."""
+    model: str
+    method: str
+    velocities: np.ndarray
+    speeds: np.ndarray
+    growth: np.ndarray
+    frequency: np.ndarray
+    whirl: tuple
+    flutter_speed: np.ndarray
+    flutter_frequency: np.ndarray
+    transform: str
+    aerodynamics: str = "theodorsen"
+
+    def plot(self, path=None, **options):
+        """Growth over V × Ω, unstable region shaded, boundary drawn
+        (:func:`whirlmb.plots.flutter_map_plot`)."""
+        from whirlmb.plots import flutter_map_plot
+        return flutter_map_plot(self, path, **options)
+
+    def to_dict(self) -> dict:
+        def listed(a):
+            return [None if not np.isfinite(x) else float(x) for x in a]
+        return {"model": self.model, "command": "flutter-map", "method": self.method,
+                "transform": self.transform, "aerodynamics": self.aerodynamics,
+                "velocities": listed(self.velocities), "speeds": listed(self.speeds),
+                "growth": [listed(row) for row in self.growth],
+                "frequency": [listed(row) for row in self.frequency],
+                "whirl": [list(row) for row in self.whirl],
+                "flutter_speed": listed(self.flutter_speed),
+                "flutter_frequency": listed(self.flutter_frequency)}
+
+
+def run_flutter_map(model, velocities, speeds, method: str = "pk",
+                    modes: int = DEFAULT_MODES, refine: bool = True,
+                    progress=None) -> FlutterMap:
+    """p-k flutter of a rotor model over airspeeds ``velocities`` (m/s) × rotor speeds
+    ``speeds`` (rad/s), on the Coleman system with Theodorsen strips (``method`` "pk",
+    the only one: the Floquet path is too slow for a map)."""
+    if method != "pk":
+        raise ModelError(model.path, "", f"flutter map: method '{method}' is not available "
+                                         "(pk on the Coleman system only)")
+    if not model.rotors:
+        raise ModelError(model.path, "rotors", "a V–Ω flutter map needs a model with rotors")
+    if model.aero is None:
+        raise ModelError(model.path, "aero", "the model has no [aero] table")
+    progress = progress or (lambda iterable: iterable)
+    velocities, speeds = np.asarray(velocities, float), np.asarray(speeds, float)
+    growth, frequency = (np.zeros((len(speeds), len(velocities))) for _ in range(2))
+    whirl, boundary, boundary_frequency, transform = [], [], [], "none"
+    for i, speed in enumerate(progress(list(speeds))):
+        sweep = rotor_sweep(model, velocities, float(speed), modes, refine)
+        transform = sweep.system.transform if transform == "none" else transform
+        critical = np.argmax(sweep.roots.real, axis=1)
+        rows = np.arange(len(velocities))
+        growth[i] = sweep.roots.real[rows, critical]
+        frequency[i] = np.abs(sweep.roots.imag[rows, critical])
+        whirl.append(tuple(hub_whirl(model, sweep.shapes[rows, :, critical].T, speed,
+                                     sweep.roots[rows, critical])))
+        boundary.append(np.nan if sweep.flutter_speed is None else sweep.flutter_speed)
+        boundary_frequency.append(np.nan if sweep.flutter_frequency is None
+                                  else sweep.flutter_frequency)
+    return FlutterMap(model.name, method, velocities, speeds, growth, frequency, tuple(whirl),
+                      np.array(boundary), np.array(boundary_frequency), transform)
+
