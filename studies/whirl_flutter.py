@@ -30,14 +30,14 @@ from fem import modal, system
 from studies import MODELS
 from studies.common import pyplot, run, save, table
 from whirlmb.aero import aero_terms
-from whirlmb.rotor_flutter import run_flutter_map
-from whirlmb.aero.propeller import BladeGeometry, body_axes, propeller_matrices
-from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
-                                flutter_speed, match_poles, plot_stability_map,
-                                required_damping, rigid_map, rigid_propeller_model,
-                                stability_map, whirl_direction, windmilling_advance_ratio)
+from whirlmb.aero.propeller import BladeGeometry, propeller_matrices, windmilling_advance_ratio
+from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, WHIRL_NAMES,
+                                RigidPropeller, flutter_speed, match_poles,
+                                plot_stability_map, required_damping, rigid_map,
+                                rigid_propeller_model, stability_map)
+from whirlmb.flutter.rotor import (TransformedSystem, add_stationary, run_flutter_map,
+                                   tilt_whirl, transformed_system)
 from whirlmb.model import load_model
-from whirlmb.stability.coleman import coleman
 from whirlmb.stability.floquet import floquet
 
 FREQUENCY = 2 * math.pi * 4.0            # rad/s, Reed case: wind-off pitch/yaw frequency
@@ -46,13 +46,20 @@ DAMPING = (0.0, 0.005, 0.01, 0.02)       # viscous damping ratios ζ
 VELOCITY_MAX = 2000.0                    # m/s, scan limit for the flutter search
 PHYSICAL_BAND = 3000.0                   # rad/s: above it only 1e9 penalty-spring modes
 LOW_BAND = 300.0                         # rad/s: whirl and first wing modes (strips map)
-UNSTABLE = 1e-4                          # 1/s: undamped blade modes sit at |Re| ~ 1e-7
+NEUTRAL_BAND = 1e-4                      # 1/s: the wing–propeller maps' neutral band
+#   (StabilityMap.tolerance, absolute): growth below it is not an onset. The undamped blade
+#   modes sit at |Re| ~ 1e-7 1/s (round-off) and the mount is damped with ζ = 5e-5 only.
 
 
 def reed(angle=34, ratio=1.0, zeta=0.0, aero=None) -> RigidPropeller:
     k = REED_BLAND["pitch_inertia"] * FREQUENCY ** 2
     return RigidPropeller(**REED_BLAND, stiffness=(k / math.sqrt(ratio), k * math.sqrt(ratio)),
                           aero=aero or REED_BLAND_DERIVATIVES[angle]).with_damping_ratio(zeta)
+
+
+def advance_ratio(angle) -> float:
+    """Windmilling V/(ΩR) of Reed's propeller at blade angle ``angle`` (degrees, 34 or 58)."""
+    return windmilling_advance_ratio(math.radians(angle))
 
 
 def reed_blade(angle=34, blades=4) -> BladeGeometry:
@@ -76,7 +83,7 @@ class WhirlFlutterResult:
     excluded: tuple           # (Ω, [(V, growth, frequency)]) of strips+propeller above LOW_BAND
     wing_flutter: dict        # (map name, Ω) → (flutter airspeed, frequency, whirl) or None
     geometry_check: tuple     # windmilling V_f (m/s) at 34°, ζ = 0.01: strip theory, Fig. 5 table
-    theodorsen_map: object = None   # whirlmb.rotor_flutter.FlutterMap (p-k, Theodorsen strips)
+    theodorsen_map: object = None   # whirlmb.flutter.rotor.FlutterMap (p-k, Theodorsen strips)
     seconds: dict = field(default_factory=dict)
 
 
@@ -84,7 +91,7 @@ class WhirlFlutterResult:
 def reed_boundaries(angles=(34, 58), ratios=RATIOS, damping=DAMPING):
     boundary, whirl = {}, {}
     for angle in angles:
-        J = windmilling_advance_ratio(angle)
+        J = advance_ratio(angle)
         for zeta in damping:
             points = [flutter_speed(reed(angle, r, zeta), J, VELOCITY_MAX, points=100) for r in ratios]
             boundary[(angle, zeta)] = np.array([p.velocity if p else np.nan for p in points])
@@ -93,7 +100,7 @@ def reed_boundaries(angles=(34, 58), ratios=RATIOS, damping=DAMPING):
 
 
 def reed_needed_damping(angle=34, velocities=(120.0, 200.0), ratios=RATIOS):
-    J = windmilling_advance_ratio(angle)
+    J = advance_ratio(angle)
     return {(angle, v): np.array([required_damping(reed(angle, r), v, v / (J * REED_BLAND["radius"]))
                                   for r in ratios]) for v in velocities}
 
@@ -109,7 +116,7 @@ def fe_twin_error(propeller: RigidPropeller, velocity: float, speed: float) -> f
 def fe_checks(boundary, ratios=RATIOS):
     out = {}
     for (angle, zeta), speeds in boundary.items():
-        J = windmilling_advance_ratio(angle)
+        J = advance_ratio(angle)
         for r, v in zip(ratios[::4], speeds[::4]):
             if np.isfinite(v):
                 out[(angle, zeta, float(r))] = fe_twin_error(reed(angle, r, zeta), v,
@@ -119,7 +126,7 @@ def fe_checks(boundary, ratios=RATIOS):
 
 def floquet_check(velocity=100.0, angle=34):
     p = reed(angle)
-    speed = velocity / (windmilling_advance_ratio(angle) * p.radius)
+    speed = velocity / (advance_ratio(angle) * p.radius)
     model = rigid_propeller_model(p)
     ps = system.periodic_system(model, speed, added=propeller_matrices(model, velocity, speed))
     return (velocity, speed, floquet(ps).max_growth, modal.poles(*ps.averaged()).max_growth)
@@ -130,71 +137,50 @@ def wing_model():
     return load_model(MODELS / "wing-propeller.toml")
 
 
-def _tilt_direction(model, shapes_labels, shape):
-    """Whirl sense (+1 forward) of the nacelle tilt (pivot rotations) in a mode shape."""
-    labels = list(shapes_labels)
-    rotor = model.rotors[0]
-    axes = body_axes(model.aero.flow)
-    rotation = np.array([shape[labels.index(f"pivot.{d}")] for d in ("rx", "ry", "rz")])
-    return whirl_direction(rotation @ axes[1], rotation @ axes[2],
-                           math.copysign(1.0, float(np.dot(rotor.axis, axes[0]))))
+def critical(model, route: TransformedSystem, added, band_limit=PHYSICAL_BAND):
+    """(growth 1/s, frequency rad/s, nacelle whirl +1/−1/0) of the least stable pole below
+    ``band_limit`` rad/s of the Coleman system ``route`` (one rotor speed) with the constant
+    stationary terms ``added`` (e.g. ``aero_terms``) added in the transformed coordinates."""
+    return _critical(model, route, add_stationary(route.matrices, route.stationary, added),
+                     band_limit)
 
 
-def _critical(model, labels, M, C, K, band_limit=PHYSICAL_BAND):
-    poles = modal.poles(M, C, K)
+def _critical(model, route: TransformedSystem, matrices, band_limit=PHYSICAL_BAND):
+    """:func:`critical` of the matrices ``matrices`` on the coordinates of ``route``; the
+    whirl is that of the nacelle tilt (the pivot's rotations) about the spin."""
+    poles = modal.poles(*matrices)
     band = (poles.values.imag > 0) & (poles.values.imag < band_limit)
     i = np.flatnonzero(band)[int(np.argmax(poles.values.real[band]))]
-    return (float(poles.values.real[i]), float(poles.values.imag[i]),
-            _tilt_direction(model, labels, poles.shapes[:, i]))
+    whirl = tilt_whirl(model, route.stationary @ poles.shapes[:, [i]], route.periodic.speed,
+                       poles.values[[i]], node="pivot")[0]
+    return float(poles.values.real[i]), float(poles.values.imag[i]), int(whirl)
 
 
-class ColemanRoute:
-    """Coleman-LTI matrices of the wing–propeller model at one rotor speed, with the
-    constant stationary aerodynamic terms added in the transformed coordinates (the
-    stationary coordinates are untouched by the transform, so Bᵀ A B = A there)."""
-
-    def __init__(self, model, speed):
-        self.model, self.speed = model, speed
-        self.system = system.periodic_system(model, speed)
-        self.result = coleman(self.system)
-        stationary, self.T, labels, *_ = system._stationary_reduced(model)
-        self.stationary = len(labels)
-        if tuple(labels) != self.system.labels[:self.stationary]:
-            raise RuntimeError("stationary coordinates were condensed: use the full route")
-
-    def matrices(self, added):
-        n = self.stationary
-        out = [X.copy() for X in (self.result.mass, self.result.damping, self.result.stiffness)]
-        for X, A in zip(out, added):
-            X[:n, :n] += system._project(self.T, A)
-        return out
-
-    def critical(self, added, band_limit=PHYSICAL_BAND):
-        return _critical(self.model, self.system.labels, *self.matrices(added), band_limit)
-
-    def excluded(self, added, low=LOW_BAND, high=PHYSICAL_BAND):
-        """(growth, frequency) of the least stable pole between ``low`` and ``high`` rad/s."""
-        values = modal.poles(*self.matrices(added)).values
-        band = values[(values.imag >= low) & (values.imag < high)]
-        i = int(np.argmax(band.real))
-        return float(band.real[i]), float(band.imag[i])
+def excluded_mode(route: TransformedSystem, added, low=LOW_BAND, high=PHYSICAL_BAND):
+    """(growth, frequency) of the least stable pole between ``low`` and ``high`` rad/s."""
+    values = modal.poles(*add_stationary(route.matrices, route.stationary, added)).values
+    band = values[(values.imag >= low) & (values.imag < high)]
+    i = int(np.argmax(band.real))
+    return float(band.real[i]), float(band.imag[i])
 
 
 def full_route_critical(model, velocity, speed, terms):
+    """:func:`critical` by the full route: ``periodic_system`` with the terms ``added``, then
+    Coleman (a check on :func:`whirlmb.flutter.rotor.add_stationary`)."""
     ps = system.periodic_system(model, speed, added=terms(model, velocity, speed))
-    c = coleman(ps)
-    return _critical(model, ps.labels, c.mass, c.damping, c.stiffness)
+    full = transformed_system(model, speed, ps)
+    return _critical(model, full, full.matrices)
 
 
 def refine_flutter(route, model, terms, band, grid_map, row, xtol=1e-3):
-    """brentq on growth − UNSTABLE inside the first unstable grid interval of ``row``:
-    (airspeed m/s, frequency rad/s, whirl ±1), or None when stable on the grid."""
+    """brentq on growth − the map's neutral band inside the first unstable grid interval of
+    ``row``: (airspeed m/s, frequency rad/s, whirl ±1), or None when stable on the grid."""
     g = grid_map.growth[row] - grid_map.tolerance
     j = np.flatnonzero((g[:-1] <= 0.0) & (g[1:] > 0.0))
     if not j.size:
         return None
-    speed = route.speed
-    crit = lambda v: route.critical(terms(model, v, speed), band)            # noqa: E731
+    speed = route.periodic.speed
+    crit = lambda v: critical(model, route, terms(model, v, speed), band)       # noqa: E731
     v0, v1 = grid_map.velocities[j[0]], grid_map.velocities[j[0] + 1]
     velocity = brentq(lambda v: crit(v)[0] - grid_map.tolerance, v0, v1, xtol=xtol)
     _, frequency, whirl = crit(velocity + 10 * xtol)
@@ -203,27 +189,28 @@ def refine_flutter(route, model, terms, band, grid_map, row, xtol=1e-3):
 
 def wing_maps(velocities, speeds):
     model = wing_model()
-    routes = {s: ColemanRoute(model, s) for s in speeds}
+    routes = {s: transformed_system(model, s) for s in speeds}
     terms = {"propeller": (propeller_matrices, PHYSICAL_BAND),
              "strips+propeller": (aero_terms, LOW_BAND)}
-    maps = {name: stability_map(lambda v, s, f=f, b=b: routes[s].critical(f(model, v, s), b),
+    maps = {name: stability_map(lambda v, s, f=f, b=b: critical(model, routes[s], f(model, v, s), b),
                                 velocities, speeds, model.aero.propellers[0].radius, "coleman-lti",
-                                UNSTABLE)
+                                NEUTRAL_BAND)
             for name, (f, b) in terms.items()}
     refined = {(name, float(s)): refine_flutter(routes[s], model, f, b, maps[name], i)
                for name, (f, b) in terms.items() for i, s in enumerate(speeds)}
     route = routes[speeds[len(speeds) // 2]]
-    excluded = [(float(v), *route.excluded(aero_terms(model, v, route.speed)))
+    speed = route.periodic.speed
+    excluded = [(float(v), *excluded_mode(route, aero_terms(model, v, speed)))
                 for v in velocities if v > 0]
     v_check = velocities[len(velocities) // 2]
-    fast = route.critical(aero_terms(model, v_check, route.speed))
-    full = full_route_critical(model, v_check, route.speed, aero_terms)
-    periodicity = max(r.result.periodicity for r in routes.values())
-    exps = route.result.exponents
+    fast = critical(model, route, aero_terms(model, v_check, speed))
+    full = full_route_critical(model, v_check, speed, aero_terms)
+    periodicity = max(r.coleman.periodicity for r in routes.values())
+    exps = route.coleman.exponents
     high = np.abs(exps.imag) >= PHYSICAL_BAND
     penalty = float(np.max(np.abs(exps.real[high]) / np.abs(exps[high]), initial=0.0))
     return (maps, periodicity, float(abs(fast[0] - full[0]) / max(abs(full[0]), 1e-12)), penalty,
-            (route.speed, excluded), refined)
+            (speed, excluded), refined)
 
 
 def compute(quick: bool = False) -> WhirlFlutterResult:
@@ -238,7 +225,7 @@ def compute(quick: bool = False) -> WhirlFlutterResult:
     reed_geometry = reed(aero=blade, zeta=0.01)
     reed_map = rigid_map(reed_geometry, np.linspace(5.0, 300.0, 15 if quick else 40),
                          np.linspace(20.0, 300.0, 8 if quick else 29))
-    J = windmilling_advance_ratio(34)
+    J = advance_ratio(34)
     geometry_check = (flutter_speed(reed_geometry, J, 600.0).velocity,
                       flutter_speed(reed(zeta=0.01), J, 600.0).velocity)
     clock["rigid propeller"] = time.perf_counter() - start
@@ -290,7 +277,7 @@ def figures(result: WhirlFlutterResult, out) -> dict:
     ax.grid(True, alpha=0.3)
     names["damping"] = save(figure, out / "whirl-required-damping.png")
 
-    J = windmilling_advance_ratio(34)
+    J = advance_ratio(34)
     path = plot_stability_map(result.reed_map, out / "whirl-reed-map.png",
                               "Reed propeller, strip-theory derivatives, ζ = 0.01 (LTI)", (J,))
     names["reed_map"] = path.name
@@ -332,7 +319,7 @@ def report(result: WhirlFlutterResult, figures) -> str:
             j = int(np.argmax(row))
             point = result.wing_flutter[(key, float(s))]
             onset = ("—", "—", "—") if point is None else (
-                f"{point[0]:.1f}", f"{point[1]:.1f}", "forward" if point[2] > 0 else "backward")
+                f"{point[0]:.1f}", f"{point[1]:.1f}", WHIRL_NAMES[point[2]])
             wing_rows.append((key, f"{s:g}", *onset, f"{row[j]:.3f} at {m.velocities[j]:g} m/s"))
     return "\n\n".join([
         "# Propeller whirl flutter",
@@ -367,7 +354,7 @@ def report(result: WhirlFlutterResult, figures) -> str:
         f"coordinates; the full route (periodic_system with `added`, then Coleman) agrees to "
         f"{result.fast_route_error:.1e} relative at one point. Modes above {PHYSICAL_BAND:g} rad/s "
         f"are the 1e9 penalty springs of the gimbal (|Re|/|λ| ≤ {result.penalty_growth:.1e}, "
-        f"round-off) and are left out; 'unstable' means growth > {UNSTABLE:g} 1/s. Direct Floquet was tried at 100 m/s, 500 rad/s: Magnus "
+        f"round-off) and are left out; 'unstable' means growth > {NEUTRAL_BAND:g} 1/s. Direct Floquet was tried at 100 m/s, 500 rad/s: Magnus "
         "with 60 and 120 steps per sector gives 1973 and 10.6 1/s (not converged, ≈ 90–150 s "
         "each) because of those stiff modes; it is not used.",
         "Onset of instability per rotor speed (brentq on the growth, 1e-3 m/s), the frequency "
@@ -398,7 +385,7 @@ def _theodorsen_text(result: WhirlFlutterResult, figures) -> list[str]:
         "## 3. Wing–propeller with unsteady (Theodorsen) strips: p-k on the Coleman system",
         "The quasi-steady strips above are not to be trusted on this wing (elastic axis at mid "
         "chord: no quasi-steady pitch damping). The p-k method with Theodorsen's C(k) on the "
-        "exact Coleman system (`whirlmb.rotor_flutter.run_flutter_map`, "
+        "exact Coleman system (`whirlmb.flutter.rotor.run_flutter_map`, "
         "`docs/aerodynamics.md`), propeller derivatives from its blade geometry:",
         table(["Ω (rad/s)", "first instability V (m/s)", "its frequency (rad/s)",
                "largest growth on the grid (1/s)"], rows),

@@ -20,7 +20,7 @@ from scipy.integrate import quad
 
 from tests.helpers import model_data, model_from
 from whirlmb.aero import propeller as prop
-from whirlmb.aero.propeller import BladeGeometry, propeller_matrices
+from whirlmb.aero.propeller import BladeGeometry, propeller_matrices, windmilling_advance_ratio
 from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
                                 rigid_propeller_model)
 from whirlmb.errors import ModelError
@@ -35,7 +35,7 @@ def reed_blade(angle_deg, blades=4):
 
 
 def windmilling(blade, speed=100.0):
-    J = blade.windmilling_advance_ratio()
+    J = windmilling_advance_ratio(blade.pitch_075)
     return J, J * speed * blade.radius, speed
 
 

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 from fem import modal, system
-from whirlmb.aero.propeller import propeller_matrices
+from whirlmb.aero.propeller import propeller_matrices, windmilling_advance_ratio
 from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
                                 critical_mode, flutter_speed, match_poles, required_damping, rigid_map,
-                                rigid_propeller_model, windmilling_advance_ratio)
+                                rigid_propeller_model)
 from whirlmb.stability.floquet import floquet
 
 FREQUENCY = 2 * math.pi * 4.0                    # rad/s, wind-off pitch/yaw frequency
@@ -66,7 +66,7 @@ def test_fe_model_matches_the_equations(angle, ratio, zeta, velocity):
     """The FE twin (pivot, rigid link, point-mass rotor, full coupling, derivative table at
     the hub) has the equations-level eigenvalues to 1e-9, in and out of flutter."""
     p = reed(angle, ratio, zeta)
-    speed = velocity / (windmilling_advance_ratio(angle) * p.radius)
+    speed = velocity / (windmilling_advance_ratio(math.radians(angle)) * p.radius)
     reference = p.poles(velocity, speed).values
     _, poles = fe_poles(p, velocity, speed)
     np.testing.assert_allclose(match_poles(poles.values, reference), reference, rtol=1e-9)
@@ -78,7 +78,7 @@ def test_floquet_on_the_fe_model_agrees():
     positive at 100 m/s (past the undamped flutter speed)."""
     p = reed()
     velocity = 100.0
-    speed = velocity / (windmilling_advance_ratio(34) * p.radius)
+    speed = velocity / (windmilling_advance_ratio(math.radians(34)) * p.radius)
     ps, poles = fe_poles(p, velocity, speed)
     result = floquet(ps)
     np.testing.assert_allclose(np.sort(result.exponents.real), np.sort(poles.values.real), atol=1e-6)
@@ -89,25 +89,25 @@ def test_floquet_on_the_fe_model_agrees():
                                                (58, 1.0, 0.0), (58, 0.4, 0.01)])
 def test_instability_is_backward_whirl(angle, ratio, zeta):
     """Reed & Bland: the mode that goes unstable whirls against the rotation."""
-    point = flutter_speed(reed(angle, ratio, zeta), windmilling_advance_ratio(angle), 1500.0)
+    point = flutter_speed(reed(angle, ratio, zeta), windmilling_advance_ratio(math.radians(angle)), 1500.0)
     assert point is not None and point.whirl == -1
 
 
 def test_flutter_point_is_a_zero_crossing():
     """At the returned airspeed the critical growth is 0 (to the brentq tolerance), the scan
     resolution does not change it (60 vs 150 points, 1e-6 m/s)."""
-    p, J = reed(zeta=0.01), windmilling_advance_ratio(34)
+    p, J = reed(zeta=0.01), windmilling_advance_ratio(math.radians(34))
     coarse, fine = flutter_speed(p, J, 600.0, points=60), flutter_speed(p, J, 600.0, points=150)
     assert abs(coarse.velocity - fine.velocity) < 1e-5
-    growth = p.poles(coarse.velocity, coarse.speed).max_growth
-    slope = (p.poles(coarse.velocity + 1.0, coarse.speed).max_growth - growth)
+    growth = p.poles(coarse.velocity, coarse.rotor_speed).max_growth
+    slope = (p.poles(coarse.velocity + 1.0, coarse.rotor_speed).max_growth - growth)
     assert abs(growth) < 1e-5 * abs(slope)
 
 
 @pytest.mark.parametrize("angle", [34, 58])
 def test_damping_raises_the_flutter_speed(angle):
     """Flutter airspeed strictly increasing with the structural damping ratio 0 … 3 %."""
-    J = windmilling_advance_ratio(angle)
+    J = windmilling_advance_ratio(math.radians(angle))
     speeds = [flutter_speed(reed(angle, zeta=z), J, 3000.0, points=120).velocity
               for z in (0.0, 0.005, 0.01, 0.02, 0.03)]
     assert all(b > a for a, b in zip(speeds, speeds[1:])), speeds
@@ -118,7 +118,7 @@ def test_equal_stiffness_needs_the_most_damping(velocity):
     """Reed's finding: at fixed sqrt(k_θ k_ψ), airspeed and windmilling rotor speed, the
     damping ratio needed for stability is largest at k_ψ/k_θ = 1 (the θ ↔ ψ symmetry of the
     disc only makes ratio 1 stationary; that it is the maximum is the result)."""
-    speed = velocity / (windmilling_advance_ratio(34) * REED_BLAND["radius"])
+    speed = velocity / (windmilling_advance_ratio(math.radians(34)) * REED_BLAND["radius"])
     needed = {r: required_damping(reed(ratio=r), velocity, speed) for r in (0.5, 0.8, 1.0, 1.25, 2.0)}
     assert needed[1.0] > 0.0
     assert all(needed[1.0] > needed[r] for r in needed if r != 1.0), needed
@@ -127,7 +127,7 @@ def test_equal_stiffness_needs_the_most_damping(velocity):
 def test_required_damping_is_marginal():
     """At the returned damping ratio the growth is 0 (1e-6 relative to the frequency)."""
     velocity = 150.0
-    speed = velocity / (windmilling_advance_ratio(34) * REED_BLAND["radius"])
+    speed = velocity / (windmilling_advance_ratio(math.radians(34)) * REED_BLAND["radius"])
     zeta = required_damping(reed(), velocity, speed)
     assert abs(reed(zeta=zeta).poles(velocity, speed).max_growth) < 1e-6 * FREQUENCY
 
@@ -136,9 +136,9 @@ def test_stability_map_boundary_matches_flutter_speed():
     """On the V–Ω map the interpolated boundary at the windmilling rotor speed lies within
     the airspeed grid step of flutter_speed's root; the unstable cells are backward whirl."""
     p = reed(zeta=0.01)
-    J = windmilling_advance_ratio(34)
+    J = windmilling_advance_ratio(math.radians(34))
     point = flutter_speed(p, J, 600.0)
-    result = rigid_map(p, np.linspace(20.0, 300.0, 57), [point.speed])
+    result = rigid_map(p, np.linspace(20.0, 300.0, 57), [point.rotor_speed])
     assert abs(result.flutter_velocity()[0] - point.velocity) < 5.0
     assert np.all(result.whirl[result.growth > 0] == -1)
     assert result.to_dict()["flutter_velocity"][0] is not None
@@ -163,8 +163,9 @@ def test_wing_propeller_whirl_converges_to_the_rigid_propeller():
     speed at Ω = 500 rad/s differs by 2.8 % with the model's flexible blades and the
     difference falls ~10× per 10× blade stiffness (0.24 %, then 0.03 %); both backward."""
     from scipy.optimize import brentq
-    from studies.whirl_flutter import UNSTABLE, ColemanRoute
+    from studies.whirl_flutter import NEUTRAL_BAND, critical
     from whirlmb.aero.propeller import BladeGeometry
+    from whirlmb.flutter.rotor import transformed_system
     I_Q = 8 * 0.76 ** 2 / 3
     rigid = RigidPropeller(8 * 1.16 ** 2 + 35 * 0.86 ** 2 + I_Q / 2, I_Q, 0.76, 1.16,
                            (70e3, 70e3), (0.16017, 0.16017), BladeGeometry(3, 0.76, 0.08, 0.6))
@@ -174,11 +175,11 @@ def test_wing_propeller_whirl_converges_to_the_rigid_propeller():
     differences = []
     for factor in (1.0, 10.0, 100.0):
         model = clamped_mount(factor)
-        route = ColemanRoute(model, speed)
-        assert route.result.exact
-        growth = lambda v: route.critical(propeller_matrices(model, v, speed), 300.0)[0] - UNSTABLE  # noqa: E731
+        route = transformed_system(model, speed)
+        assert route.coleman.exact
+        growth = lambda v: critical(model, route, propeller_matrices(model, v, speed), 300.0)[0] - NEUTRAL_BAND  # noqa: E731
         velocity = brentq(growth, 44.0, 50.0, xtol=1e-3)
-        assert route.critical(propeller_matrices(model, velocity + 1.0, speed), 300.0)[2] == -1
+        assert critical(model, route, propeller_matrices(model, velocity + 1.0, speed), 300.0)[2] == -1
         differences.append(abs(velocity / reference - 1.0))
     assert differences[0] < 0.04 and differences[2] < 1e-3, differences
     assert differences[1] < 0.2 * differences[0] and differences[2] < 0.3 * differences[1], differences

@@ -4,27 +4,24 @@ stationary DOFs for ``fem.system.periodic_system(model, speed, added=...)``."""
 
 from __future__ import annotations
 
+from whirlmb.aero.propeller import propeller_matrices
+from whirlmb.aero.strips import quasi_steady_matrices
+from whirlmb.errors import ModelError
+
 
 def aero_terms(model, velocity: float, speed: float):
     """``(M_a, C_a, K_a)`` at airspeed ``velocity`` (m/s) and rotor speed ``speed`` (rad/s):
     the quasi-steady strip matrices (C(k) = 1) plus the propeller matrices, both on the
     unreduced stationary DOFs, left-hand-side convention (minus the load derivatives)."""
-    from whirlmb.aero.strips import quasi_steady_matrices
-    from whirlmb.errors import ModelError
     total = None
     if model.aero is None:
         raise ModelError(model.path, "aero", "the model has no [aero] table")
     if model.aero.strips:
         total = [x.copy() for x in quasi_steady_matrices(model, velocity)]
     if model.aero.propellers:
-        try:
-            from whirlmb.aero.propeller import propeller_matrices
-        except ImportError:             # the propeller module is not there yet: strips only
-            propeller_matrices = None
-        if propeller_matrices is not None:
-            extra = propeller_matrices(model, velocity, speed)
-            total = list(extra) if total is None else [a + b for a, b in zip(total, extra)]
+        extra = propeller_matrices(model, velocity, speed)
+        total = list(extra) if total is None else [a + b for a, b in zip(total, extra)]
     if total is None:
-        raise ModelError(model.path, "aero", "no [[aero.strips]] (and no propeller "
-                                             "aerodynamics available): no aerodynamic terms")
+        raise ModelError(model.path, "aero", "no [[aero.strips]] and no [[aero.propellers]]: "
+                                             "no aerodynamic terms")
     return tuple(total)

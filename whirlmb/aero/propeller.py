@@ -37,6 +37,7 @@ import numpy as np
 from numpy.polynomial.legendre import leggauss
 
 from fem.assembly import DOFS_PER_NODE
+from fem.rotations import skew
 from fem.system import stationary_component
 from whirlmb.errors import ModelError
 
@@ -122,10 +123,6 @@ class BladeGeometry:
         """σ = N c / (π R)."""
         return self.blades * self.chord / (math.pi * self.radius)
 
-    def windmilling_advance_ratio(self) -> float:
-        """V/(ΩR) at which every section has zero angle of attack: 0.75 tan β₀.₇₅."""
-        return 0.75 * math.tan(self.pitch_075)
-
     def loads(self, density: float, velocity: float, speed: float,
               sense: float = 1.0) -> DiscLoads:
         """Strip-theory hub loads at airspeed ``velocity`` (m/s) and rotor speed ``speed``
@@ -149,12 +146,11 @@ class BladeGeometry:
             C_mq=loads.moment_rate[0, 0] / (moment * rate), C_mr=loads.moment_rate[0, 1] / (moment * rate))
 
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    """[v]× for a stack of vectors (..., 3) → (..., 3, 3)."""
-    out = np.zeros(v.shape[:-1] + (3, 3))
-    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
-    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
-    return out
+def windmilling_advance_ratio(pitch_075: float) -> float:
+    """V/(ΩR) of a windmilling propeller of constant geometric pitch, at which every section
+    has zero angle of attack: 0.75 tan β₀.₇₅, the blade angle ``pitch_075`` β₀.₇₅ in rad
+    (:attr:`BladeGeometry.pitch_075`)."""
+    return 0.75 * math.tan(pitch_075)
 
 
 def _strip_loads(blade: BladeGeometry, density: float, velocity: float, speed: float,
@@ -194,12 +190,12 @@ def _strip_loads(blade: BladeGeometry, density: float, velocity: float, speed: f
     df = (alpha0[..., None] * dW - Wphi)[..., None, :] * lift_dir[..., :, None]
     turn = np.zeros(r.shape + (3, 9))                                    # Δ(U_t n' − U_n e_t')
     turn += n[..., :, None] * dUt[..., None, :] - e_t[..., :, None] * dUn[..., None, :]
-    turn[..., :, 0:3] += -Omega * r[..., None, None] * _skew(n) + V * _skew(e_t)
+    turn[..., :, 0:3] += -Omega * r[..., None, None] * skew(n) + V * skew(e_t)
     df += (alpha0 * W)[..., None, None] * turn
     df *= k
     f0 = k * alpha0[..., None] * lift_dir                         # steady section force
-    dm = r[..., None, None] * (_skew(e_r) @ df)
-    dm[..., :, 0:3] += r[..., None, None] * (_skew(f0) @ _skew(e_r))
+    dm = r[..., None, None] * (skew(e_r) @ df)
+    dm[..., :, 0:3] += r[..., None, None] * (skew(f0) @ skew(e_r))
     force = np.einsum("ij,ijab->ab", weight, df)
     moment = np.einsum("ij,ijab->ab", weight, dm)
     disc = slice(1, 3)

@@ -243,10 +243,5 @@ def _elliptic_chains(model):
     return start, total
 
 
-def project(T, matrix) -> np.ndarray:
-    """``Tᵀ A T`` of an unreduced matrix onto the reduced coordinates (T sparse)."""
-    return np.asarray(T.T @ (T.T @ matrix.T).T)
-
-
 __all__ = ["AERODYNAMIC_CENTRE", "StripParts", "strip_parts",
-           "strip_matrices", "quasi_steady_matrices", "reference_semichord", "project"]
+           "strip_matrices", "quasi_steady_matrices", "reference_semichord"]

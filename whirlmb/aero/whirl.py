@@ -45,11 +45,6 @@ REED_BLAND = dict(pitch_inertia=1375.0 * SLUG_FT2, polar_inertia=175.0 * SLUG_FT
                   radius=6.75 * FOOT, pivot_offset=0.3778 * 6.75 * FOOT)
 
 
-def windmilling_advance_ratio(blade_angle_deg: float) -> float:
-    """V/(ΩR) of a windmilling propeller of constant geometric pitch: 0.75 tan β₀.₇₅."""
-    return 0.75 * math.tan(math.radians(blade_angle_deg))
-
-
 @dataclass(frozen=True)
 class RigidPropeller:
     """Reed's 2-DOF whirl model. ``pitch_inertia`` I_y about the pivot, ``polar_inertia``
@@ -103,40 +98,41 @@ class RigidPropeller:
         return modal.poles(*self.matrices(velocity, speed))
 
 
-def whirl_direction(theta: complex, psi: complex, sense: float = 1.0) -> int:
-    """+1 forward (with the spin), −1 backward whirl of a mode e^{st} with positive
-    frequency and tilt amplitudes (θ, ψ): the disc axis n = (1, ψ, −θ) turns about x at the
-    rate −ω Im(θ̄ ψ) (θ̄ the conjugate); ``sense`` −1 for a left-handed spin."""
-    turn = -np.imag(np.conj(theta) * psi) * sense
-    return 1 if turn > 0 else -1
-
-
 def critical_mode(poles: modal.Poles, pitch: int = 0, yaw: int = 1, sense: float = 1.0):
-    """(growth 1/s, frequency rad/s, whirl ±1) of the least stable oscillating pole; ``pitch``
-    and ``yaw`` index the tilt coordinates in the pole shapes."""
+    """(growth 1/s, frequency rad/s, whirl) of the least stable oscillating pole; ``pitch``
+    and ``yaw`` index the tilt coordinates (θ, ψ) in the pole shapes, ``sense`` −1 for a
+    left-handed spin. The whirl is :func:`fem.modal.whirl_sense` of the tilt (rotation
+    vector (0, θ, ψ) in body axes) about the spin: +1 forward, −1 backward, 0 none (the disc
+    axis n = (1, ψ, −θ) turns about x at the rate −ω Im(θ̄ ψ) × ``sense``)."""
     upper = np.flatnonzero(poles.values.imag > 0)
     i = upper[int(np.argmax(poles.values.real[upper]))]
     shape = poles.shapes[:, i]
-    return (float(poles.values.real[i]), float(poles.values.imag[i]),
-            whirl_direction(shape[pitch], shape[yaw], sense))
+    tilt = np.array([[0.0, shape[pitch], shape[yaw]]])
+    whirl = modal.whirl_sense(tilt, [sense, 0.0, 0.0], poles.values[i])
+    return float(poles.values.real[i]), float(poles.values.imag[i]), whirl
+
+
+WHIRL_NAMES = {modal.FORWARD: "forward", modal.BACKWARD: "backward",
+               modal.UNDETERMINED: "undetermined"}
 
 
 @dataclass(frozen=True)
-class FlutterPoint:
-    """Where the growth rate of the critical mode crosses zero: airspeed (m/s), rotor speed
-    (rad/s), frequency (rad/s) and whirl direction (+1 forward, −1 backward)."""
+class WhirlOnset:
+    """Where the growth rate of the rigid propeller's critical mode crosses zero: airspeed
+    ``velocity`` (m/s), ``rotor_speed`` (rad/s; JSON key ``speed``), ``frequency`` (rad/s)
+    and ``whirl`` direction (:func:`fem.modal.whirl_sense`: +1 forward, −1 backward, 0 none)."""
     velocity: float
-    speed: float
+    rotor_speed: float
     frequency: float
     whirl: int
 
     def to_dict(self) -> dict:
-        return dict(velocity=self.velocity, speed=self.speed, frequency=self.frequency,
-                    whirl="forward" if self.whirl > 0 else "backward")
+        return dict(velocity=self.velocity, speed=self.rotor_speed, frequency=self.frequency,
+                    whirl=WHIRL_NAMES[int(self.whirl)])
 
 
 def flutter_speed(propeller: RigidPropeller, advance_ratio: float, velocity_max: float,
-                  points: int = 60, xtol: float = 1e-6) -> FlutterPoint | None:
+                  points: int = 60, xtol: float = 1e-6) -> WhirlOnset | None:
     """Lowest airspeed in (0, velocity_max] where the windmilling propeller (Ω = V/(J R),
     ``advance_ratio`` J = V/(ΩR)) goes unstable: scan ``points`` airspeeds, then brentq to
     ``xtol`` m/s. ``None`` when stable over the range."""
@@ -148,7 +144,7 @@ def flutter_speed(propeller: RigidPropeller, advance_ratio: float, velocity_max:
         if g0 <= 0.0 < g1:
             v = brentq(growth, v0, v1, xtol=xtol)
             _, frequency, whirl = critical_mode(propeller.poles(v, speed_of(v)))
-            return FlutterPoint(float(v), float(speed_of(v)), frequency, whirl)
+            return WhirlOnset(float(v), float(speed_of(v)), frequency, whirl)
     if values[0] > 0.0:
         raise ValueError("unstable at the lowest airspeed of the scan: lower velocity_max/points")
     return None
