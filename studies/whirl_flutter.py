@@ -165,8 +165,9 @@ def excluded_mode(route: TransformedSystem, added, low=LOW_BAND, high=PHYSICAL_B
 
 
 def full_route_critical(model, velocity, speed, terms):
-    """:func:`critical` by the full route: ``periodic_system`` with the terms ``added``, then
-    Coleman (a check on :func:`whirlmb.flutter.rotor.add_stationary`)."""
+    """:func:`critical` by the full route: ``periodic_system`` with ``added =
+    terms(model, velocity, speed)``, then Coleman (a check on
+    :func:`whirlmb.flutter.rotor.add_stationary`)."""
     ps = system.periodic_system(model, speed, added=terms(model, velocity, speed))
     full = transformed_system(model, speed, ps)
     return _critical(model, full, full.matrices)
@@ -174,7 +175,7 @@ def full_route_critical(model, velocity, speed, terms):
 
 def refine_flutter(route, model, terms, band, grid_map, row, xtol=1e-3):
     """brentq on growth − the map's neutral band inside the first unstable grid interval of
-    ``row``: (airspeed m/s, frequency rad/s, whirl ±1), or None when stable on the grid."""
+    ``row``: (airspeed m/s, frequency rad/s, whirl +1/−1/0), or None when stable on the grid."""
     g = grid_map.growth[row] - grid_map.tolerance
     j = np.flatnonzero((g[:-1] <= 0.0) & (g[1:] > 0.0))
     if not j.size:
