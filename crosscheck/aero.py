@@ -29,7 +29,8 @@ from __future__ import annotations
 import numpy as np
 
 from crosscheck._exudyn import items
-from crosscheck.builder import ExudynSystem, tait_bryan, tait_bryan_rates
+from crosscheck.frames import tait_bryan, tait_bryan_rates
+from crosscheck.system import ExudynSystem
 from fem import system as fem_system
 
 

@@ -45,13 +45,11 @@ The same model object the FE path uses is rebuilt as a nonlinear multibody syste
 Axes: Exudyn's global axes are a cyclic permutation ``P`` of the model's (a proper
 rotation) chosen so that the first rotor's spin axis is closest to Exudyn's z; then all
 Tait–Bryan angles stay away from their singularity (checked along a whole revolution).
+The rotation conventions are :mod:`crosscheck.frames`'; the record of what was built
+(:class:`~crosscheck.system.ExudynSystem`) is :mod:`crosscheck.system`'.
 
-The steady state the simulation starts from: the hub at rest, the rotor turning at Ω with
-blades aligned (rigid) or in the FE's centrifugal steady deflection (flexible,
-``(K − Ω² K₁) q₀ = Ω² f₁`` on the blade's reduced coordinates), all velocities consistent
-with the rigid rotation; on top of it, initial velocity *perturbations* given on the FE's
-coordinate labels (``"hub.x"``, ``"main[2].hinge.rz"``, ``"blade[1].tip.z"``; blade numbers
-from 1, rotating-frame axes for blade DOFs).
+The simulation starts from the rotating steady state plus initial-velocity perturbations
+on the FE's coordinate labels (:mod:`crosscheck.initial_state`).
 
 Stationary rigid links: every node of a link is a ``NodeRigidBodyRxyz`` with its own
 point masses; the slave is glued to a marker on the master's body by a generic joint
@@ -66,18 +64,19 @@ several rotors at different speeds. Aerodynamic loads (``[aero]``) are not built
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass, field
-
 import numpy as np
 
-from crosscheck import _exudyn
-from crosscheck._exudyn import exu, items
+from crosscheck._exudyn import exu, items, version
+from crosscheck.aero import add_aero
+from crosscheck.frames import (axis_permutation, gimbal_margin, rot_x, rot_y, rot_z, spin_base,
+                               tait_bryan)
+from crosscheck.initial_state import apply_perturbation, set_initial_state, steady_state
+from crosscheck.system import (AXIS_INDEX, DOFS, Drive, ExudynSystem, FlexibleBlade, RigidBlade,
+                               StationaryNode)
 from fem import system as fem_system
+from fem.rotations import axis_rotation, rotation_vector
 from whirlmb.errors import ModelError
 
-DOFS = ("x", "y", "z", "rx", "ry", "rz")
-AXIS_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 0, "ry": 1, "rz": 2}
 GIMBAL_LIMIT = 0.25          # smallest |cos(Tait–Bryan y angle)| allowed along a revolution
 
 
@@ -85,88 +84,7 @@ class UnsupportedModel(ModelError):
     """A model (or part of one) the Exudyn cross-check cannot represent yet."""
 
 
-# --------------------------------------------------------------------------- rotations
-def skew(v) -> np.ndarray:
-    v = np.asarray(v, dtype=float)
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def rot_x(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def rot_y(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def rot_z(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rotation_vector(R: np.ndarray) -> np.ndarray:
-    """Rotation vectors (log map) of rotation matrices (..., 3, 3), angles in [0, π]."""
-    R = np.asarray(R, dtype=float)
-    w = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
-                        R[..., 1, 0] - R[..., 0, 1]], axis=-1)
-    sin = np.linalg.norm(w, axis=-1)
-    cos = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
-    angle = np.arctan2(sin, cos)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        factor = np.where(sin > 1e-12, angle / np.where(sin > 0, sin, 1.0), 1.0)
-    out = w * factor[..., None]
-    near_pi = (cos < 0.0) & (sin < 1e-6)
-    if np.any(near_pi):                 # axis from the symmetric part: R + I = 2 n nᵀ at π
-        flat_R, flat_out = R.reshape(-1, 3, 3), out.reshape(-1, 3)
-        for i in np.flatnonzero(near_pi.ravel()):
-            B = 0.5 * (flat_R[i] + np.eye(3))
-            j = int(np.argmax(np.diag(B)))
-            n = B[:, j] / np.sqrt(B[j, j])
-            flat_out[i] = n * angle.ravel()[i]
-        out = flat_out.reshape(out.shape)
-    return out
-
-
-def axis_permutation(axis) -> np.ndarray:
-    """Cyclic permutation ``P`` (Exudyn = P · model) putting ``axis``'s largest component on z."""
-    dominant = int(np.argmax(np.abs(axis)))
-    order = {2: (0, 1, 2), 0: (1, 2, 0), 1: (2, 0, 1)}[dominant]
-    P = np.zeros((3, 3))
-    P[np.arange(3), order] = 1.0
-    return P
-
-
-def spin_base(axis) -> tuple[np.ndarray, float, float]:
-    """``(R0, a, b)`` with ``R0 = Rx(a) Ry(b)`` and ``R0 e_z = axis`` (unit, Exudyn axes)."""
-    ax = np.asarray(axis, dtype=float)
-    b = float(np.arcsin(np.clip(ax[0], -1.0, 1.0)))
-    a = float(np.arctan2(-ax[1], ax[2]))
-    return rot_x(a) @ rot_y(b), a, b
-
-
-def tait_bryan(R) -> list:
-    """Tait–Bryan angles (φx, φy, φz) of ``R = Rx(φx) Ry(φy) Rz(φz)``."""
-    R = np.asarray(R, dtype=float)
-    return [float(np.arctan2(-R[1, 2], R[2, 2])), float(np.arcsin(np.clip(R[0, 2], -1.0, 1.0))),
-            float(np.arctan2(-R[0, 1], R[0, 0]))]
-
-
-def tait_bryan_rates(angles) -> np.ndarray:
-    """``G`` with global angular velocity ``ω = G φ̇`` (Exudyn's RotXYZ2G)."""
-    c0, s0 = np.cos(angles[0]), np.sin(angles[0])
-    c1, s1 = np.cos(angles[1]), np.sin(angles[1])
-    return np.array([[1.0, 0.0, s1], [0.0, c0, -c1 * s0], [0.0, s0, c0 * c1]])
-
-
-def _gimbal_margin(R0, Q) -> float:
-    """Smallest ``|cos φy|`` of the Tait–Bryan angles of ``R0 Rz(θ) Q`` over a revolution."""
-    theta = np.linspace(0.0, 2.0 * np.pi, 145)
-    R = np.einsum("ij,tjk,kl->til", R0, np.array([rot_z(t) for t in theta]), Q)
-    return float(np.min(np.sqrt(np.clip(1.0 - R[:, 0, 2] ** 2, 0.0, 1.0))))
-
-
+# --------------------------------------------------------------------------- helpers
 def _clean(A) -> np.ndarray:
     """Symmetrise and drop round-off entries (below 1e-12 of the largest)."""
     A = 0.5 * (A + A.T)
@@ -176,109 +94,6 @@ def _clean(A) -> np.ndarray:
 def _matrix(R) -> list:
     """A 3×3 matrix as nested lists of floats (what Exudyn's item interface accepts)."""
     return [[float(x) for x in row] for row in np.asarray(R)]
-
-
-# --------------------------------------------------------------------------- handles
-@dataclass
-class StationaryNode:
-    """A stationary node: an Exudyn ``NodePoint`` (rotations supported, not on a beam) or a
-    ``NodeRigidBodyRxyz`` (free rotations, or a node of a stationary beam)."""
-    name: str
-    node: int
-    position: np.ndarray                   # model axes (m)
-    free: tuple[int, ...]                  # model translation indices that are free
-    mass: np.ndarray                       # (3,) effective mass per model direction (kg)
-    rotations: tuple[int, ...] = ()        # model rotation indices that are free
-    frame: np.ndarray | None = None        # rigid node: reference rotation (Exudyn axes)
-    inertia: np.ndarray = field(default_factory=lambda: np.zeros(3))   # model axes (kg m²)
-
-    @property
-    def rigid(self) -> bool:
-        return self.frame is not None
-
-
-@dataclass
-class Drive:
-    """The prescribed-rotation frame of a rotor."""
-    rotor: int
-    node: int
-    body: int
-    hub: str
-    hub_position: np.ndarray               # model axes (m)
-    R0: np.ndarray                         # Exudyn axes: R_drive(t) = R0 Rz(Ωt)
-    axis: np.ndarray                       # spin axis, model axes
-    frame_node: int | None = None          # full coupling: the hub frame node (tilts)
-
-
-@dataclass
-class RigidBlade:
-    """One rigid body of a rigid blade: its root on the hub, its lumped masses."""
-    rotor: int
-    blade: int                             # 0-based
-    azimuth: float
-    root: str
-    node: int
-    body: int
-    root_position: np.ndarray              # rotating frame (azimuth 0), model axes (m)
-    hinge: tuple[str, ...]
-    mass: float
-    com: np.ndarray                        # from the root, rotating model axes (m)
-    inertia: np.ndarray                    # about the root, rotating model axes (kg m²)
-    spring: tuple[float, ...]              # hinge stiffness per released axis
-    damper: tuple[float, ...]
-    body_axes: np.ndarray                  # rotating model axes → body axes (3×3)
-
-
-@dataclass
-class FlexibleBlade:
-    """Beam nodes of one flexible blade."""
-    rotor: int
-    blade: int
-    azimuth: float
-    names: tuple[str, ...]
-    nodes: tuple[int, ...]
-    positions: np.ndarray                  # (n, 3) rotating frame, model axes (m)
-    frames: np.ndarray                     # (n, 3, 3) node frames: rows = local axes (model)
-    root: str
-    hinge: tuple[str, ...]
-    spring: tuple[float, ...]
-    damper: tuple[float, ...]
-
-
-@dataclass
-class ExudynSystem:
-    """An Exudyn model of a whirlmb model at one spin speed, with the handles to read it."""
-    SC: object
-    mbs: object
-    model: object
-    speed: float
-    P: np.ndarray                          # Exudyn axes = P · model axes
-    stationary: dict[str, StationaryNode]
-    drives: list[Drive]
-    rigid_blades: list[RigidBlade]
-    flexible_blades: list[FlexibleBlade]
-    springs: list[tuple]                   # (node a, node b or None, k (3,), model axes)
-    hinge_springs: list[tuple]             # (blade handle, axis index, k)
-    rotational_springs: list = field(default_factory=list)   # (node a, node b, k (3,), c)
-    sensors: dict = field(default_factory=dict)
-    perturbation: dict = field(default_factory=dict)
-    exudyn_version: str = ""
-
-    def drive(self, rotor: int) -> Drive:
-        return next(d for d in self.drives if d.rotor == rotor)
-
-    def rotor_nodes(self, rotor: int) -> list[int]:
-        """Exudyn nodes of the blades of rotor ``rotor``."""
-        nodes = [b.node for b in self.rigid_blades if b.rotor == rotor]
-        for b in self.flexible_blades:
-            if b.rotor == rotor:
-                nodes += list(b.nodes)
-        return nodes
-
-    def blade_frame(self, rotor: int, blade: int) -> np.ndarray:
-        """``D_k``: rotating axes of blade ``blade`` at t = 0, model axes."""
-        r = self.model.rotors[rotor]
-        return fem_system.azimuth_frame(r.axis, 2.0 * np.pi * blade / r.blades)
 
 
 # --------------------------------------------------------------------------- checks
@@ -718,7 +533,7 @@ class _Builder:
         for alpha in np.radians(np.arange(0.0, 360.0, 15.0)):
             turn = rot_x(alpha).T
             Qs = [rot_z(-psi) @ drive.R0.T @ self.P @ D @ (turn @ F).T for F in frames]
-            margin = min(_gimbal_margin(drive.R0, Q) for Q in Qs)
+            margin = min(gimbal_margin(drive.R0, Q) for Q in Qs)
             if margin < GIMBAL_LIMIT:
                 continue
             score = max(np.linalg.norm(rotation_vector(Q)) for Q in Qs)
@@ -731,7 +546,7 @@ class _Builder:
 
     def _check_gimbal(self, R0, Q, key):
         """The Tait–Bryan path ``R0 Rz(θ) Q`` over a revolution must avoid |φy| → π/2."""
-        if _gimbal_margin(R0, Q) < GIMBAL_LIMIT:
+        if gimbal_margin(R0, Q) < GIMBAL_LIMIT:
             _unsupported(self.model, key, "an orientation whose Tait–Bryan angles pass "
                          "near their singularity during a revolution")
 
@@ -798,7 +613,7 @@ class _Builder:
                 _unsupported(model, f"{key}.roots", f"a rigid blade part through '{head}' with "
                              f"{len(attached)} hub attachments (need exactly one)")
         psi = 2.0 * np.pi * k / rotor.blades
-        D = fem_system.azimuth_frame(rotor.axis, psi)
+        D = axis_rotation(rotor.axis, psi)
         L = drive.R0.T @ self.P                    # rotating model axes → body axes
         for head, members in clusters.items():
             root = roots[next(n for n in members if n in roots)]
@@ -852,7 +667,7 @@ class _Builder:
             _unsupported(model, f"{key}.roots", "a flexible blade with several hub attachments")
         root = rotor.roots[0]
         psi = 2.0 * np.pi * k / rotor.blades
-        D = fem_system.azimuth_frame(rotor.axis, psi)
+        D = axis_rotation(rotor.axis, psi)
         # node axes: the FE section axes turned by α about the beam axis, α chosen so that
         # the nodes' Tait–Bryan angles stay far from their singularity while the rotor turns
         turn = self._section_turn(drive, psi, D, frames, f"{key}.beams")
@@ -901,203 +716,19 @@ def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0,
         b.build_rotor(ri)
     out = ExudynSystem(b.SC, b.mbs, model, float(speed), b.P, b.stationary, b.drives, b.rigid,
                        b.flexible, b.springs, b.hinge_springs, b.rotational_springs,
-                       exudyn_version=_exudyn.version())
+                       exudyn_version=version())
     states = steady_state(out)
     apply_perturbation(out, states, dict(perturbation or {}))
     set_initial_state(out, states)
     add_sensors(out)
     out.perturbation = dict(perturbation or {})
     if velocity is not None:
-        from crosscheck.aero import add_aero
         add_aero(out, velocity)
     b.mbs.Assemble()
     return out
 
 
-# --------------------------------------------------------------------------- initial state
-@dataclass
-class _NodeState:
-    """Initial state of one Exudyn node (Exudyn axes)."""
-    kind: str                               # "point" or "rxyz"
-    displacement: np.ndarray                # translation from the reference position (m)
-    velocity: np.ndarray                    # m/s
-    reference: np.ndarray | None = None     # reference rotation matrix
-    rotation: np.ndarray | None = None      # initial rotation matrix
-    angular_velocity: np.ndarray | None = None   # global ω (rad/s)
-
-
-def steady_state(system: ExudynSystem) -> dict[int, _NodeState]:
-    """Initial state of every Exudyn node at the rotating steady state (no perturbation)."""
-    P, speed, model = system.P, system.speed, system.model
-    states: dict[int, _NodeState] = {}
-    for s in system.stationary.values():
-        if s.rigid:
-            states[s.node] = _NodeState("rxyz", np.zeros(3), np.zeros(3), s.frame, s.frame,
-                                        np.zeros(3))
-        else:
-            states[s.node] = _NodeState("point", np.zeros(3), np.zeros(3))
-    for d in system.drives:
-        omega = speed * (P @ d.axis)
-        states[d.node] = _NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0, omega)
-        if d.frame_node is not None:
-            states[d.frame_node] = _NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0,
-                                              np.zeros(3))
-    for b in system.rigid_blades:
-        d = system.drive(b.rotor)
-        omega = speed * (P @ d.axis)
-        arm = P @ (system.blade_frame(b.rotor, b.blade) @ b.root_position)
-        R = d.R0 @ rot_z(b.azimuth)
-        states[b.node] = _NodeState("rxyz", np.zeros(3), np.cross(omega, arm), R, R, omega)
-    for b in system.flexible_blades:
-        d = system.drive(b.rotor)
-        omega = speed * (P @ d.axis)
-        D = system.blade_frame(b.rotor, b.blade)
-        q0 = centrifugal_deflection(model, b.rotor, b.blade, speed)
-        for i, (name, node) in enumerate(zip(b.names, b.nodes)):
-            u = np.array([q0.get(f"{name}.{c}", 0.0) for c in ("x", "y", "z")])
-            theta = P @ D @ np.array([q0.get(f"{name}.{c}", 0.0) for c in ("rx", "ry", "rz")])
-            R_ref = P @ D @ b.frames[i].T
-            R = rotation_matrix(theta) @ R_ref
-            arm = P @ (D @ (b.positions[i] + u))
-            states[node] = _NodeState("rxyz", P @ D @ u, np.cross(omega, arm), R_ref, R, omega)
-    return states
-
-
-def rotation_matrix(vector) -> np.ndarray:
-    """Rotation matrix of a rotation vector (Rodrigues)."""
-    v = np.asarray(vector, dtype=float)
-    angle = float(np.linalg.norm(v))
-    if angle < 1e-300:
-        return np.eye(3)
-    K = skew(v / angle)
-    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K
-
-
-def centrifugal_deflection(model, rotor: int, blade: int, speed: float) -> dict[str, float]:
-    """The FE blade's rotating steady state ``(K − Ω² K₁) q₀ = Ω² f₁`` by label (m, rad),
-    in the hub frame (the steady state of a moving hub too: the hub at rest)."""
-    b = fem_system.blade_model(model, rotor, blade)      # hub frame; the hub at rest
-    K = b.stiffness - speed ** 2 * b.softening
-    q0 = np.linalg.lstsq(K, speed ** 2 * np.asarray(b.centrifugal).ravel(), rcond=1e-12)[0]
-    return dict(zip(b.labels, q0))
-
-
-_BLADE_LABEL = re.compile(r"^(?P<rotor>[^\[\]]+)\[(?P<blade>\d+)\]\.(?P<node>.+)\.(?P<dof>[a-z]+)$")
-
-
-def parse_label(label: str) -> tuple:
-    """``"hub.x"`` → ("stationary", "hub", "x"); ``"main[2].hinge.rz"`` → ("blade", "main",
-    1, "hinge", "rz") (blade numbers from 1 in labels, from 0 in the tuple)."""
-    match = _BLADE_LABEL.match(label)
-    if match and match["dof"] in DOFS:
-        return ("blade", match["rotor"], int(match["blade"]) - 1, match["node"], match["dof"])
-    head, _, dof = label.rpartition(".")
-    if dof not in DOFS or not head:
-        raise ValueError(f"bad coordinate label {label!r}: expected 'node.dof' or "
-                         f"'rotor[k].node.dof' with dof in {DOFS}")
-    return ("stationary", head, dof)
-
-
-def blade_handle(system: ExudynSystem, rotor_name: str, blade: int, node: str):
-    """The rigid-blade part or flexible blade of ``rotor_name``'s blade (0-based) holding
-    ``node``, or None."""
-    ri = next((i for i, r in enumerate(system.model.rotors) if r.name == rotor_name), None)
-    if ri is None:
-        return None
-    for b in system.rigid_blades:
-        if b.rotor == ri and b.blade == blade and b.root == node:
-            return b
-    for b in system.flexible_blades:
-        if b.rotor == ri and b.blade == blade and node in b.names:
-            return b
-    return None
-
-
-def apply_perturbation(system: ExudynSystem, states: dict, perturbation: dict) -> None:
-    """Add initial velocities given on FE labels to the steady state, consistently with the
-    joints (a hub velocity moves the rotor with it; a hinge rate turns the blade about its
-    root, where its node sits)."""
-    P = system.P
-    for label, value in perturbation.items():
-        parsed = parse_label(label)
-        value = float(value)
-        if parsed[0] == "stationary":
-            _, name, dof = parsed
-            s = system.stationary.get(name)
-            j = DOFS.index(dof)
-            if s is None or (j < 3 and j not in s.free) or (j >= 3 and j - 3 not in s.rotations):
-                raise ValueError(f"perturbation {label!r}: not a free stationary DOF")
-            if any(link.slave == name for link in system.model.rigid):
-                raise ValueError(f"perturbation {label!r}: '{name}' follows a rigid link "
-                                 "(perturb its master)")
-            if j < 3:
-                _move_stationary(system, states, s, value * P[:, j], np.zeros(3))
-            else:
-                _move_stationary(system, states, s, np.zeros(3), value * P[:, j - 3])
-            continue
-        _, rotor, blade, node, dof = parsed
-        b = blade_handle(system, rotor, blade, node)
-        if b is None:
-            raise ValueError(f"perturbation {label!r}: no such blade node")
-        direction = P @ system.blade_frame(b.rotor, b.blade)[:, AXIS_INDEX[dof]]
-        if isinstance(b, RigidBlade):
-            if dof not in b.hinge:
-                raise ValueError(f"perturbation {label!r}: not a released hinge rotation")
-            states[b.node].angular_velocity = states[b.node].angular_velocity + value * direction
-            continue
-        if node == b.root and dof not in b.hinge:
-            raise ValueError(f"perturbation {label!r}: the root is clamped in '{dof}'")
-        n = b.nodes[b.names.index(node)]
-        if dof in ("x", "y", "z"):
-            states[n].velocity = states[n].velocity + value * direction
-        else:
-            states[n].angular_velocity = states[n].angular_velocity + value * direction
-
-
-def _move_stationary(system: ExudynSystem, states: dict, s: StationaryNode, dv, dw) -> None:
-    """Velocity ``dv`` and angular velocity ``dw`` (Exudyn axes) of a stationary node, and
-    the same rigid motion of every rotor on it: translations for every coupling, the hub's
-    rotation (about the hub) only where the rotor frame tilts with it (full coupling)."""
-    state = states[s.node]
-    state.velocity = state.velocity + dv
-    if state.kind == "rxyz":
-        state.angular_velocity = state.angular_velocity + dw
-    for link in system.model.rigid:             # the rigid-link slaves move rigidly with it
-        if link.master == s.name:
-            slave = system.stationary[link.slave]
-            arm = system.P @ (slave.position - s.position)
-            _move_stationary(system, states, slave, dv + np.cross(dw, arm), dw)
-    hub = system.P @ s.position
-    for d in system.drives:
-        if d.hub != s.name:
-            continue
-        w = dw if d.frame_node is not None else np.zeros(3)
-        nodes = [d.node] + ([d.frame_node] if d.frame_node is not None else [])
-        for n in nodes + system.rotor_nodes(d.rotor):
-            ns = states[n]
-            reference = np.asarray(system.mbs.GetNodeParameter(n, "referenceCoordinates")[:3])
-            arm = reference + ns.displacement - hub
-            ns.velocity = ns.velocity + dv + np.cross(w, arm)
-            ns.angular_velocity = ns.angular_velocity + w
-
-
-def set_initial_state(system: ExudynSystem, states: dict) -> None:
-    """Write the initial coordinates and velocities of every node into the Exudyn items
-    (Tait–Bryan coordinates relative to the reference angles, rates from ``ω = G φ̇``)."""
-    mbs = system.mbs
-    for node, s in states.items():
-        coordinates, velocities = list(s.displacement), list(s.velocity)
-        if s.kind == "rxyz":
-            reference = np.array(tait_bryan(s.reference))
-            angles = np.array(tait_bryan(s.rotation))
-            increment = (angles - reference + np.pi) % (2.0 * np.pi) - np.pi
-            rates = np.linalg.solve(tait_bryan_rates(reference + increment), s.angular_velocity)
-            coordinates += list(increment)
-            velocities += list(rates)
-        mbs.SetNodeParameter(node, "initialCoordinates", [float(x) for x in coordinates])
-        mbs.SetNodeParameter(node, "initialVelocities", [float(x) for x in velocities])
-
-
+# --------------------------------------------------------------------------- sensors
 SENSOR_OUTPUTS = {"position": "Position", "velocity": "Velocity",
                   "rotation": "RotationMatrix", "angular_velocity": "AngularVelocity"}
 

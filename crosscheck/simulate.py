@@ -1,4 +1,4 @@
-"""Headless nonlinear time simulation of an :class:`~crosscheck.builder.ExudynSystem`, and
+"""Headless nonlinear time simulation of an :class:`~crosscheck.system.ExudynSystem`, and
 the response in the FE's coordinates.
 
 Solver (field notes, ``shared/design/ARCHITECTURE.md``): ``TrapezoidalIndex2`` — Newmark
@@ -24,7 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from crosscheck._exudyn import exu
-from crosscheck.builder import DOFS, ExudynSystem, rot_z, rotation_vector
+from crosscheck.frames import rot_z
+from crosscheck.system import DOFS, ExudynSystem
+from fem.rotations import rotation_vector
 
 SOLVERS = {"trapezoidal": "TrapezoidalIndex2", "generalized-alpha": "GeneralizedAlpha"}
 

@@ -13,8 +13,9 @@ import pytest
 pytest.importorskip("exudyn")
 
 from crosscheck.aero import coordinate_map                       # noqa: E402
-from crosscheck.builder import build, rotation_matrix, tait_bryan  # noqa: E402
-from crosscheck.builder import rot_x, rot_y, rot_z                # noqa: E402
+from crosscheck.builder import build                               # noqa: E402
+from crosscheck.frames import rotation_matrix, tait_bryan        # noqa: E402
+from crosscheck.frames import rot_x, rot_y, rot_z                 # noqa: E402
 from crosscheck.compare import run_crosscheck                     # noqa: E402
 from whirlmb.model import load_model                              # noqa: E402
 from whirlmb.rotor_flutter import coleman_poles                   # noqa: E402

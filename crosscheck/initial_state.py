@@ -1,0 +1,196 @@
+"""The initial state of an Exudyn twin: the rotating steady state plus a perturbation.
+
+The simulation starts at the steady state: the hub at rest, the rotor turning at Ω with
+blades aligned (rigid) or in the FE's centrifugal steady deflection (flexible,
+``(K − Ω² K₁) q₀ = Ω² f₁`` on the blade's reduced coordinates), all velocities consistent
+with the rigid rotation (:func:`steady_state`); on top of it, initial velocity
+*perturbations* given on the FE's coordinate labels (``"hub.x"``, ``"main[2].hinge.rz"``,
+``"blade[1].tip.z"``; blade numbers from 1, rotating-frame axes for blade DOFs;
+:func:`apply_perturbation`), written into the Exudyn nodes as Tait–Bryan coordinates and
+rates (:func:`set_initial_state`). Units: m, rad, m/s, rad/s.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from crosscheck.frames import rot_z, rotation_matrix, tait_bryan, tait_bryan_rates
+from crosscheck.system import AXIS_INDEX, DOFS, ExudynSystem, RigidBlade, StationaryNode
+from fem import system as fem_system
+
+
+@dataclass
+class NodeState:
+    """Initial state of one Exudyn node (Exudyn axes): what :func:`steady_state` and
+    :func:`apply_perturbation` compute and :func:`set_initial_state` writes."""
+    kind: str                               # "point" or "rxyz"
+    displacement: np.ndarray                # translation from the reference position (m)
+    velocity: np.ndarray                    # m/s
+    reference: np.ndarray | None = None     # reference rotation matrix
+    rotation: np.ndarray | None = None      # initial rotation matrix
+    angular_velocity: np.ndarray | None = None   # global ω (rad/s)
+
+
+def steady_state(system: ExudynSystem) -> dict[int, NodeState]:
+    """Initial state of every Exudyn node at the rotating steady state (no perturbation)."""
+    P, speed, model = system.P, system.speed, system.model
+    states: dict[int, NodeState] = {}
+    for s in system.stationary.values():
+        if s.rigid:
+            states[s.node] = NodeState("rxyz", np.zeros(3), np.zeros(3), s.frame, s.frame,
+                                        np.zeros(3))
+        else:
+            states[s.node] = NodeState("point", np.zeros(3), np.zeros(3))
+    for d in system.drives:
+        omega = speed * (P @ d.axis)
+        states[d.node] = NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0, omega)
+        if d.frame_node is not None:
+            states[d.frame_node] = NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0,
+                                              np.zeros(3))
+    for b in system.rigid_blades:
+        d = system.drive(b.rotor)
+        omega = speed * (P @ d.axis)
+        arm = P @ (system.blade_frame(b.rotor, b.blade) @ b.root_position)
+        R = d.R0 @ rot_z(b.azimuth)
+        states[b.node] = NodeState("rxyz", np.zeros(3), np.cross(omega, arm), R, R, omega)
+    for b in system.flexible_blades:
+        d = system.drive(b.rotor)
+        omega = speed * (P @ d.axis)
+        D = system.blade_frame(b.rotor, b.blade)
+        q0 = centrifugal_deflection(model, b.rotor, b.blade, speed)
+        for i, (name, node) in enumerate(zip(b.names, b.nodes)):
+            u = np.array([q0.get(f"{name}.{c}", 0.0) for c in ("x", "y", "z")])
+            theta = P @ D @ np.array([q0.get(f"{name}.{c}", 0.0) for c in ("rx", "ry", "rz")])
+            R_ref = P @ D @ b.frames[i].T
+            R = rotation_matrix(theta) @ R_ref
+            arm = P @ (D @ (b.positions[i] + u))
+            states[node] = NodeState("rxyz", P @ D @ u, np.cross(omega, arm), R_ref, R, omega)
+    return states
+
+
+def centrifugal_deflection(model, rotor: int, blade: int, speed: float) -> dict[str, float]:
+    """The FE blade's rotating steady state ``(K − Ω² K₁) q₀ = Ω² f₁`` by label (m, rad),
+    in the hub frame (the steady state of a moving hub too: the hub at rest)."""
+    b = fem_system.blade_model(model, rotor, blade)      # hub frame; the hub at rest
+    K = b.stiffness - speed ** 2 * b.softening
+    q0 = np.linalg.lstsq(K, speed ** 2 * np.asarray(b.centrifugal).ravel(), rcond=1e-12)[0]
+    return dict(zip(b.labels, q0))
+
+
+_BLADE_LABEL = re.compile(r"^(?P<rotor>[^\[\]]+)\[(?P<blade>\d+)\]\.(?P<node>.+)\.(?P<dof>[a-z]+)$")
+
+
+def parse_label(label: str) -> tuple:
+    """``"hub.x"`` → ("stationary", "hub", "x"); ``"main[2].hinge.rz"`` → ("blade", "main",
+    1, "hinge", "rz") (blade numbers from 1 in labels, from 0 in the tuple)."""
+    match = _BLADE_LABEL.match(label)
+    if match and match["dof"] in DOFS:
+        return ("blade", match["rotor"], int(match["blade"]) - 1, match["node"], match["dof"])
+    head, _, dof = label.rpartition(".")
+    if dof not in DOFS or not head:
+        raise ValueError(f"bad coordinate label {label!r}: expected 'node.dof' or "
+                         f"'rotor[k].node.dof' with dof in {DOFS}")
+    return ("stationary", head, dof)
+
+
+def blade_handle(system: ExudynSystem, rotor_name: str, blade: int, node: str):
+    """The rigid-blade part or flexible blade of ``rotor_name``'s blade (0-based) holding
+    ``node``, or None."""
+    ri = next((i for i, r in enumerate(system.model.rotors) if r.name == rotor_name), None)
+    if ri is None:
+        return None
+    for b in system.rigid_blades:
+        if b.rotor == ri and b.blade == blade and b.root == node:
+            return b
+    for b in system.flexible_blades:
+        if b.rotor == ri and b.blade == blade and node in b.names:
+            return b
+    return None
+
+
+def apply_perturbation(system: ExudynSystem, states: dict, perturbation: dict) -> None:
+    """Add initial velocities given on FE labels to the steady state, consistently with the
+    joints (a hub velocity moves the rotor with it; a hinge rate turns the blade about its
+    root, where its node sits)."""
+    P = system.P
+    for label, value in perturbation.items():
+        parsed = parse_label(label)
+        value = float(value)
+        if parsed[0] == "stationary":
+            _, name, dof = parsed
+            s = system.stationary.get(name)
+            j = DOFS.index(dof)
+            if s is None or (j < 3 and j not in s.free) or (j >= 3 and j - 3 not in s.rotations):
+                raise ValueError(f"perturbation {label!r}: not a free stationary DOF")
+            if any(link.slave == name for link in system.model.rigid):
+                raise ValueError(f"perturbation {label!r}: '{name}' follows a rigid link "
+                                 "(perturb its master)")
+            if j < 3:
+                _move_stationary(system, states, s, value * P[:, j], np.zeros(3))
+            else:
+                _move_stationary(system, states, s, np.zeros(3), value * P[:, j - 3])
+            continue
+        _, rotor, blade, node, dof = parsed
+        b = blade_handle(system, rotor, blade, node)
+        if b is None:
+            raise ValueError(f"perturbation {label!r}: no such blade node")
+        direction = P @ system.blade_frame(b.rotor, b.blade)[:, AXIS_INDEX[dof]]
+        if isinstance(b, RigidBlade):
+            if dof not in b.hinge:
+                raise ValueError(f"perturbation {label!r}: not a released hinge rotation")
+            states[b.node].angular_velocity = states[b.node].angular_velocity + value * direction
+            continue
+        if node == b.root and dof not in b.hinge:
+            raise ValueError(f"perturbation {label!r}: the root is clamped in '{dof}'")
+        n = b.nodes[b.names.index(node)]
+        if dof in ("x", "y", "z"):
+            states[n].velocity = states[n].velocity + value * direction
+        else:
+            states[n].angular_velocity = states[n].angular_velocity + value * direction
+
+
+def _move_stationary(system: ExudynSystem, states: dict, s: StationaryNode, dv, dw) -> None:
+    """Velocity ``dv`` and angular velocity ``dw`` (Exudyn axes) of a stationary node, and
+    the same rigid motion of every rotor on it: translations for every coupling, the hub's
+    rotation (about the hub) only where the rotor frame tilts with it (full coupling)."""
+    state = states[s.node]
+    state.velocity = state.velocity + dv
+    if state.kind == "rxyz":
+        state.angular_velocity = state.angular_velocity + dw
+    for link in system.model.rigid:             # the rigid-link slaves move rigidly with it
+        if link.master == s.name:
+            slave = system.stationary[link.slave]
+            arm = system.P @ (slave.position - s.position)
+            _move_stationary(system, states, slave, dv + np.cross(dw, arm), dw)
+    hub = system.P @ s.position
+    for d in system.drives:
+        if d.hub != s.name:
+            continue
+        w = dw if d.frame_node is not None else np.zeros(3)
+        nodes = [d.node] + ([d.frame_node] if d.frame_node is not None else [])
+        for n in nodes + system.rotor_nodes(d.rotor):
+            ns = states[n]
+            reference = np.asarray(system.mbs.GetNodeParameter(n, "referenceCoordinates")[:3])
+            arm = reference + ns.displacement - hub
+            ns.velocity = ns.velocity + dv + np.cross(w, arm)
+            ns.angular_velocity = ns.angular_velocity + w
+
+
+def set_initial_state(system: ExudynSystem, states: dict) -> None:
+    """Write the initial coordinates and velocities of every node into the Exudyn items
+    (Tait–Bryan coordinates relative to the reference angles, rates from ``ω = G φ̇``)."""
+    mbs = system.mbs
+    for node, s in states.items():
+        coordinates, velocities = list(s.displacement), list(s.velocity)
+        if s.kind == "rxyz":
+            reference = np.array(tait_bryan(s.reference))
+            angles = np.array(tait_bryan(s.rotation))
+            increment = (angles - reference + np.pi) % (2.0 * np.pi) - np.pi
+            rates = np.linalg.solve(tait_bryan_rates(reference + increment), s.angular_velocity)
+            coordinates += list(increment)
+            velocities += list(rates)
+        mbs.SetNodeParameter(node, "initialCoordinates", [float(x) for x in coordinates])
+        mbs.SetNodeParameter(node, "initialVelocities", [float(x) for x in velocities])
