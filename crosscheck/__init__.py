@@ -8,8 +8,16 @@ Exudyn is loaded on first use of one of the names below.
   (stationary masses, springs, supports and beams, tilting hubs; a rotor driven at
   constant speed relative to its hub frame — partial or full coupling; rigid blades on
   hinges; flexible blades as geometrically exact beams on a fixed or moving hub).
+* :mod:`crosscheck.system` — the record of what was built (:class:`ExudynSystem` and the
+  handles of its nodes, drives and blades); :mod:`crosscheck.frames` — rotation matrices
+  and the Tait–Bryan conventions of the Exudyn twin.
+* :mod:`crosscheck.initial_state` — the rotating steady state plus the initial-velocity
+  perturbation; :mod:`crosscheck.perturbation` — the default perturbations.
+* :mod:`crosscheck.aero` — the linear quasi-steady aerodynamic loads on the twin.
 * :mod:`crosscheck.simulate` — headless simulation (TrapezoidalIndex2 or generalized-α),
   the response on the FE's coordinates, energy and Jacobi integral.
+* :mod:`crosscheck.record` — :class:`SimulationRecord`, the base of every result, and
+  :func:`simulate_record`, the build → simulate → read sequence every check runs.
 * :mod:`crosscheck.identify` — growth rates and frequencies from the response (numpy only).
 * :mod:`crosscheck.compare` — :func:`run_crosscheck` (→ :class:`CrosscheckResult`) and
   :func:`blade_frequencies` (→ :class:`BladeFrequencies`).
@@ -31,10 +39,13 @@ _EXPORTS = {
     "ModeComparison": "crosscheck.compare",
     "blade_frequencies": "crosscheck.compare",
     "BladeFrequencies": "crosscheck.compare",
-    "default_perturbation": "crosscheck.compare",
+    "default_perturbation": "crosscheck.perturbation",
     "build": "crosscheck.builder",
     "UnsupportedModel": "crosscheck.builder",
+    "ExudynSystem": "crosscheck.system",
     "simulate": "crosscheck.simulate",
+    "SimulationRecord": "crosscheck.record",
+    "simulate_record": "crosscheck.record",
     "plot_crosscheck": "crosscheck.plot",
     "whirl_frequencies": "crosscheck.whirl",
     "WhirlFrequencies": "crosscheck.whirl",

@@ -1,8 +1,9 @@
 """The cross-check: Exudyn time simulation against the Floquet analysis of the same model.
 
 :func:`run_crosscheck` builds the Exudyn system (:mod:`crosscheck.builder`), starts it at the
-rotating steady state with a small initial-velocity perturbation, simulates it headless with
-a non-dissipative integrator (:mod:`crosscheck.simulate`), identifies growth rates and
+rotating steady state with a small initial-velocity perturbation
+(:mod:`crosscheck.perturbation`), simulates it headless (:mod:`crosscheck.simulate`; the
+sequence is :func:`crosscheck.record.simulate_record`), identifies growth rates and
 frequencies from the response (:mod:`crosscheck.identify`) and compares them with
 ``floquet(periodic_system(model, Ω))``. :func:`blade_frequencies` is the flexible-blade
 check: rotating-frame flap and lag frequencies from the simulation against the FE model's
@@ -14,23 +15,21 @@ Units: s, rad/s, 1/s. Nothing is printed; no window opens.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from crosscheck.builder import DOFS, beam_nodes, build
 from crosscheck.identify import (blade_relabelling, dmd, envelope_growth, fold_frequency,
                                  lifted_snapshots, stroboscopic_growth)
-from crosscheck.simulate import coordinates, simulate
+from crosscheck.perturbation import (DEFAULT_AMPLITUDE, blade_directions,
+                                     cantilever_perturbation, default_perturbation)
+from crosscheck.record import (SimulationRecord, finite_or_none, identification_channels,
+                               identify_halves, simulate_record)
+from crosscheck.system import DOFS
 from fem import system as fem_system
 
 DEFAULT_STEP = 1e-3           # s; the field notes' "about 1 ms" (see docs/crosscheck.md)
 DEFAULT_REVOLUTIONS = 10
-DEFAULT_AMPLITUDE = 1e-3      # m/s and rad/s of the initial-velocity perturbation
-
-
-def _finite(x):
-    return float(x) if x is not None and math.isfinite(float(x)) else None
 
 
 @dataclass(frozen=True)
@@ -47,22 +46,21 @@ class ModeComparison:
     amplitude: float
 
     def to_dict(self) -> dict:
-        return {"simulated": [_finite(self.simulated_growth), _finite(self.simulated_frequency)],
-                "floquet": [_finite(self.floquet_growth), _finite(self.floquet_frequency)],
-                "amplitude": _finite(self.amplitude)}
+        return {"simulated": [finite_or_none(self.simulated_growth), finite_or_none(self.simulated_frequency)],
+                "floquet": [finite_or_none(self.floquet_growth), finite_or_none(self.floquet_frequency)],
+                "amplitude": finite_or_none(self.amplitude)}
 
 
 @dataclass(frozen=True)
-class CrosscheckResult:
+class CrosscheckResult(SimulationRecord):
     """Floquet against Exudyn at one spin speed.
 
     ``simulated_growth`` is the dominant growth rate identified from the simulation
     (stroboscopic DMD), ``uncertainty`` its spread between the two halves of the record;
     ``envelope_growth`` an independent log-envelope estimate. ``time`` (K,) s and
-    ``response`` (K, n) hold the simulated response on the FE's coordinate ``labels``.
+    ``response`` (K, n) hold the simulated response on all the FE's coordinate ``labels``
+    (:class:`~crosscheck.record.SimulationRecord`).
     """
-    model: str
-    speed: float
     floquet_max_growth: float
     simulated_growth: float
     uncertainty: float
@@ -71,17 +69,8 @@ class CrosscheckResult:
     frequencies: tuple[ModeComparison, ...]
     floquet_exponents: np.ndarray
     simulated_exponents: np.ndarray
-    exudyn_version: str
-    solver: str
-    step: float
-    duration: float
     sample_interval: float
     fit_residual: float
-    perturbation: dict
-    labels: tuple[str, ...]
-    time: np.ndarray = field(repr=False)
-    response: np.ndarray = field(repr=False)
-    wall_time: float = 0.0
     reference: str = "floquet"
     velocity: float | None = None          # airspeed (m/s) of the aerodynamic loads, if any
 
@@ -100,16 +89,15 @@ class CrosscheckResult:
         """JSON-ready (MODEL_FORMAT.md keys ``speed``, ``floquet_max_growth``,
         ``simulated_growth`` and more); ``history=True`` adds the time history."""
         out = {"model": self.model, "command": "crosscheck", "speed": self.speed,
-               "floquet_max_growth": _finite(self.floquet_max_growth),
-               "simulated_growth": _finite(self.simulated_growth),
-               "uncertainty": _finite(self.uncertainty),
-               "envelope_growth": _finite(self.envelope_growth),
-               "envelope_uncertainty": _finite(self.envelope_uncertainty),
+               "floquet_max_growth": finite_or_none(self.floquet_max_growth),
+               "simulated_growth": finite_or_none(self.simulated_growth),
+               "uncertainty": finite_or_none(self.uncertainty),
+               "envelope_growth": finite_or_none(self.envelope_growth),
+               "envelope_uncertainty": finite_or_none(self.envelope_uncertainty),
                "frequencies": [m.to_dict() for m in self.frequencies],
-               "exudyn_version": self.exudyn_version, "solver": self.solver,
-               "step": self.step, "duration": self.duration,
+               **self.record_json(),
                "sample_interval": self.sample_interval,
-               "fit_residual": _finite(self.fit_residual),
+               "fit_residual": finite_or_none(self.fit_residual),
                "perturbation": dict(self.perturbation), "wall_time": self.wall_time,
                "reference": self.reference, "velocity": self.velocity}
         if history:
@@ -118,78 +106,14 @@ class CrosscheckResult:
         return out
 
 
-def default_perturbation(model, amplitude: float = DEFAULT_AMPLITUDE) -> dict[str, float]:
-    """Initial velocities that excite every kind of mode: each free stationary translation
-    and rotation (of the rotor hubs only, on stationary beams) and each released hinge
-    rotation of blade 1 of every rotor at ``amplitude`` (m/s, rad/s); for flexible blades,
-    :func:`cantilever_perturbation` of blade 1."""
-    out = {}
-    fixed = {n: set() for n in model.nodes}
-    for s in model.supports:
-        fixed[s.node].update(s.dofs)
-    on_beams = beam_nodes(model)
-    hubs = {r.hub for r in model.rotors}
-    slaves = {link.slave for link in model.rigid}          # they move with their master
-    for name in model.nodes:
-        if (name in on_beams and name not in hubs) or name in slaves:
-            continue
-        for dof in DOFS:
-            if dof not in fixed[name]:
-                out[f"{name}.{dof}"] = amplitude
-    for rotor in model.rotors:
-        for root in rotor.roots:
-            for h in root.hinge:
-                out[f"{rotor.name}[1].{root.node}.{h}"] = amplitude
-        if rotor.beams:
-            out.update(cantilever_perturbation(model, model.rotors.index(rotor), amplitude))
-    return out
-
-
-def cantilever_perturbation(model, rotor: int, amplitude: float) -> dict[str, float]:
-    """Initial velocities of blade 1 of a straight flexible blade: ``a φ(s)`` in the flap and
-    the lag direction, ``φ(s) = s²(3 − s)/2`` the static cantilever shape (``s`` = distance
-    from the root / length, ``a`` = ``amplitude`` m/s at the tip), with the matching section
-    rotation rates ``a φ'(s)/L (e × d)`` (a kick of the displacements alone would excite
-    the beam's shear modes). It mostly excites the first flap and lag modes."""
-    r = model.rotors[rotor]
-    comp = fem_system.blade_component(model, rotor)
-    root = np.asarray(r.nodes[r.roots[0].node], dtype=float)
-    tip, flap_dir, lag_dir = _blade_directions(model, r)
-    length = float(np.max(np.linalg.norm(comp.positions - root, axis=1)))
-    along = (comp.positions[comp.index(tip)] - root) / length
-    out = {}
-    for name, position in zip(comp.node_names, comp.positions):
-        s = float(np.linalg.norm(position - root)) / length
-        if s == 0.0:
-            continue
-        v = amplitude * s * s * (3.0 - s) / 2.0 * (flap_dir + lag_dir)
-        w = amplitude * 1.5 * s * (2.0 - s) / length * np.cross(along, flap_dir + lag_dir)
-        for j, dof in enumerate(("x", "y", "z")):
-            if abs(v[j]) > 0:
-                out[f"{r.name}[1].{name}.{dof}"] = float(v[j])
-            if abs(w[j]) > 0:
-                out[f"{r.name}[1].{name}.r{dof}"] = float(w[j])
-    return out
-
-
-def _blade_directions(model, rotor):
-    """(node farthest from the root, flap direction, lag direction) of a straight blade,
-    rotating model axes: flap along the spin axis, lag in the rotor plane."""
-    comp = fem_system.blade_component(model, model.rotors.index(rotor))
-    root = np.asarray(rotor.nodes[rotor.roots[0].node], dtype=float)
-    distance = np.linalg.norm(comp.positions - root, axis=1)
-    tip = comp.node_names[int(np.argmax(distance))]
-    along = comp.positions[int(np.argmax(distance))] - root
-    along /= np.linalg.norm(along)
-    axis = np.asarray(rotor.axis, dtype=float)
-    lag = np.cross(axis, along)
-    if np.linalg.norm(lag) < 1e-9:
-        raise ValueError("a blade along the spin axis has no lag direction")
-    return tip, axis, lag / np.linalg.norm(lag)
-
-
 def _hubs_fixed(model) -> bool:
     return all(fem_system.hub_is_fixed(model, r) for r in model.rotors)
+
+
+def _identical_blades(model) -> bool:
+    """Every root has the same hinge springs and dampers on all the blades of its rotor."""
+    return all(len({tuple(root.k[k]) + tuple(root.c[k]) for k in range(r.blades)}) == 1
+               for r in model.rotors for root in r.roots)
 
 
 def _sampling(model, speed: float, step: float, phases: int, duration: float):
@@ -202,11 +126,9 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     """
     period = 2.0 * np.pi / speed
     counts = {r.blades for r in model.rotors}
-    identical = all(len({tuple(root.k[k]) + tuple(root.c[k]) for k in range(r.blades)}) == 1
-                    for r in model.rotors for root in r.roots)
     if _hubs_fixed(model):
         interval, reduced = duration / 256.0, False
-    elif len(counts) == 1 and identical:
+    elif len(counts) == 1 and _identical_blades(model):
         interval, reduced = period / counts.pop(), True
     else:
         interval, reduced = period, False
@@ -214,34 +136,6 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     if _hubs_fixed(model):
         interval = per_phase * phases * step
     return interval, per_phase * phases, reduced, interval / (per_phase * phases)
-
-
-def _channels(system, labels, blade_dofs=("x", "y", "z"), blade_nodes: int = 4,
-              stationary_nodes=()) -> list[int]:
-    """Columns used for identification: everything, except that a flexible blade
-    contributes only the translations ``blade_dofs`` (rotating axes) of up to
-    ``blade_nodes`` nodes (tip included) — enough to see its modes, and a small snapshot matrix keeps the DMD
-    cheap — and only the hub node's coordinates of a stationary beam (and those of the
-    beam nodes named in ``stationary_nodes``)."""
-    keep = set(range(len(labels)))
-    on_beams = (beam_nodes(system.model) - {r.hub for r in system.model.rotors}
-                - set(stationary_nodes))
-    for i, label in enumerate(labels):
-        if "[" not in label and label.rsplit(".", 1)[0] in on_beams:
-            keep.discard(i)
-    for b in system.flexible_blades:
-        rotor = system.model.rotors[b.rotor]
-        distance = np.linalg.norm(b.positions - b.positions[b.names.index(b.root)], axis=1)
-        order = np.argsort(distance)[1:]
-        picks = order[np.unique(np.round(np.linspace(len(order) - 1, 0, blade_nodes)).astype(int))]
-        chosen = {b.names[i] for i in picks}
-        prefix = f"{rotor.name}[{b.blade + 1}]."
-        for i, label in enumerate(labels):
-            if label.startswith(prefix):
-                node, dof = label[len(prefix):].rsplit(".", 1)
-                if node not in chosen or dof not in blade_dofs:
-                    keep.discard(i)
-    return sorted(keep)
 
 
 def reference_exponents(model, speed: float, floquet_options=None,
@@ -325,9 +219,10 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
         Length of the simulated record in rotor revolutions: default 10, or 30 when the
         blades differ (one sample per revolution then).
     solver : str, optional
-        ``"trapezoidal"`` (TrapezoidalIndex2, non-dissipative; default for rigid blades) or
-        ``"generalized-alpha"`` (index 3, ``spectral_radius``; default with flexible blades,
-        where the trapezoidal rule's undamped high beam modes stop Newton at 1 ms).
+        ``"trapezoidal"`` (TrapezoidalIndex2, non-dissipative) or ``"generalized-alpha"``
+        (index 3, ``spectral_radius``); default :func:`crosscheck.simulate.default_solver`
+        (generalized-α for a model with beams, whose undamped high modes stop the
+        trapezoidal rule's Newton iteration at 1 ms, else trapezoidal).
     perturbation : dict, optional
         Initial velocities on FE labels (default :func:`default_perturbation` with
         ``amplitude``).
@@ -365,30 +260,26 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     scope (see :mod:`crosscheck.builder`).
     """
     speed = float(speed)
-    if solver is None:
-        solver = "generalized-alpha" if any(r.beams for r in model.rotors) else "trapezoidal"
     if perturbation is None:
         perturbation = default_perturbation(model, amplitude)
     if revolutions is None:
-        identical = all(len({tuple(root.k[k]) + tuple(root.c[k]) for k in range(r.blades)}) == 1
-                        for r in model.rotors for root in r.roots)
-        revolutions = DEFAULT_REVOLUTIONS if identical or _hubs_fixed(model) else 30
+        revolutions = DEFAULT_REVOLUTIONS if _identical_blades(model) or _hubs_fixed(model) \
+            else 30
     duration = revolutions * 2.0 * np.pi / speed
     interval, per_interval, reduced, step = _sampling(model, speed, step, phases, duration)
-    system = build(model, speed, perturbation=perturbation, shear_factor=shear_factor,
-                   velocity=velocity)
-    history = simulate(system, duration + 0.5 * step, step, solver=solver,
-                       spectral_radius=spectral_radius, absolute_tolerance=tolerances[0],
-                       relative_tolerance=tolerances[1])
-    labels, response = coordinates(system, history)
-    columns = _channels(system, labels, blade_dofs, blade_nodes, stationary_nodes)
+    run = simulate_record(model, speed, perturbation=perturbation, step=step,
+                          duration=duration, solver=solver, spectral_radius=spectral_radius,
+                          shear_factor=shear_factor, velocity=velocity, tolerances=tolerances)
+    labels, response = run.labels, run.response
+    columns = identification_channels(run.system, labels, blade_dofs, blade_nodes,
+                                      stationary_nodes)
     used = tuple(labels[i] for i in columns)
     relabel = blade_relabelling(used, model.rotors[0].blades, reduced)
     estimate = stroboscopic_growth(response[:, columns], step, per_interval, phases=phases,
                                    relabel=relabel, max_rank=max_rank or 2 * len(labels),
                                    threshold=threshold)
     try:
-        envelope, envelope_error = envelope_growth(history.time, response[:, columns],
+        envelope, envelope_error = envelope_growth(run.history.time, response[:, columns],
                                                    max(interval, 2.0 * np.pi / speed))
     except ValueError:
         envelope, envelope_error = math.nan, math.nan
@@ -398,15 +289,12 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     ident = estimate.identification
     modes = _match_modes(ident, exponents, speed, threshold)
     return CrosscheckResult(
-        model=model.name, speed=speed,
+        **run.record(),
         floquet_max_growth=float(np.max(exponents.real)) if len(exponents) else math.nan,
         simulated_growth=estimate.growth, uncertainty=estimate.uncertainty,
         envelope_growth=envelope, envelope_uncertainty=envelope_error, frequencies=modes,
         floquet_exponents=exponents, simulated_exponents=ident.exponents,
-        exudyn_version=system.exudyn_version, solver=solver, step=step, duration=duration,
-        sample_interval=interval, fit_residual=ident.residual,
-        perturbation=dict(perturbation), labels=labels, time=history.time,
-        response=response, wall_time=history.wall_time, reference=method,
+        sample_interval=interval, fit_residual=ident.residual, reference=method,
         velocity=None if velocity is None else float(velocity))
 
 
@@ -433,44 +321,38 @@ def _match_modes(ident, floquet_exponents, speed, threshold) -> tuple[ModeCompar
 
 # --------------------------------------------------------------------------- flexible blade
 @dataclass(frozen=True)
-class BladeFrequencies:
+class BladeFrequencies(SimulationRecord):
     """Rotating-frame first flap and lag frequencies (rad/s): Exudyn against the FE model.
 
     ``flap_uncertainty`` / ``lag_uncertainty``: spread between the two halves of the record.
-    ``time`` and ``response`` hold the simulated response on the FE's ``labels``.
+    ``time`` and ``response`` hold the simulated response on blade 1's identification
+    ``labels``; ``elements``: beam elements per blade.
     """
-    model: str
-    speed: float
     flap: float
     lag: float
     fe_flap: float
     fe_lag: float
     flap_uncertainty: float
     lag_uncertainty: float
-    exudyn_version: str
-    step: float
-    duration: float
     elements: int
-    labels: tuple[str, ...]
-    time: np.ndarray = field(repr=False)
-    response: np.ndarray = field(repr=False)
-    wall_time: float = 0.0
 
     @property
     def flap_error(self) -> float:
+        """Relative flap frequency difference Exudyn / FE − 1."""
         return self.flap / self.fe_flap - 1.0
 
     @property
     def lag_error(self) -> float:
+        """Relative lag frequency difference Exudyn / FE − 1."""
         return self.lag / self.fe_lag - 1.0
 
     def to_dict(self) -> dict:
+        """JSON-ready: frequencies (rad/s), their uncertainties and the record."""
         return {"model": self.model, "command": "crosscheck-blade", "speed": self.speed,
                 "flap": self.flap, "lag": self.lag, "fe_flap": self.fe_flap,
-                "fe_lag": self.fe_lag, "flap_uncertainty": _finite(self.flap_uncertainty),
-                "lag_uncertainty": _finite(self.lag_uncertainty),
-                "exudyn_version": self.exudyn_version, "step": self.step,
-                "duration": self.duration, "elements": self.elements,
+                "fe_lag": self.fe_lag, "flap_uncertainty": finite_or_none(self.flap_uncertainty),
+                "lag_uncertainty": finite_or_none(self.lag_uncertainty),
+                **self.record_json(), "elements": self.elements,
                 "wall_time": self.wall_time}
 
 
@@ -506,14 +388,14 @@ def fe_blade_frequencies(model, speed: float, rotor: int = 0) -> tuple[float, fl
     """The FE model's first rotating-frame flap and lag frequencies (rad/s) at ``speed``."""
     rs = fem_system.fixed_hub_system(model, rotor)
     poles = rs.poles(speed)
-    _, flap_dir, lag_dir = _blade_directions(model, model.rotors[rotor])
+    _, flap_dir, lag_dir = blade_directions(model, model.rotors[rotor])
     keep = [i for i, s in enumerate(poles.values) if s.imag > 0]
     return _first_flap_lag(poles.values, poles.shapes, rs.labels, flap_dir, lag_dir, keep)
 
 
 def blade_frequencies(model, speed: float, *, step: float | None = None,
                       duration: float | None = None, amplitude: float = 0.02,
-                      solver: str = "generalized-alpha", spectral_radius: float = 0.9,
+                      solver: str | None = None, spectral_radius: float = 0.9,
                       shear_factor: float = 1.0, rotor: int = 0) -> BladeFrequencies:
     """First flap and lag frequencies (rad/s, rotating frame) of a flexible blade on a fixed
     hub from an Exudyn simulation (Coriolis coupling included), against the FE model.
@@ -524,8 +406,9 @@ def blade_frequencies(model, speed: float, *, step: float | None = None,
     their uncertainty is the spread between the two halves of the record. Default ``step``:
     a 400th of a revolution and at most 1 ms (Newmark's period error ``(ωh)²/12`` stays
     below 1e-3 for modes up to 6.5 Ω); default ``duration``: 3 revolutions, at least 0.4 s.
-    Default solver generalized-α with ρ∞ = 0.9: with the trapezoidal rule the undamped high
-    beam modes stop Newton after about a second at 1 ms steps.
+    Default solver (:func:`crosscheck.simulate.default_solver`) generalized-α with
+    ρ∞ = 0.9: with the trapezoidal rule the undamped high beam modes stop Newton after
+    about a second at 1 ms steps.
     """
     speed = float(speed)
     r = model.rotors[rotor]
@@ -534,29 +417,26 @@ def blade_frequencies(model, speed: float, *, step: float | None = None,
     period = 2.0 * np.pi / speed
     step = min(1e-3, period / 400.0) if step is None else float(step)
     duration = max(0.4, 3.0 * period) if duration is None else float(duration)
-    _, flap_dir, lag_dir = _blade_directions(model, r)
-    system = build(model, speed, perturbation=cantilever_perturbation(model, rotor, amplitude),
-                   shear_factor=shear_factor)
-    history = simulate(system, duration + 0.5 * step, step, solver=solver,
-                       spectral_radius=spectral_radius)
-    labels, response = coordinates(system, history)
+    _, flap_dir, lag_dir = blade_directions(model, r)
+    run = simulate_record(model, speed, step=step, duration=duration, solver=solver,
+                          perturbation=cantilever_perturbation(model, rotor, amplitude),
+                          spectral_radius=spectral_radius, shear_factor=shear_factor)
+    labels = run.labels
     prefix = f"{r.name}[1]."
-    columns = [i for i in _channels(system, labels) if labels[i].startswith(prefix)]
+    columns = [i for i in identification_channels(run.system, labels)
+               if labels[i].startswith(prefix)]
     labels1 = tuple(labels[i] for i in columns)
-    values = response[:, columns]
+    values = run.response[:, columns]
 
     def identify(part):
         ident = dmd(lifted_snapshots(part, 2, 2), 2 * step, tolerance=1e-9)
         return _first_flap_lag(ident.exponents, ident.shapes[:len(labels1)], labels1,
                                flap_dir, lag_dir, ident.significant(1e-3))
 
-    flap, lag = identify(values)
-    half = len(values) // 2
-    halves = [identify(values[:half]), identify(values[half:])]
+    (flap, lag), halves = identify_halves(values, identify)
     flap_u = max(abs(h[0] - flap) for h in halves)
     lag_u = max(abs(h[1] - lag) for h in halves)
     fe_flap, fe_lag = fe_blade_frequencies(model, speed, rotor)
-    return BladeFrequencies(model.name, speed, flap, lag, fe_flap, fe_lag, flap_u, lag_u,
-                            system.exudyn_version, step, duration,
-                            sum(b.elements for b in r.beams), labels1, history.time,
-                            values, history.wall_time)
+    return BladeFrequencies(**run.record(labels1, values), flap=flap, lag=lag,
+                            fe_flap=fe_flap, fe_lag=fe_lag, flap_uncertainty=flap_u,
+                            lag_uncertainty=lag_u, elements=sum(b.elements for b in r.beams))

@@ -3,7 +3,8 @@ the response in the FE's coordinates.
 
 Solver (field notes, ``shared/design/ARCHITECTURE.md``): ``TrapezoidalIndex2`` — Newmark
 β = ¼, γ = ½ with velocity-level (index-2) constraints — is the non-dissipative implicit
-choice; ``GeneralizedAlpha`` (index 3, spectral radius < 1) is available for comparison.
+choice; ``GeneralizedAlpha`` (index 3, spectral radius < 1) damps the high modes of beams
+(:func:`default_solver` is the one rule for which of the two a run uses by default).
 The step is a convergence parameter: about 1 ms is needed for ground-resonance growth rates
 (``docs/crosscheck.md`` has the measured table). Newton's absolute tolerance defaults to
 1e-6 (Exudyn's 1e-10 causes endless step reductions on beam models). Nothing is written to
@@ -29,6 +30,18 @@ from crosscheck.system import DOFS, ExudynSystem
 from fem.rotations import rotation_vector
 
 SOLVERS = {"trapezoidal": "TrapezoidalIndex2", "generalized-alpha": "GeneralizedAlpha"}
+"""The solvers by name: whirlmb's name → Exudyn's ``DynamicSolverType``."""
+
+
+def default_solver(model) -> str:
+    """The solver of a run that names none: ``"generalized-alpha"`` when the model has a
+    beam, stationary (``[[beams]]``) or in a blade (``[[rotors.beams]]``) — the trapezoidal
+    rule leaves the beams' high modes (axial, ~1e3–1e5 rad/s) undamped and they stop
+    Newton's iteration at 1 ms steps, while generalized-α with ρ∞ = 0.9 damps them and the
+    first modes only by ~1e-4 1/s —, else ``"trapezoidal"`` (TrapezoidalIndex2,
+    non-dissipative: point masses, rigid blades and springs)."""
+    return "generalized-alpha" if model.beams or any(r.beams for r in model.rotors) \
+        else "trapezoidal"
 
 
 @dataclass(frozen=True)
@@ -46,12 +59,15 @@ class TimeHistory:
 
 
 def simulate(system: ExudynSystem, duration: float, step: float, *,
-             solver: str = "trapezoidal", spectral_radius: float = 0.9,
+             solver: str | None = None, spectral_radius: float = 0.9,
              absolute_tolerance: float = 1e-6, relative_tolerance: float = 1e-8,
              modified_newton: bool = True, verbose: int = 0) -> TimeHistory:
     """Integrate ``system`` from its initial state over ``duration`` s with constant ``step``
-    (s); every step is stored. ``solver``: ``"trapezoidal"`` (TrapezoidalIndex2, default) or
-    ``"generalized-alpha"`` (index 3, ``spectral_radius`` ρ∞ < 1)."""
+    (s); every step is stored. ``solver``: ``"trapezoidal"`` (TrapezoidalIndex2) or
+    ``"generalized-alpha"`` (index 3, ``spectral_radius`` ρ∞ < 1); default
+    :func:`default_solver` of the system's model."""
+    if solver is None:
+        solver = default_solver(system.model)
     if solver not in SOLVERS:
         raise ValueError(f"solver {solver!r}: choose one of {', '.join(SOLVERS)}")
     if not (duration > 0 and step > 0):

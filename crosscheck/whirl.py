@@ -15,13 +15,14 @@ Units: s, rad/s, 1/s. Nothing is printed; no window opens.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from crosscheck.builder import build
 from crosscheck.identify import dmd, lifted_snapshots
-from crosscheck.simulate import coordinates, simulate
+from crosscheck.perturbation import blade_pattern_perturbation, default_perturbation
+from crosscheck.record import (SimulationRecord, finite_or_none, identification_channels,
+                               identify_halves, simulate_record)
 from fem import modal
 from fem import system as fem_system
 
@@ -30,7 +31,7 @@ PERIOD_ERROR = 1e-4           # target Newmark period error (ω h)² / 12 of the
 
 
 @dataclass(frozen=True)
-class WhirlFrequencies:
+class WhirlFrequencies(SimulationRecord):
     """Coupled-system frequencies (rad/s, inertial frame) seen in the stationary coordinates.
 
     ``simulated[i]`` is the identified frequency nearest to ``fe[i]`` (the FE poles' positive
@@ -38,34 +39,25 @@ class WhirlFrequencies:
     ``fe_growth[i]``), ``uncertainty[i]`` the frequency spread between the two halves of the
     record. ``time`` and ``response`` hold the stationary coordinates ``labels``.
     """
-    model: str
-    speed: float
     simulated: tuple[float, ...]
     fe: tuple[float, ...]
     growth: tuple[float, ...]
     fe_growth: tuple[float, ...]
     uncertainty: tuple[float, ...]
-    exudyn_version: str
-    solver: str
-    step: float
-    duration: float
-    labels: tuple[str, ...]
-    time: np.ndarray = field(repr=False)
-    response: np.ndarray = field(repr=False)
-    wall_time: float = 0.0
 
     @property
     def relative_errors(self) -> np.ndarray:
+        """Relative frequency differences simulated / FE − 1."""
         return np.asarray(self.simulated) / np.asarray(self.fe) - 1.0
 
     def to_dict(self) -> dict:
+        """JSON-ready: frequencies (rad/s), growth rates (1/s), non-finite ones as null."""
         def clean(values):
-            return [float(v) if math.isfinite(v) else None for v in values]
+            return [finite_or_none(v) for v in values]
         return {"model": self.model, "command": "crosscheck-whirl", "speed": self.speed,
                 "simulated": clean(self.simulated), "fe": clean(self.fe),
                 "growth": clean(self.growth), "fe_growth": clean(self.fe_growth),
-                "uncertainty": clean(self.uncertainty), "exudyn_version": self.exudyn_version,
-                "solver": self.solver, "step": self.step, "duration": self.duration,
+                "uncertainty": clean(self.uncertainty), **self.record_json(),
                 "wall_time": self.wall_time}
 
 
@@ -90,10 +82,10 @@ def whirl_frequencies(model, speed: float, *, modes: int | None = None,
     ``modes``: compare the lowest ``modes`` FE frequencies (default: all of them).
     Default ``step``: Newmark's period error ``(ω h)²/12`` = 1e-4 for the fastest compared
     mode (at most 1 ms); default ``duration``: 6 periods of the slowest. ``perturbation``
-    defaults to :func:`crosscheck.compare.default_perturbation` with ``amplitude``.
-    Solver: trapezoidal (non-dissipative) for rigid blades, generalized-α otherwise.
+    defaults to :func:`crosscheck.perturbation.default_perturbation` with ``amplitude``.
+    Default solver :func:`crosscheck.simulate.default_solver`: trapezoidal
+    (non-dissipative) without beams, generalized-α with them.
     """
-    from crosscheck.compare import default_perturbation
     speed = float(speed)
     poles = fe_poles(model, speed)
     upper = poles[poles.imag > 1e-9]
@@ -105,18 +97,15 @@ def whirl_frequencies(model, speed: float, *, modes: int | None = None,
         step = min(1e-3, math.sqrt(12.0 * PERIOD_ERROR) / fast)
     if duration is None:
         duration = 6.0 * 2.0 * math.pi / slow
-    if solver is None:
-        solver = "generalized-alpha" if any(r.beams for r in model.rotors) or model.beams \
-            else "trapezoidal"
     if perturbation is None:
         perturbation = default_perturbation(model, amplitude)
-    system = build(model, speed, perturbation=perturbation, shear_factor=shear_factor)
-    history = simulate(system, duration + 0.5 * step, step, solver=solver,
-                       spectral_radius=spectral_radius)
-    labels, response = coordinates(system, history)
-    names = set(system.stationary)
+    run = simulate_record(model, speed, perturbation=perturbation, step=step,
+                          duration=duration, solver=solver, spectral_radius=spectral_radius,
+                          shear_factor=shear_factor)
+    labels = run.labels
+    names = set(run.system.stationary)
     columns = [i for i, label in enumerate(labels) if label.rsplit(".", 1)[0] in names]
-    values = response[:, columns]
+    values = run.response[:, columns]
     stride = max(1, int(2.0 * math.pi / fast / SAMPLES_PER_PERIOD / step))
 
     def identify(part):
@@ -132,20 +121,17 @@ def whirl_frequencies(model, speed: float, *, modes: int | None = None,
             out.append(found[int(np.argmin(np.abs(found.imag - target.imag)))])
         return np.array(out)
 
-    whole = identify(values)
-    half = len(values) // 2
-    spread = np.max([np.abs(identify(part).imag - whole.imag)
-                     for part in (values[:half], values[half:])], axis=0)
+    whole, halves = identify_halves(values, identify)
+    spread = np.max([np.abs(part.imag - whole.imag) for part in halves], axis=0)
     return WhirlFrequencies(
-        model.name, speed, tuple(whole.imag), tuple(upper.imag), tuple(whole.real),
-        tuple(upper.real), tuple(spread), system.exudyn_version, solver, float(step),
-        float(duration), tuple(labels[i] for i in columns), history.time, values,
-        history.wall_time)
+        **run.record(tuple(labels[i] for i in columns), values),
+        simulated=tuple(whole.imag), fe=tuple(upper.imag), growth=tuple(whole.real),
+        fe_growth=tuple(upper.real), uncertainty=tuple(spread))
 
 
 # --------------------------------------------------------------------------- multi-blade
 @dataclass(frozen=True)
-class MultiBladeModes:
+class MultiBladeModes(SimulationRecord):
     """Eigenvalues of an isotropic rotor–structure system in multi-blade coordinates.
 
     ``simulated`` (complex: 1/s + i rad/s): the significant modes identified by DMD of the
@@ -155,23 +141,14 @@ class MultiBladeModes:
     ambiguity; ``reference``: for each, the nearest eigenvalue of the FE's Coleman model
     (``whirlmb.stability.coleman.coleman``, exact for an isotropic support and equal to
     Floquet modulo Ω); ``amplitudes``: relative RMS share; ``uncertainty``: the largest
-    change of each identified eigenvalue between the two halves of the record.
+    change of each identified eigenvalue between the two halves of the record. ``time`` and
+    ``response`` hold the identification's channels (multi-blade coordinates) ``labels``.
     """
-    model: str
-    speed: float
     simulated: np.ndarray
     reference: np.ndarray
     amplitudes: np.ndarray
     uncertainty: np.ndarray
     reference_exponents: np.ndarray
-    exudyn_version: str
-    solver: str
-    step: float
-    duration: float
-    labels: tuple[str, ...]
-    time: np.ndarray = field(repr=False)
-    response: np.ndarray = field(repr=False)
-    wall_time: float = 0.0
 
     @property
     def frequency_errors(self) -> np.ndarray:
@@ -179,14 +156,14 @@ class MultiBladeModes:
         return self.simulated.imag / self.reference.imag - 1.0
 
     def to_dict(self) -> dict:
+        """JSON-ready: eigenvalues as ``[Re (1/s), Im (rad/s)]`` pairs and the record."""
         def pairs(values):
             return [[float(v.real), float(v.imag)] for v in values]
         return {"model": self.model, "command": "crosscheck-multiblade", "speed": self.speed,
                 "simulated": pairs(self.simulated), "reference": pairs(self.reference),
                 "amplitudes": [float(a) for a in self.amplitudes],
                 "uncertainty": [float(u) for u in self.uncertainty],
-                "exudyn_version": self.exudyn_version, "solver": self.solver,
-                "step": self.step, "duration": self.duration, "wall_time": self.wall_time}
+                **self.record_json(), "wall_time": self.wall_time}
 
 
 def coleman_reference(model, speed: float) -> np.ndarray:
@@ -232,23 +209,6 @@ def to_multiblade(labels, response, time, model, speed: float):
     return tuple(out_labels), np.column_stack(out)
 
 
-def blade_pattern_perturbation(model, weights, amplitude: float = 1e-2,
-                               rotor: int = 0) -> dict[str, float]:
-    """:func:`crosscheck.compare.cantilever_perturbation` on every blade ``k`` of a flexible
-    rotor scaled by ``weights[k]`` (e.g. ``1 + cos ψ_k``: collective and cyclic modes only)."""
-    from crosscheck.compare import cantilever_perturbation
-    r = model.rotors[rotor]
-    base = cantilever_perturbation(model, rotor, amplitude)
-    prefix = f"{r.name}[1]."
-    out = {}
-    for k, w in enumerate(weights):
-        if w == 0.0:
-            continue
-        for label, value in base.items():
-            out[f"{r.name}[{k + 1}]." + label[len(prefix):]] = float(w) * value
-    return out
-
-
 def multiblade_modes(model, speed: float, *, step: float = 5e-4,
                      duration: float | None = None, perturbation: dict | None = None,
                      amplitude: float = 1e-2, solver: str | None = None,
@@ -259,34 +219,31 @@ def multiblade_modes(model, speed: float, *, step: float = 5e-4,
     multi-blade coordinates, against the FE's exact Coleman model.
 
     Channels: the rotor hubs' stationary coordinates and four nodes per flexible blade
-    (translations, :func:`crosscheck.compare._channels`), blade ones turned into
+    (translations, :func:`crosscheck.record.identification_channels`), blade ones turned into
     multi-blade coordinates; DMD of every step's sample (two lifted phases). Modes with
     ``Im γ > 0`` (and at most ``max_frequency``) above ``threshold`` of the strongest of
     them are listed, strongest first. Default ``perturbation``: the cantilever shape on the blades
     weighted ``1 + cos ψ_k`` (collective and cyclic modes, no differential one — which is
     nearly degenerate with the collective one). Default duration: 4 revolutions, ≥ 0.5 s.
+    Default solver :func:`crosscheck.simulate.default_solver`.
     """
-    from crosscheck.compare import _channels
     speed = float(speed)
     reference = coleman_reference(model, speed)
     if duration is None:
         duration = max(0.5, 4.0 * 2.0 * math.pi / speed)
-    if solver is None:
-        solver = "generalized-alpha" if any(r.beams for r in model.rotors) or model.beams \
-            else "trapezoidal"
     if perturbation is None:
         N = model.rotors[0].blades
         perturbation = blade_pattern_perturbation(
             model, 1.0 + np.cos(2.0 * np.pi * np.arange(N) / N), amplitude)
-    system = build(model, speed, perturbation=perturbation, shear_factor=shear_factor)
-    history = simulate(system, duration + 0.5 * step, step, solver=solver,
-                       spectral_radius=spectral_radius)
-    labels, response = coordinates(system, history)
+    run = simulate_record(model, speed, perturbation=perturbation, step=step,
+                          duration=duration, solver=solver, spectral_radius=spectral_radius,
+                          shear_factor=shear_factor)
+    labels = run.labels
     hubs = {r.hub for r in model.rotors}
-    columns = [i for i in _channels(system, labels)
+    columns = [i for i in identification_channels(run.system, labels)
                if labels[i].rsplit(".", 1)[0] in hubs or "[" in labels[i]]
-    labels, values = to_multiblade(tuple(labels[i] for i in columns), response[:, columns],
-                                   history.time, model, speed)
+    labels, values = to_multiblade(tuple(labels[i] for i in columns), run.response[:, columns],
+                                   run.history.time, model, speed)
 
     def identify(part):
         ident = dmd(lifted_snapshots(part, 2, 2), 2 * step, tolerance=1e-9)
@@ -296,13 +253,12 @@ def multiblade_modes(model, speed: float, *, step: float = 5e-4,
         strong = amplitudes > threshold
         return ident.exponents[keep][strong], amplitudes[strong]
 
-    found, amplitudes = identify(values)
-    half = len(values) // 2
-    halves = [identify(values[:half])[0], identify(values[half:])[0]]
+    (found, amplitudes), parts = identify_halves(values, identify)
+    halves = [part[0] for part in parts]
     spread = np.array([max(np.min(np.abs(h - g)) if len(h) else math.inf for h in halves)
                        for g in found])
     upper = reference[reference.imag > 0]
     nearest = np.array([upper[int(np.argmin(np.abs(upper - g)))] for g in found])
-    return MultiBladeModes(model.name, speed, found, nearest, amplitudes, spread, reference,
-                           system.exudyn_version, solver, float(step), float(duration),
-                           labels, history.time, values, history.wall_time)
+    return MultiBladeModes(**run.record(labels, values), simulated=found, reference=nearest,
+                           amplitudes=amplitudes, uncertainty=spread,
+                           reference_exponents=reference)
