@@ -26,7 +26,8 @@ Exudyn is loaded on first use of one of the names below.
   against the exact Coleman model).
 * :mod:`crosscheck.plot` — :func:`plot_crosscheck` (matplotlib, Agg, no window).
 
-See ``docs/crosscheck.md``.
+``crosscheck.simulate`` is the module (its function is ``crosscheck.simulate.simulate``): a
+package attribute cannot be both. See ``docs/crosscheck.md``.
 """
 
 from __future__ import annotations
@@ -43,7 +44,6 @@ _EXPORTS = {
     "build": "crosscheck.builder",
     "UnsupportedModel": "crosscheck.builder",
     "ExudynSystem": "crosscheck.system",
-    "simulate": "crosscheck.simulate",
     "SimulationRecord": "crosscheck.record",
     "simulate_record": "crosscheck.record",
     "plot_crosscheck": "crosscheck.plot",

@@ -46,8 +46,12 @@ class ModeComparison:
     amplitude: float
 
     def to_dict(self) -> dict:
-        return {"simulated": [finite_or_none(self.simulated_growth), finite_or_none(self.simulated_frequency)],
-                "floquet": [finite_or_none(self.floquet_growth), finite_or_none(self.floquet_frequency)],
+        """JSON-ready: ``simulated`` and ``floquet`` as ``[growth, frequency]``, non-finite
+        values as null."""
+        return {"simulated": [finite_or_none(self.simulated_growth),
+                              finite_or_none(self.simulated_frequency)],
+                "floquet": [finite_or_none(self.floquet_growth),
+                            finite_or_none(self.floquet_frequency)],
                 "amplitude": finite_or_none(self.amplitude)}
 
 
