@@ -1,4 +1,5 @@
-"""Exudyn cross-check of the thesis's FE ground-resonance model (studies/models/
+"""crosscheck.compare.run_crosscheck with flexible blades on a moving hub: the Exudyn
+cross-check of the thesis's FE ground-resonance model (studies/models/
 ground-resonance-fe.toml): four clamped flexible steel rods on the moving hub of Hammond's
 fuselage, partial coupling (thesis §3.4.1.2, Table 3.2).
 

@@ -1,6 +1,7 @@
-"""Exudyn time simulation of the wing–propeller WITH the linear quasi-steady aerodynamic
-loads (issue 7, last item), against the Coleman (multi-blade) system with the same loads,
-which is exact for the 3 identical blades (docs/crosscheck.md, "Aerodynamic loads").
+"""crosscheck.aero: Exudyn time simulation of the wing–propeller WITH the linear
+quasi-steady aerodynamic loads (issue 7, last item), against the Coleman (multi-blade)
+system with the same loads, which is exact for the 3 identical blades (docs/crosscheck.md,
+"Aerodynamic loads").
 
 Model: studies/models/wing-propeller.toml (stationary rigid links for the nacelle, full
 coupling, flexible blades), Ω = 500 rad/s. Generalized-α (ρ∞ = 0.9) at 0.26 ms (0.5 ms
@@ -10,15 +11,12 @@ stops Newton), 30 revolutions, wing tip / mid and nacelle channels, DMD rank 24.
 import numpy as np
 import pytest
 
-pytest.importorskip("exudyn")
-
-from crosscheck.aero import coordinate_map                       # noqa: E402
-from crosscheck.builder import build                               # noqa: E402
-from crosscheck.frames import rotation_matrix, tait_bryan        # noqa: E402
-from crosscheck.frames import rot_x, rot_y, rot_z                 # noqa: E402
-from crosscheck.compare import run_crosscheck                     # noqa: E402
-from whirlmb.model import load_model                              # noqa: E402
-from whirlmb.rotor_flutter import coleman_poles                   # noqa: E402
+from crosscheck.aero import aero_matrices, coordinate_map
+from crosscheck.builder import build
+from crosscheck.compare import run_crosscheck
+from crosscheck.frames import rot_x, rot_y, rot_z, rotation_matrix, tait_bryan
+from whirlmb.model import load_model
+from whirlmb.rotor_flutter import coleman_poles
 
 SPEED = 500.0
 OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman", max_frequency=3000.0,
@@ -103,17 +101,13 @@ def test_stable_point_and_still_air_do_not_grow(model):
         assert result.simulated_growth < 1.0, (velocity, result.simulated_growth)
 
 
-def test_stationary_rigid_link_carries_its_mass():
-    """Hammond's rotor (thesis parameters) with 100 kg hung from the hub by a stationary
-    rigid link (slave 1 m below, offset sideways): the Exudyn slave node glued to the hub by
-    a locking joint grows like Floquet of the FE model, where the link is eliminated
-    (the 100 kg join the hub's 2×8026.6 kg; Floquet 26 rad/s of the plain model 1.85129)."""
-    from tests.helpers import model_data, model_from
-    data = model_data("hammond-rigid.toml")
-    data["nodes"]["base"] = [0.3, 0.2, -1.0]
-    data["masses"].append({"node": "base", "m": 100.0})
-    data["rigid"] = [{"from": "hub", "to": "base"}]
-    result = run_crosscheck(model_from(data), 26.0)
-    assert 1.0 < result.floquet_max_growth < 2.0
-    assert abs(result.floquet_max_growth - 1.85129) > 1e-3        # the mass matters
-    np.testing.assert_allclose(result.simulated_growth, result.floquet_max_growth, rtol=1e-3)
+def test_aero_matrices_are_the_fe_terms_on_the_exudyn_coordinates(model):
+    """aero_matrices = (Tᵀ M_a T, Tᵀ C_a T, Tᵀ K_a T) with T the coordinate map and the FE's
+    aero_terms at the same airspeed and rotor speed."""
+    from whirlmb.aero import aero_terms
+    system = build(model, SPEED)
+    nodes, T = coordinate_map(system)
+    same_nodes, matrices = aero_matrices(system, 130.0)
+    assert same_nodes == nodes
+    for A, A_fe in zip(matrices, aero_terms(model, 130.0, SPEED)):
+        np.testing.assert_array_equal(A, T.T @ np.asarray(A_fe, dtype=float) @ T)

@@ -1,5 +1,6 @@
-"""Exudyn cross-check of the full (tilting-hub) coupling: the gyroscopic rigid rotor on a
-pivot against the analytic whirl frequencies and the FE / Floquet analysis.
+"""crosscheck.whirl: whirl_frequencies of the full (tilting-hub) coupling — the gyroscopic
+rigid rotor on a pivot against the analytic whirl frequencies and the FE / Floquet
+analysis — and the multi-blade coordinates of the simulated response.
 
 References: REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot" — whirl frequencies
 solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/test_coupling.py (four
@@ -8,15 +9,13 @@ I_d = 1.72 kg m² about the pivot). The issue asks for 1 %; the simulation is he
 trapezoidal rule's own period error, ``ω_h = (2/h) arctan(ω h / 2)``, within 1e-5.
 """
 
-import math
-
 import numpy as np
 import pytest
 
-from crosscheck.compare import run_crosscheck
 from crosscheck.identify import fold_frequency
-from crosscheck.whirl import whirl_frequencies
+from crosscheck.whirl import coleman_reference, fe_poles, to_multiblade, whirl_frequencies
 from fem import system
+from tests.crosscheck.models import hammond
 from tests.test_coupling import pivot_rotor
 from whirlmb.stability.floquet import floquet
 
@@ -88,35 +87,31 @@ def test_partial_coupling_tilt_is_the_bare_hub():
     np.testing.assert_allclose(result.simulated, trapezoidal(exact, result.step), rtol=1e-5)
 
 
-def test_run_crosscheck_on_the_pivot_is_neutral():
-    """The stroboscopic cross-check on the tilting hub: Floquet growth 0, simulated ≈ 0; the
-    drive turns at Ω relative to the tilting hub frame (checked inside simulate)."""
-    result = run_crosscheck(pivot_rotor(), 80.0, revolutions=20, step=2.5e-4)
-    assert abs(result.floquet_max_growth) < 1e-8
-    assert abs(result.simulated_growth) < 1e-4 and result.uncertainty < 1e-4
-    assert not math.isnan(result.simulated_growth)
+def test_periodic_systems_have_no_whirl_frequencies(thesis_model):
+    """Hammond's anisotropic hub (M_x ≠ M_y) makes the system time-periodic: fe_poles
+    refuses it; dissimilar blades (one lag damper inoperative) leave periodic terms in the
+    Coleman system: coleman_reference refuses them. ValueError, naming the model."""
+    with pytest.raises(ValueError, match="time-periodic"):
+        fe_poles(thesis_model, 26.0)
+    with pytest.raises(ValueError, match="not isotropic"):
+        coleman_reference(hammond(c_b=[4067.5, 4067.5, 4067.5, 0.0]), 26.0)
 
 
-@pytest.mark.parametrize("hub_inertia", [0.0, 0.7])
-def test_jacobi_integral_of_the_tilting_rotor_is_conserved(hub_inertia):
-    """Undamped, stable: with the spin prescribed relative to the tilting hub, the Jacobi
-    integral of the tilt coordinates, J = T + V − Ω L (L: the rotor's angular momentum
-    about its current, tilted axis; = T₂ − T₀ + V for this axisymmetric rotor), is
-    conserved while T + V is not. The perturbation's share (the unperturbed run removes the
-    constraint drift) stays within 1e-4 over 10 revolutions (measured 5e-7): the
-    trapezoidal rule adds no damping."""
-    from crosscheck.builder import build
-    from crosscheck.compare import default_perturbation
-    from crosscheck.simulate import energy, simulate
-    model = pivot_rotor(hub_inertia=hub_inertia)
-    speed, step = 100.0, 2.5e-4
-    duration = 10 * 2 * np.pi / speed
-    steady = build(model, speed, perturbation={})
-    reference = energy(steady, simulate(steady, duration, step))
-    system = build(model, speed, perturbation=default_perturbation(model, 0.1))
-    result = energy(system, simulate(system, duration, step))
-    share = result.jacobi - reference.jacobi
-    assert share[0] > 0.01
-    assert np.ptp(share) < 1e-4 * share[0], f"J varied by {np.ptp(share) / share[0]:.2e}"
-    mechanical = result.kinetic + result.potential - reference.kinetic - reference.potential
-    assert np.ptp(mechanical) > share[0]
+def test_multiblade_coordinates_invert_the_coleman_basis(thesis_model):
+    """Blade coordinates made from chosen multi-blade coordinates by the Coleman basis
+    ``q_k = Σ_j w_j(ψ_k) y_j`` (collective, cos ψ, sin ψ, differential (−1)^k for N = 4)
+    come back as those coordinates; stationary ones pass through unchanged."""
+    speed, t = 26.0, np.linspace(0.0, 0.5, 11)
+    psi = speed * t[:, None] + 2.0 * np.pi * np.arange(4)[None, :] / 4
+    y = {"collective": 0.1 + 0 * t, "cos1": np.sin(t), "sin1": t ** 2,
+         "differential": 0.3 * np.cos(3 * t)}
+    q = (y["collective"][:, None] + y["cos1"][:, None] * np.cos(psi)
+         + y["sin1"][:, None] * np.sin(psi) + y["differential"][:, None] * (-1.0) ** np.arange(4))
+    labels = ("hub.x",) + tuple(f"main[{k + 1}].hinge.rz" for k in range(4))
+    response = np.column_stack([np.cos(t), q])
+    out_labels, values = to_multiblade(labels, response, t, thesis_model, speed)
+    assert out_labels == ("hub.x", "main{collective}.hinge.rz", "main{cos1}.hinge.rz",
+                          "main{sin1}.hinge.rz", "main{differential2}.hinge.rz")
+    np.testing.assert_array_equal(values[:, 0], np.cos(t))
+    for j, kind in enumerate(("collective", "cos1", "sin1", "differential")):
+        np.testing.assert_allclose(values[:, j + 1], y[kind], atol=1e-12)

@@ -1,6 +1,7 @@
-"""Exudyn cross-check of the rotating shaft with four flexible blades (thesis §3.4.2,
-studies/models/rotating-shaft.toml): full coupling, stationary beams (the shaft, clamped at
-both ends) and flexible blades on the moving, tilting hub.
+"""crosscheck.whirl.multiblade_modes: the Exudyn cross-check of the rotating shaft with four
+flexible blades (thesis §3.4.2, studies/models/rotating-shaft.toml): full coupling,
+stationary beams (the shaft, clamped at both ends) and flexible blades on the moving,
+tilting hub.
 
 Reference: the FE model's Coleman (multi-blade) transform — exact here (isotropic shaft,
 identical blades; its exponents equal Floquet's modulo Ω, tests/test_ground_resonance.py

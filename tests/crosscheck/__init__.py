@@ -1,0 +1,1 @@
+"""Tests of the Exudyn cross-check package ``crosscheck`` (skipped without Exudyn)."""
