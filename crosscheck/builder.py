@@ -160,16 +160,22 @@ def _check_massless(model, fixed):
                              "condensed coordinate)")
 
 
-def rigid_master(model):
-    """``top(name)``: the node that ``name`` follows through its chain of stationary rigid
-    links (``name`` itself when it is no rigid-link slave)."""
-    master = {link.slave: link.master for link in model.rigid}
+def link_master(links):
+    """``top(name)``: the node that ``name`` follows through its chain of rigid ``links``
+    (``name`` itself when it is no slave of them)."""
+    master = {link.slave: link.master for link in links}
 
     def top(name):
         while name in master:
             name = master[name]
         return name
     return top
+
+
+def rigid_master(model):
+    """``top(name)``: the node that ``name`` follows through its chain of stationary rigid
+    links (``name`` itself when it is no rigid-link slave)."""
+    return link_master(model.rigid)
 
 
 def cluster_masses(model) -> tuple[dict, dict]:
@@ -596,13 +602,7 @@ class _Builder:
         ri = drive.rotor
         rotor = model.rotors[ri]
         key = f"rotors[{ri + 1}]"
-        master = {link.slave: link.master for link in rotor.rigid}
-
-        def top(n):
-            while n in master:
-                n = master[n]
-            return n
-
+        top = link_master(rotor.rigid)
         roots = {root.node: root for root in rotor.roots}
         clusters: dict[str, list[str]] = {}
         for n in rotor.nodes:
