@@ -16,7 +16,7 @@ from crosscheck.builder import build
 from crosscheck.compare import run_crosscheck
 from crosscheck.frames import rot_x, rot_y, rot_z, rotation_matrix, tait_bryan
 from whirlmb.model import load_model
-from whirlmb.rotor_flutter import coleman_poles
+from whirlmb.flutter.rotor import coleman_poles
 
 SPEED = 500.0
 OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman", max_frequency=3000.0,
@@ -59,7 +59,7 @@ def test_rotation_map_is_the_small_rotation(model):
 
 def test_reference_is_the_quasi_steady_coleman_system(model):
     """run_crosscheck's reference (coleman of periodic_system with aero_terms added) and
-    whirlmb.rotor_flutter.coleman_poles (quasi-steady strips + propeller on the Coleman
+    whirlmb.flutter.rotor.coleman_poles (quasi-steady strips + propeller on the Coleman
     system) are two assemblies of the same linear system."""
     from crosscheck.compare import reference_exponents
     exponents, _ = reference_exponents(model, SPEED, method="coleman", velocity=130.0)
