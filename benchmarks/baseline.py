@@ -21,6 +21,7 @@ import scipy.linalg as la
 
 from fem import coupling, system
 from fem.assembly import DOFS_PER_NODE
+from fem.rotations import axis_rotation, skew
 
 
 class ThesisBaseline:
@@ -28,7 +29,8 @@ class ThesisBaseline:
 
     def __init__(self, model, speed: float):
         self.model, self.speed = model, float(speed)
-        stationary, T_stat, labels, M_s, C_s, K_s = system._stationary_reduced(model)
+        base = system.stationary_system(model)
+        M_s, C_s, K_s = base.mass, base.damping, base.stiffness
         rotor = model.rotors[0]
         self.rotor = rotor
         self.blade = system.blade_model(model, 0, 0)
@@ -38,12 +40,12 @@ class ThesisBaseline:
         self.constant = [np.zeros((self.size, self.size)) for _ in range(3)]
         for X, Xs in zip(self.constant, (M_s, C_s, K_s)):
             X[:ns, :ns] = Xs
-        hub = DOFS_PER_NODE * stationary.index(rotor.hub)
+        hub = DOFS_PER_NODE * base.component.index(rotor.hub)
         self.maps = []
         for k in range(rotor.blades):
             first = ns + k * nb
             P = np.zeros((DOFS_PER_NODE + self.blade.component.size, self.size))
-            P[:DOFS_PER_NODE, :ns] = system._dense(T_stat[hub:hub + DOFS_PER_NODE])
+            P[:DOFS_PER_NODE, :ns] = system._dense(base.transform[hub:hub + DOFS_PER_NODE])
             P[DOFS_PER_NODE:, first:first + nb] = system._dense(self.blade.transform)
             self.maps.append(P)
             block = slice(first, first + nb)
@@ -58,14 +60,14 @@ class ThesisBaseline:
         M, C, K = (X.copy() for X in self.constant)
         axis = np.asarray(self.rotor.axis, dtype=float)
         full = self.rotor.coupling == "full"
-        skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        spin = skew(axis)
         for k, P in enumerate(self.maps):
             form = coupling.blade_form(self.blade.component, self.speed)      # quadrature
-            H = system.azimuth_frame(axis, self.speed * t + 2 * np.pi * k / self.rotor.blades)
+            H = axis_rotation(axis, self.speed * t + 2 * np.pi * k / self.rotor.blades)
             L_v, L_p = coupling.hub_maps(form, H, full)
             zero_v, zero_p = coupling.hub_maps(form, np.zeros((3, 3)), full)
-            dL_v, dL_p = (coupling.hub_maps(form, self.speed * skew @ H, full)[0] - zero_v,
-                          coupling.hub_maps(form, self.speed * skew @ H, full)[1] - zero_p)
+            dL_v, dL_p = (coupling.hub_maps(form, self.speed * spin @ H, full)[0] - zero_v,
+                          coupling.hub_maps(form, self.speed * spin @ H, full)[1] - zero_p)
             Q = form.quadratic
             Mb = L_v.T @ Q @ L_v
             B = L_v.T @ Q @ L_p

@@ -19,6 +19,8 @@ the origin.  SI units throughout (m, N, kg, s, rad).
 """
 import numpy as np
 
+from fem.rotations import skew
+
 PARALLEL_TOLERANCE = 1e-6  # |x × up| / |up| below this: up is "parallel" to the element
 
 # Local DOF indices of the interpolated fields.
@@ -37,15 +39,6 @@ MASS_POINTS = 4        # cubic N_c times cubic N_c: degree 6 (also x_c·N_c, deg
 def _elementwise(*arrays):
     """Float arrays broadcast to a common (nel,) shape."""
     return np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in arrays))
-
-
-def _skew(vectors):
-    """Cross-product matrices (..., 3, 3): skew(a) @ b = a × b."""
-    a = np.asarray(vectors, dtype=float)
-    zero = np.zeros(a.shape[:-1])
-    return np.stack([np.stack([zero, -a[..., 2], a[..., 1]], -1),
-                     np.stack([a[..., 2], zero, -a[..., 0]], -1),
-                     np.stack([-a[..., 1], a[..., 0], zero], -1)], -2)
 
 
 def _gram(coefficient, maps):
@@ -200,7 +193,7 @@ def mass_centre_shape(length, xi, cg_y, cg_z) -> np.ndarray:
     length, cg_y, cg_z = _elementwise(length, cg_y, cg_z)
     translations, rotations = shape_functions(length, xi)
     offset = np.stack([np.zeros_like(cg_y), cg_y, cg_z], -1)
-    return translations - _skew(offset) @ rotations
+    return translations - skew(offset) @ rotations
 
 
 def local_mass(length, mass_per_length, cg_y, cg_z, torsional_inertia) -> np.ndarray:
@@ -250,7 +243,7 @@ def rotating_matrices(node1, node2, R, length, mass_per_length, cg_y, cg_z, axis
     offset = np.stack([np.zeros_like(cg_y), cg_y, cg_z], -1)
     centre_offset = np.einsum('nij,nj->ni', R_transposed, offset)
     centres = (node1 + centre_offset)[None] + xi[:, None, None] * (node2 - node1)[None]
-    spin = _skew(axis)
+    spin = skew(axis)
     spin_sq = spin.T @ spin
     mass_maps = m[None, :, None, None] * global_maps
     G1 = 2 * _integrate(length, weights, np.swapaxes(mass_maps, -1, -2) @ spin @ global_maps)

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from fem import beam
 from fem.assembly import DOFS_PER_NODE, StructureError
+from fem.rotations import skew
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,7 @@ class Link:
         A = np.zeros((6, 6))
         A[:3, :3] = Qt
         if self.rotation_coupled:
-            A[:3, 3:] = -Qt @ beam._skew(np.asarray(self.offset, dtype=float))
+            A[:3, 3:] = -Qt @ skew(np.asarray(self.offset, dtype=float))
         A[3:, 3:] = np.diag(np.array(self.tied, dtype=float)) @ Qt
         return A
 

@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from fem import inertia
-from fem.beam import _skew
 from fem.periodic import HARMONICS, derivative_coefficients, fit_harmonics
+from fem.rotations import axis_rotation, skew
 
 HUB = 9   # σ (3), w (3), β_r (3) lead the variable vector z
 
@@ -56,17 +56,17 @@ def _translational(points, axis, speed):
     """Per-point local (Q, ℓ) of translational points; local z = [σ, w, β, q̇_e, q_e]."""
     W, r, N = points.weight, points.position, points.maps
     k = N.shape[2]
-    A = _skew(axis)
+    A = skew(axis)
     c = r @ A.T                                     # ã r, (P, 3)
     E = np.zeros((len(W), 3, HUB + 2 * k))
     E[:, :, 0:3] = np.eye(3)
-    E[:, :, 3:6] = -_skew(r)
-    E[:, :, 6:9] = -speed * _skew(c)
+    E[:, :, 3:6] = -skew(r)
+    E[:, :, 6:9] = -speed * skew(c)
     E[:, :, HUB:HUB + k] = N
     E[:, :, HUB + k:] = speed * A @ N
     g = np.einsum('pij,pj->pi', W, speed * c)       # W e₀, e₀ = Ω ã r
     Q = np.einsum('pki,pkl,plj->pij', E, W, E)
-    g_skew = _skew(g)
+    g_skew = skew(g)
     q_vel, q_pos = slice(HUB, HUB + k), slice(HUB + k, HUB + 2 * k)
     _bilinear(Q, slice(6, 9), q_vel, -g_skew @ N)               # g·(β × u̇)
     _bilinear(Q, slice(6, 9), q_pos, -speed * g_skew @ A @ N)   # g·(β × Ω ã u)
@@ -85,14 +85,14 @@ def _rotational(points, axis, speed):
     J, N = points.weight, points.maps
     k = N.shape[2]
     a = np.asarray(axis, dtype=float)
-    A = _skew(a)
+    A = skew(a)
     E = np.zeros((len(J), 3, HUB + 2 * k))
     E[:, :, 3:6] = np.eye(3)
     E[:, :, HUB:HUB + k] = N
     E[:, :, HUB + k:] = speed * A @ N
     g = speed * J @ a                                # Ω J a
     Q = np.einsum('pki,pkl,plj->pij', E, J, E)
-    g_skew = _skew(g)
+    g_skew = skew(g)
     q_vel, q_pos = slice(HUB, HUB + k), slice(HUB + k, HUB + 2 * k)
     Nt = np.swapaxes(N, 1, 2)
     _bilinear(Q, slice(6, 9), slice(3, 6), 0.5 * g_skew)             # −½ g·(β × w)
@@ -170,17 +170,18 @@ class CoupledTerms:
     forcing: np.ndarray
 
 
-def coupled_terms(form: BladeForm, axis, azimuth: float, full: bool, frame_at) -> CoupledTerms:
+def coupled_terms(form: BladeForm, axis, azimuth: float, full: bool) -> CoupledTerms:
     """Inertial terms of one blade at azimuth offset ``azimuth`` (rad) as exact harmonics.
 
-    ``frame_at(axis, angle)`` is the rotation by ``angle`` about ``axis``. At Ω = 0 the blade
-    stands at its azimuth and only harmonic 0 is non-zero.
+    The blade frame at phase ``φ = Ωt`` is the rotation by ``φ + azimuth`` about the unit
+    ``axis`` (:func:`fem.rotations.axis_rotation`). At Ω = 0 the blade stands at its azimuth
+    and only harmonic 0 is non-zero.
     """
     speed = form.speed
     phases = 2 * np.pi * np.arange(HARMONICS) / HARMONICS if speed > 0 else np.zeros(1)
     samples = []
     for phase in phases:
-        L_v, L_p = hub_maps(form, frame_at(axis, phase + azimuth), full)
+        L_v, L_p = hub_maps(form, axis_rotation(axis, phase + azimuth), full)
         QLv, QLp = form.quadratic @ L_v, form.quadratic @ L_p
         samples.append((L_v.T @ QLv, L_v.T @ QLp, L_p.T @ QLp, L_v.T @ form.linear,
                         L_p.T @ form.linear))

@@ -22,6 +22,7 @@ from fem import coupling, modal, prestress
 from fem.assembly import DOFS_PER_NODE, Component, StructureError, assemble_component
 from fem.constraints import ConstraintBuilder, Link
 from fem.periodic import HARMONICS, PeriodicSystem
+from fem.rotations import axis_rotation
 
 DOF_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 
@@ -125,10 +126,9 @@ def _apply_model_damping(model, M, K, C):
 
 # --- the structure at rest -------------------------------------------------------------
 def azimuth_frame(axis, azimuth: float) -> np.ndarray:
-    """Rotation matrix by ``azimuth`` (rad) about unit ``axis`` (Rodrigues)."""
-    a = np.asarray(axis, dtype=float)
-    skew = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-    return np.eye(3) + np.sin(azimuth) * skew + (1.0 - np.cos(azimuth)) * skew @ skew
+    """Deprecated: use :func:`fem.rotations.axis_rotation` (the same rotation by ``azimuth``
+    rad about the unit ``axis``). Kept until no caller is left."""
+    return axis_rotation(axis, azimuth)
 
 
 def rest_system(model) -> StructuralSystem:
@@ -143,7 +143,7 @@ def rest_system(model) -> StructuralSystem:
         blade = blade_component(model, ri)
         hub = stationary.index(rotor.hub)
         for k in range(rotor.blades):
-            frame = azimuth_frame(rotor.axis, 2.0 * np.pi * k / rotor.blades)
+            frame = axis_rotation(rotor.axis, 2.0 * np.pi * k / rotor.blades)
             blocks.append(blade)
             names += [f"{rotor.name}[{k + 1}].{n}" for n in blade.node_names]
             builder_links.update(_internal_links(blade, rotor.rigid, f"rotors[{ri + 1}].rigid", offset))
@@ -342,8 +342,7 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
         if id(b) not in forms:
             forms[id(b)] = coupling.blade_form(b.component, speed)
         terms = coupling.coupled_terms(forms[id(b)], np.asarray(rotor.axis),
-                                       2 * np.pi * k / rotor.blades, rotor.coupling == "full",
-                                       azimuth_frame)
+                                       2 * np.pi * k / rotor.blades, rotor.coupling == "full")
         hub = DOFS_PER_NODE * stationary.index(rotor.hub)
         P = np.zeros((DOFS_PER_NODE + b.component.size, n))
         P[:DOFS_PER_NODE, :ns] = _dense(T_stat[hub:hub + DOFS_PER_NODE])

@@ -10,6 +10,7 @@ import pytest
 
 from fem import assembly, beam, coupling, modal, system
 from fem.periodic import harmonic_weights
+from fem.rotations import axis_rotation, skew
 from tests.helpers import model_data, model_from
 from whirlmb.model import parse_model
 
@@ -128,9 +129,9 @@ def brute_force_terms(form, axis, azimuth, full, t):
     """M, C, K, f of one blade at time t evaluated directly (no harmonics): L_v(t), L_p(t)
     and their exact time derivatives (dH/dt = Ω ã H) substituted into Lagrange's equations."""
     speed = form.speed
-    H = system.azimuth_frame(axis, speed * t + azimuth)
+    H = axis_rotation(axis, speed * t + azimuth)
     L_v, L_p = coupling.hub_maps(form, H, full)
-    rate = speed * beam._skew(np.asarray(axis)) @ H
+    rate = speed * skew(np.asarray(axis)) @ H
     # hub_maps is linear in Hᵀ in its hub blocks: at Ḣ, less its constant blocks, it is L̇
     dL_v, dL_p = (a - b for a, b in zip(coupling.hub_maps(form, rate, full),
                                          coupling.hub_maps(form, np.zeros((3, 3)), full)))
@@ -154,7 +155,7 @@ def test_harmonics_against_brute_force_at_random_times():
     model = model_from(data)
     form = coupling.blade_form(system.blade_model(model, 0).component, 30.0)
     axis = np.asarray(model.rotors[0].axis)
-    terms = coupling.coupled_terms(form, axis, 0.7, True, system.azimuth_frame)
+    terms = coupling.coupled_terms(form, axis, 0.7, True)
     for t in np.random.default_rng(4).uniform(0, 10, 4):
         w = harmonic_weights(30.0 * t)
         direct = brute_force_terms(form, axis, 0.7, True, t)
@@ -194,18 +195,17 @@ def test_mass_matrix_by_brute_force_quadrature():
     comp = system.blade_model(model, 0).component
     speed, azimuth = 30.0, 0.4
     axis = np.asarray(model.rotors[0].axis)
-    terms = coupling.coupled_terms(coupling.blade_form(comp, speed), axis, azimuth, True,
-                                   system.azimuth_frame)
+    terms = coupling.coupled_terms(coupling.blade_form(comp, speed), axis, azimuth, True)
     translational, rotational = inertia.mass_points(comp)
     n = comp.size
     for t in np.random.default_rng(9).uniform(0, 1, 3):
-        H = system.azimuth_frame(axis, speed * t + azimuth)
+        H = axis_rotation(axis, speed * t + azimuth)
         M = np.zeros((6 + n, 6 + n))
         for group in translational:
             for W, r, N, dofs in zip(group.weight, group.position, group.maps, group.dofs):
                 J = np.zeros((3, 6 + n))
                 J[:, :3] = np.eye(3)
-                J[:, 3:6] = -beam._skew(H @ r)
+                J[:, 3:6] = -skew(H @ r)
                 J[:, 6 + dofs] = H @ N
                 M += J.T @ (H @ W @ H.T) @ J
         for group in rotational:

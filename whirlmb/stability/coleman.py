@@ -27,6 +27,7 @@ import numpy as np
 
 from fem import modal
 from fem.periodic import PeriodicSystem
+from fem.rotations import axis_rotation, skew
 
 EXACT_TOLERANCE = 1e-9
 
@@ -182,12 +183,12 @@ def rotating_frame(system: PeriodicSystem, axis) -> TransformedResult:
     themselves; blade coordinates are left as they are (already rotating).
     """
     a = np.asarray(axis, dtype=float)
-    A = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    A = skew(a)
     triplets = _stationary_triplets(system)
     n = system.size
 
     def basis(phase):
-        H = np.eye(3) + np.sin(phase) * A + (1 - np.cos(phase)) * A @ A
+        H = axis_rotation(a, phase)
         dH, ddH = A @ H, A @ A @ H
         B, dB, ddB = np.eye(n), np.zeros((n, n)), np.zeros((n, n))
         for rows, present in triplets:
