@@ -153,9 +153,9 @@ class PeriodicSystem:
         """First-order ``A(t)`` of ``x = [q, q']``: ``x' = A(t) x``."""
         M, C, K = self.matrices(t)
         n = self.size
-        inverse_M = la.solve(M, np.hstack([K, C]), assume_a="sym")
+        premultiplied = la.solve(M, np.hstack([K, C]), assume_a="sym")     # M⁻¹[K C]
         A = np.zeros((2 * n, 2 * n))
         A[:n, n:] = np.eye(n)
-        A[n:, :n] = -inverse_M[:, :n]
-        A[n:, n:] = -inverse_M[:, n:]
+        A[n:, :n] = -premultiplied[:, :n]
+        A[n:, n:] = -premultiplied[:, n:]
         return A

@@ -137,7 +137,7 @@ def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) 
     return u[:, keep]
 
 
-def ritz_basis(system: PeriodicSystem, index: slice, count: int | None, static: bool) -> np.ndarray:
+def block_basis(system: PeriodicSystem, index: slice, count: int | None, static: bool) -> np.ndarray:
     """Modes of a block, with its static corrections when ``static``, re-diagonalised
     (Rayleigh–Ritz on the averaged M, K: columns mass-normalised, ascending frequency)."""
     M0, K0 = system.mass[0][index, index], system.stiffness[0][index, index]
@@ -160,7 +160,7 @@ def reduction_basis(system: PeriodicSystem, reduction: Reduction):
         count = reduction.stationary_modes if rotor < 0 else reduction.blade_modes
         key = (rotor, index.stop - index.start) if system.permutation is not None else (rotor, blade)
         if rotor < 0 or key not in shared:
-            vectors = ritz_basis(system, index, count, reduction.static)
+            vectors = block_basis(system, index, count, reduction.static)
             if rotor >= 0:
                 shared[key] = vectors
         parts.append((rotor, blade, index, vectors if rotor < 0 else shared[key]))
@@ -202,8 +202,9 @@ def _permutation(system, parts, first):
     return np.array(out)
 
 
-def project(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicSystem, np.ndarray]:
-    """The system on the reduced coordinates ``η`` (``q = V η``) and ``V``."""
+def reduce_onto(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicSystem, np.ndarray]:
+    """The system on the reduced coordinates ``η`` (``q = V η``, ``V`` from
+    :func:`reduction_basis`) and ``V``; :func:`reduce_system` adds the error estimate."""
     V, labels, rotor_of, blade_of, permutation = reduction_basis(system, reduction)
 
     def onto(coefficients):
@@ -253,6 +254,6 @@ def estimate_error(reduced: PeriodicSystem, full: PeriodicSystem, track: int) ->
 def reduce_system(system: PeriodicSystem, reduction: Reduction) -> ReducedSystem:
     """Reduce ``system`` (module docstring), with the error estimate (``nan`` when
     ``reduction.estimate`` is False)."""
-    reduced, V = project(system, reduction)
+    reduced, V = reduce_onto(system, reduction)
     error = estimate_error(reduced, system, reduction.track) if reduction.estimate else float("nan")
     return ReducedSystem(reduced, V, error)

@@ -33,7 +33,7 @@ from whirlmb.stability.floquet import floquet
 
 RIGID = MODELS / "hammond-rigid.toml"
 FLEXIBLE = MODELS / "ground-resonance-fe.toml"
-INTEGRATOR_STEPS = {"dop853": None, "rk45": None, "newmark": 400, "newmark-v2": 400,
+INTEGRATOR_STEPS = {"dop853": None, "rk45": None, "newmark": 400, "newmark-premultiplied": 400,
                     "generalized-alpha": 400, "magnus": 100}
 HUB_DAMPERS = (51078.7, 25539.3)           # N s/m, REFERENCE_VALUES.md (public implementations)
 LAG_DAMPER = 4067.5                        # N m s/rad, thesis Table 3.1

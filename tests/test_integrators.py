@@ -27,6 +27,7 @@ References and tolerances
 from __future__ import annotations
 
 import dataclasses
+import json
 from functools import lru_cache
 
 import numpy as np
@@ -37,6 +38,7 @@ from scipy.integrate import solve_ivp
 from fem import system as fem_system
 from fem.periodic import derivative_coefficients, harmonic_weights
 from tests.test_floquet import constant_system, mathieu
+from tests.helpers import MODELS
 from tests.test_ground_resonance import hammond_fe
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.floquet import (exponent_differences, floquet, monodromy,
@@ -45,8 +47,8 @@ from whirlmb.stability.integrators import (INTEGRATORS, FixedStepIntegrator, Gen
                                            MonodromyIntegrator, expm, get_integrator,
                                            register)
 
-FIXED = ["newmark", "newmark-v2", "generalized-alpha", "magnus"]
-SECOND_ORDER = ["newmark", "newmark-v2", "generalized-alpha"]
+FIXED = ["newmark", "newmark-premultiplied", "generalized-alpha", "magnus"]
+SECOND_ORDER = ["newmark", "newmark-premultiplied", "generalized-alpha"]
 ONE_DAMPER_OFF = dict(S_b=289.1, c_b=[4067.5] * 3 + [0.0], c_x=51078.7, c_y=25539.3)
 
 
@@ -66,10 +68,10 @@ def max_growth(matrix, period) -> float:
 # ---------------------------------------------------------------- registry
 
 def test_registry_names_orders_and_contract():
-    assert set(INTEGRATORS) == {"newmark", "newmark-v2", "generalized-alpha", "rk45",
+    assert set(INTEGRATORS) == {"newmark", "newmark-premultiplied", "generalized-alpha", "rk45",
                                 "dop853", "magnus"}
     orders = {name: integrator.order for name, integrator in INTEGRATORS.items()}
-    assert orders == {"newmark": 2, "newmark-v2": 2, "generalized-alpha": 2, "rk45": 5,
+    assert orders == {"newmark": 2, "newmark-premultiplied": 2, "generalized-alpha": 2, "rk45": 5,
                       "dop853": 8, "magnus": 4}
     for name, integrator in INTEGRATORS.items():
         assert isinstance(integrator, MonodromyIntegrator) and integrator.name == name
@@ -153,8 +155,24 @@ def test_newmark_premultiplied_is_the_same_map():
     equal to rounding (1e-11) on the FE ground-resonance model."""
     system = fem_system.periodic_system(hammond_fe(), 26.0)
     a, b = (monodromy(system, integrator=n, steps=120, reduced=False).matrix
-            for n in ("newmark", "newmark-v2"))
+            for n in ("newmark", "newmark-premultiplied"))
     assert relative(a, b) < 1e-11
+
+
+def test_newmark_v2_is_an_alias_of_newmark_premultiplied(tmp_path):
+    """The former name ``newmark-v2`` (any case) still selects the premultiplied Newmark, in
+    the library and on the command line; results carry the registry name."""
+    scheme = INTEGRATORS["newmark-premultiplied"]
+    assert get_integrator("newmark-v2") is scheme and get_integrator("Newmark-V2") is scheme
+    assert "newmark-v2" not in INTEGRATORS           # one registry entry per scheme
+    system = fem_system.periodic_system(hammond_fe(), 26.0)
+    assert floquet(system, "newmark-v2", steps=60).monodromy.integrator == "newmark-premultiplied"
+    from whirlmb.cli import main
+    out = tmp_path / "out.json"
+    assert main(["stability", str(MODELS / "hammond-rigid.toml"), "--speeds", "26:26:1",
+                 "--integrator", "newmark-v2", "--steps", "60", "--json", str(out),
+                 "--quiet"]) == 0
+    assert json.loads(out.read_text())["integrator"] == "newmark-premultiplied"
 
 
 # ---------------------------------------------------------------- Mathieu

@@ -4,7 +4,8 @@
   with the principal harmonic of ``Im γ`` chosen from the Fourier content of the periodic
   eigenvector, T/N reduction, Liouville and step-error self-checks, LTI fallback at Ω = 0.
 * :mod:`whirlmb.stability.integrators` — the registry ``INTEGRATORS`` (newmark,
-  newmark-v2, generalized-alpha, rk45, dop853, magnus) and its base class.
+  newmark-premultiplied (alias newmark-v2), generalized-alpha, rk45, dop853, magnus) and
+  its base class.
 * :mod:`whirlmb.stability.hill` — Hill's method, an independent Floquet engine.
 * :mod:`whirlmb.stability.coleman` — multi-blade (Coleman) and rotating-frame transforms.
 

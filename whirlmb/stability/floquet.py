@@ -241,9 +241,9 @@ def monodromy(system: PeriodicSystem, *, integrator: str | MonodromyIntegrator |
         Must have ``speed > 0``; at ``speed == 0`` (time-invariant, infinite period) a
         ValueError is raised — use the LTI analysis instead.
     integrator : str or MonodromyIntegrator
-        A registry name (``"dop853"`` default, ``"rk45"``, ``"newmark"``, ``"newmark-v2"``,
-        ``"generalized-alpha"``, ``"magnus"``), another ``scipy.integrate`` solver name, or
-        an instance. ``method`` is an older alias (``method="DOP853"``).
+        A registry name (``"dop853"`` default, ``"rk45"``, ``"newmark"``,
+        ``"newmark-premultiplied"`` (alias ``"newmark-v2"``), ``"generalized-alpha"``,
+        ``"magnus"``), another ``scipy.integrate`` solver name, or an instance. ``method`` is an older alias (``method="DOP853"``).
     steps : int
         Fixed-step schemes: steps per period (default 200); with the reduction
         ``⌈steps/N⌉`` steps over T/N (the same step length).

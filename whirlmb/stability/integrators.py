@@ -4,7 +4,8 @@ A registry in the manner of ``scipy.integrate``'s ``METHODS``: :data:`INTEGRATOR
 name to an instance of a :class:`MonodromyIntegrator` subclass::
 
     newmark            Newmark β = ¼, γ = ½ on M(t) q'' + C(t) q' + K(t) q = 0      order 2
-    newmark-v2         the same scheme on q'' + M⁻¹C q' + M⁻¹K q = 0 (thesis §1.4.1.1)  order 2
+    newmark-premultiplied  the same scheme on q'' + M⁻¹C q' + M⁻¹K q = 0             order 2
+                       (thesis §1.4.1.1 "Newmark-V2"; ``newmark-v2`` is an alias)
     generalized-alpha  Chung & Hulbert (1993), ρ∞ = 0.9 by default                   order 2
     rk45               Dormand–Prince 5(4), scipy.integrate.RK45, adaptive           order 5
     dop853             Dormand–Prince 8(5,3), scipy.integrate.DOP853, adaptive       order 8
@@ -18,7 +19,8 @@ derived in ``docs/integrators.md``.
 
 Adding an integrator: subclass :class:`FixedStepIntegrator` (implement ``start`` and
 ``step``) or :class:`MonodromyIntegrator` (implement ``monodromy``), set ``name`` and
-``order``, and :func:`register` an instance.
+``order``, and :func:`register` an instance. Former names stay usable as :data:`ALIASES`
+(:func:`get_integrator` resolves them; results carry the registry name).
 
 Counters: ``nfev`` counts evaluations of the system's coefficients at one time — one
 ``A(t)`` (first-order schemes; for the ``scipy`` solvers their ``nfev``, each one product
@@ -344,7 +346,7 @@ class NewmarkPremultiplied(Newmark):
     the same map in exact arithmetic (they differ by rounding only). Note the order
     ``M⁻¹K`` (the thesis prints ``K M⁻¹``). Second order.
     """
-    name = "newmark-v2"
+    name = "newmark-premultiplied"
 
     def start(self, system, t0, h):
         n = system.size
@@ -505,31 +507,45 @@ class SolveIvpIntegrator(MonodromyIntegrator):
 # --------------------------------------------------------------------------- registry
 
 INTEGRATORS: dict[str, MonodromyIntegrator] = {}
+ALIASES: dict[str, str] = {}
+"""Other names of registered integrators (alias → registry name), e.g. former names that
+model files, command lines and sweep journals may still use."""
 
 
-def register(integrator: MonodromyIntegrator) -> MonodromyIntegrator:
-    """Add ``integrator`` to :data:`INTEGRATORS` under ``integrator.name``."""
+def register(integrator: MonodromyIntegrator, aliases=()) -> MonodromyIntegrator:
+    """Add ``integrator`` to :data:`INTEGRATORS` under ``integrator.name``, and its
+    ``aliases`` (lower case) to :data:`ALIASES`."""
     if not integrator.name:
         raise ValueError("an integrator needs a name")
     if not integrator.label:
         integrator.label = integrator.name
     INTEGRATORS[integrator.name] = integrator
+    ALIASES.update({alias: integrator.name for alias in aliases})
     return integrator
 
 
-for _integrator in (Newmark(), NewmarkPremultiplied(), GeneralizedAlpha(),
-                    SolveIvpIntegrator("RK45", "rk45", 5), SolveIvpIntegrator("DOP853", "dop853", 8),
-                    Magnus4()):
-    register(_integrator)
-del _integrator
+for _integrator, _aliases in ((Newmark(), ()), (NewmarkPremultiplied(), ("newmark-v2",)),
+                              (GeneralizedAlpha(), ()),
+                              (SolveIvpIntegrator("RK45", "rk45", 5), ()),
+                              (SolveIvpIntegrator("DOP853", "dop853", 8), ()), (Magnus4(), ())):
+    register(_integrator, _aliases)
+del _integrator, _aliases
+
+
+def registry_name(name):
+    """The registry name of ``name`` when it is an alias (case-insensitive), else ``name``
+    unchanged (a registry or ``scipy.integrate`` name, an instance, or None)."""
+    if isinstance(name, str) and name.lower() in ALIASES:
+        return ALIASES[name.lower()]
+    return name
 
 
 def get_integrator(integrator) -> MonodromyIntegrator:
-    """An integrator from a registry name (case-insensitive), a ``scipy.integrate`` solver
-    name (e.g. ``"Radau"``), or an instance (returned as is)."""
+    """An integrator from a registry name or an alias (case-insensitive), a
+    ``scipy.integrate`` solver name (e.g. ``"Radau"``), or an instance (returned as is)."""
     if isinstance(integrator, MonodromyIntegrator):
         return integrator
-    key = str(integrator)
+    key = registry_name(str(integrator))
     if key.lower() in INTEGRATORS:
         return INTEGRATORS[key.lower()]
     solver = getattr(scipy.integrate, key, None)
