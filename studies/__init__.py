@@ -7,8 +7,6 @@ runs it. Models are read from ``studies/models/``.
 
 from __future__ import annotations
 
-import fem  # noqa: F401  (first: one BLAS thread, set before numpy loads)
-
 import importlib
 from pathlib import Path
 

@@ -6,6 +6,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from fem.threads import single_blas_thread
+
 
 def output_folder(out) -> Path:
     folder = Path(out)
@@ -42,8 +44,10 @@ def table(header, rows) -> str:
     return "\n".join(lines)
 
 
+@single_blas_thread()
 def run(module, out) -> Path:
-    """Compute, draw and report one study into ``out``; returns the report's path."""
+    """Compute, draw and report one study into ``out`` (on one BLAS thread,
+    :mod:`fem.threads`); returns the report's path."""
     folder = output_folder(out)
     result = module.compute()
     figures = module.figures(result, folder)

@@ -1,5 +1,13 @@
-"""Test configuration: one BLAS thread (see fem/__init__.py), set before numpy loads."""
+"""Test configuration: the whole session on one BLAS thread, as the library's entry points
+run (fem/threads.py: many small dense matrices on two shared cores), unless the user chose
+a thread count (OPENBLAS_NUM_THREADS …)."""
 
-import os
+import pytest
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+from fem.threads import single_blas_thread
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _one_blas_thread():
+    with single_blas_thread():
+        yield

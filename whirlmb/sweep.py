@@ -29,9 +29,11 @@ import types
 import uuid
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any, Callable
 
+from fem.threads import single_blas_thread
 from whirlmb.errors import ModelError
 
 JOURNAL_FORMAT = "whirlmb-sweep-1"
@@ -190,6 +192,13 @@ def _run_dask(task, pending, items, done, scheduler):
             client.close()
 
 
+def _single_threaded(task, item):
+    """``task(item)`` on one BLAS thread (:func:`fem.threads.single_blas_thread`): the
+    points of a sweep run so in whichever process or worker they land."""
+    with single_blas_thread():
+        return task(item)
+
+
 def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=None,
               journal: str | os.PathLike | None = None, resume: bool = False,
               signature: dict | None = None, codec: Codec = IDENTITY,
@@ -200,6 +209,7 @@ def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=No
     for more than one worker or a scheduler. ``journal`` is the JSON-lines file of finished
     points (``codec`` turns a result into JSON values and back); ``resume`` keeps the points
     already in it. ``progress(count)`` is called with the number of finished points.
+    Every point runs on one BLAS thread (:mod:`fem.threads`).
     """
     _check_workers(workers)
     if scheduler is not None and workers not in (None, 1):
@@ -223,13 +233,15 @@ def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=No
         results[index] = codec.decode(encoded)       # the journal's value, resumed or not
         report(len(results))
 
+    task = partial(_single_threaded, task)       # in this process or a worker's
     try:
-        if scheduler is not None:
-            _run_dask(task, pending, items, done, scheduler)
-        elif workers is None or workers == 1 or len(pending) <= 1:
-            _run_serial(task, pending, items, done)
-        else:
-            _run_pool(task, pending, items, done, min(workers, len(pending)))
+        with single_blas_thread():
+            if scheduler is not None:
+                _run_dask(task, pending, items, done, scheduler)
+            elif workers is None or workers == 1 or len(pending) <= 1:
+                _run_serial(task, pending, items, done)
+            else:
+                _run_pool(task, pending, items, done, min(workers, len(pending)))
     finally:
         log.close()
     return [results[i] for i in range(len(items))]
