@@ -34,7 +34,7 @@ def damping_ratio(values: np.ndarray, at_zero: float = 0.0) -> np.ndarray:
 UNSTABLE_TOLERANCE = 1e-9
 """A growth rate counts as unstable above this × ``max(max |γ|, 1)`` (1/s): below it is the
 round-off of an eigen-analysis or monodromy of the whole spectrum. The one definition of
-"unstable" (:attr:`ExponentSummary.unstable`, :func:`growth_threshold`)."""
+"unstable" (:attr:`ExponentSummary.unstable`, :func:`growth_threshold`, :func:`unstable_mask`)."""
 
 
 def growth_threshold(values) -> float:
@@ -45,6 +45,13 @@ def growth_threshold(values) -> float:
     return UNSTABLE_TOLERANCE * max(scale, 1.0)
 
 
+def unstable_mask(values) -> np.ndarray:
+    """Per exponent of ``values`` (1/s, rad/s): is its growth rate above
+    :func:`growth_threshold` of them all (a boolean array shaped like ``values``)?"""
+    values = np.asarray(values)
+    return values.real > growth_threshold(values)
+
+
 class ExponentSummary:
     """Growth rates, stability, frequencies and damping ratios of ``self.exponents``."""
     damping_at_zero = 0.0
@@ -53,6 +60,12 @@ class ExponentSummary:
     def unstable(self) -> bool:
         """The largest growth rate is positive beyond round-off (:func:`growth_threshold`)."""
         return bool(self.exponents.size) and self.max_growth > growth_threshold(self.exponents)
+
+    @property
+    def unstable_mask(self) -> np.ndarray:
+        """Per exponent: growing beyond round-off (:func:`unstable_mask`), e.g. to colour
+        the unstable ones in a figure."""
+        return unstable_mask(self.exponents)
 
     @property
     def growth_rates(self) -> np.ndarray:
@@ -109,9 +122,11 @@ class Poles(ExponentSummary):
 # --- whirl sense ------------------------------------------------------------------------------
 FORWARD, BACKWARD, UNDETERMINED = 1, -1, 0
 WHIRL_TOLERANCE = 1e-6      # |orbit normal| below this × orbit size: no whirl sense
+ORBIT_PRESENCE = 1e-24      # orbit size Σ|u|² at most this × the largest of the modes: none
 
 
-def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE) -> np.ndarray:
+def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE,
+                presence: float = ORBIT_PRESENCE) -> np.ndarray:
     """Whirl sense of modes ``e^{st}``: +1 forward (turning with the rotor), −1 backward, 0
     undetermined.
 
@@ -122,10 +137,11 @@ def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE
     ``Re(u e^{iωt})`` runs from ``Re u`` towards ``−sign(ω) Im u``, so its sense about
     ``spin`` is ``−sign(ω) Σ (Re u × Im u)·spin``.
 
-    Undetermined (0): no orbit amplitude (``Σ|u|²`` zero relative to the largest of the
-    modes), a line or planar motion across the axis (``|normal| < tolerance × Σ|u|²``), or a
-    non-oscillating root (``|Im s| ≤ 1e-9 max(|s|, 1)``, when ``frequency`` is complex
-    poles)."""
+    Undetermined (0): no orbit amplitude (``Σ|u|² ≤ presence ×`` the largest of the modes;
+    a caller whose modes carry round-off in these coordinates, e.g. blade modes seen at the
+    hub, passes a larger ``presence``), a line or planar motion across the axis
+    (``|normal| < tolerance × Σ|u|²``), or a non-oscillating root
+    (``|Im s| ≤ 1e-9 max(|s|, 1)``, when ``frequency`` is complex poles)."""
     u = np.asarray(orbits, dtype=complex)
     single = u.ndim == 2
     if single:
@@ -141,7 +157,7 @@ def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE
         scale = np.maximum(np.abs(f), 1.0)
         sense = np.where(np.abs(omega) <= 1e-9 * scale, UNDETERMINED, sense)
     largest = np.max(size, initial=0.0)
-    sense = np.where((size <= 1e-24 * largest) | (size == 0)
+    sense = np.where((size <= presence * largest) | (size == 0)
                      | (np.abs(normal) < tolerance * size), UNDETERMINED, sense)
     return int(sense[0]) if single else sense.astype(int)
 

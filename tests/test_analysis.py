@@ -163,3 +163,35 @@ def test_rayleigh_frequency_of_floquet_modes_is_the_undamped_frequency():
     low = np.flatnonzero(point.rayleigh < 2000.0)
     assert low.size >= 4
     np.testing.assert_allclose(point.rayleigh[low], np.abs(point.exponents.imag[low]), rtol=1e-5)
+
+
+def test_plots_read_unstable_from_the_results():
+    """whirlmb.plots does not import the analyses; what it colours as unstable is each
+    point's unstable_mask: growth above fem.modal.growth_threshold of its exponents (the
+    one definition), consistent with StabilityPoint.unstable and StabilityResult.unstable."""
+    import subprocess
+    import sys
+    from fem.modal import growth_threshold
+    code = "import sys, whirlmb.plots; print('whirlmb.analysis' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True).stdout.strip() == "False"
+    result = run_stability(load_model(HAMMOND), [10.0, 26.0], "floquet")
+    for point in result.points:
+        np.testing.assert_array_equal(point.unstable_mask,
+                                      point.exponents.real > growth_threshold(point.exponents))
+        assert point.unstable == bool(point.unstable_mask.any())
+    assert list(result.unstable) == [False, True]
+
+
+def test_campbell_whirl_labels_from_hub_orbits():
+    """FW/BW/"" of Campbell modes from the stationary orbits (fem.modal.whirl_sense): a hub
+    circling with the rotor (axis z) is forward, against it backward; a blade-only mode, or
+    one whose hub motion is round-off (Σ|u|² below ORBIT_PRESENCE of the largest), has none."""
+    from whirlmb.campbell import ORBIT_PRESENCE, _whirl
+    labels = ["hub.x", "hub.y", ""]
+    shapes = np.array([[1.0, 1.0, 0.0, 1e-8],
+                       [-1j, 1j, 0.0, -1e-8j],
+                       [0.0, 0.0, 1.0, 1.0]], dtype=complex)
+    assert _whirl(shapes, labels, (0.0, 0.0, 1.0)) == ["FW", "BW", "", ""]
+    assert (1e-8) ** 2 * 2 / 2 < ORBIT_PRESENCE
+    assert _whirl(shapes, labels, (0.0, 0.0, -1.0)) == ["BW", "FW", "", ""]

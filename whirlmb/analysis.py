@@ -14,17 +14,13 @@ import numpy as np
 
 from fem import modal, system
 from fem.assembly import StructureError
-from whirlmb.errors import ModelError
+from fem.threads import single_blas_thread
+from whirlmb.errors import ModelError, model_errors
 from whirlmb.model import Model
 from whirlmb.sweep import Codec, run_sweep
 
 
-UNSTABLE_TOLERANCE = 1e-9
-
-
-def structure_error(model: Model, exc: StructureError) -> ModelError:
-    """The model-file error for a structure that cannot be analysed."""
-    return ModelError(model.path, exc.key, exc.reason)
+UNSTABLE_TOLERANCE = modal.UNSTABLE_TOLERANCE     # the one definition, re-exported
 
 
 @dataclass(frozen=True)
@@ -45,7 +41,9 @@ class StabilityPoint(modal.ExponentSummary):
     """Characteristic exponents (1/s, rad/s) at one spin speed (rad/s).
 
     ``checks`` holds the method's self-checks for the JSON (e.g. ``liouville_error`` of a
-    Floquet result, ``exact`` of an averaged LTI or Coleman result).
+    Floquet result, ``exact`` of an averaged LTI or Coleman result). ``unstable`` (largest
+    growth rate positive beyond round-off) and ``unstable_mask`` (per exponent) are those of
+    :class:`fem.modal.ExponentSummary`.
     """
     speed: float
     exponents: np.ndarray
@@ -54,12 +52,6 @@ class StabilityPoint(modal.ExponentSummary):
     harmonics: np.ndarray | None = None        # Floquet only: harmonic numbers k
     participation: np.ndarray | None = None    # Floquet only: (exponents, harmonics)
     rayleigh: np.ndarray | None = None         # Floquet only: mode frequency estimate (rad/s)
-
-    @property
-    def unstable(self) -> bool:
-        """Largest growth rate positive beyond round-off (1e-9 of the largest |γ|)."""
-        scale = max(float(np.max(np.abs(self.exponents))), 1.0)
-        return self.max_growth > UNSTABLE_TOLERANCE * scale
 
     def to_dict(self) -> dict:
         return {"speed": self.speed,
@@ -101,12 +93,11 @@ class StabilityResult:
                 "points": [p.to_dict() for p in self.points]}
 
 
+@single_blas_thread()
 def run_modes(model: Model, count: int | None = None) -> ModesResult:
     """Undamped modes of the structure at rest (Hz)."""
-    try:
+    with model_errors(model):
         rest = system.rest_system(model)
-    except StructureError as exc:
-        raise structure_error(model, exc) from None
     modes = rest.modes(count)
     return ModesResult(model.name, modes.frequency_hz, modes.shapes, rest.labels)
 
@@ -114,6 +105,7 @@ def run_modes(model: Model, count: int | None = None) -> ModesResult:
 METHODS = ("floquet", "lti", "coleman")
 
 
+@single_blas_thread()
 def run_stability(model: Model, speeds, method: str = "floquet", integrator: str | None = None,
                   progress=None, *, workers: int | None = None, scheduler=None,
                   journal=None, resume: bool = False, reduction=None,
@@ -126,7 +118,9 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
     * ``coleman`` — multi-blade coordinates, then LTI (exact for identical blades, N ≥ 3;
       averaged and flagged otherwise).
     * ``floquet`` — monodromy of the coupled periodic system (``integrator`` and its
-      ``options`` passed on), with the Liouville self-check.
+      ``options`` passed on), with the Liouville self-check. The result names the
+      integrator by its registry name (an alias such as ``newmark-v2`` is resolved; the
+      sweep journal's signature keeps the name as given, so old journals resume).
 
     The speeds of the coupled system are independent points run by :func:`whirlmb.sweep.
     run_sweep`: ``workers`` processes or a Dask ``scheduler``, finished points appended to
@@ -134,10 +128,11 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
     :class:`fem.reduction.Reduction` (default: the model's ``[reduction]`` table, if any)
     reduces each periodic system to modal coordinates and adds ``reduction_error``.
     """
+    from whirlmb.stability.integrators import registry_name
     if method not in METHODS:
         raise ModelError(model.path, "", f"unknown method '{method}'")
     reduction = reduction if reduction is not None else getattr(model, "reduction", None)
-    try:
+    with model_errors(model):
         if method == "lti" and all(system.hub_is_fixed(model, r) for r in model.rotors):
             points = _fixed_hub_points(model, speeds, progress or (lambda iterable: iterable))
         else:
@@ -149,10 +144,8 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
                 points = run_sweep(task, [float(s) for s in speeds], workers=workers,
                                    scheduler=scheduler, journal=journal, resume=resume,
                                    signature=signature, codec=POINT_CODEC, progress=report)
-    except StructureError as exc:
-        raise structure_error(model, exc) from None
     return StabilityResult(model.name, method, tuple(points),
-                           integrator if method == "floquet" else None)
+                           registry_name(integrator) if method == "floquet" else None)
 
 
 def model_digest(model: Model) -> str:

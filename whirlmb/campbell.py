@@ -16,8 +16,9 @@ import numpy as np
 
 from fem import modal, system
 from fem.assembly import StructureError
-from whirlmb.analysis import (UNSTABLE_TOLERANCE, _counter, _distinct_blades, model_digest,
-                              structure_error)
+from fem.threads import single_blas_thread
+from whirlmb.analysis import _counter, _distinct_blades, model_digest
+from whirlmb.errors import model_errors
 from whirlmb.model import Model
 from whirlmb.sweep import Codec, run_sweep
 
@@ -35,6 +36,12 @@ class CampbellResult:
     whirl: tuple
     unstable: np.ndarray | None = None     # speeds × modes: growth beyond round-off
 
+    def __post_init__(self):
+        if self.unstable is None:           # not given: judged on the tracked modes alone,
+            #                                 their largest frequency as the spectrum's scale
+            scale = 2 * np.pi * np.nanmax(self.frequency_hz, initial=0.0)
+            object.__setattr__(self, "unstable",
+                               np.asarray(self.growth) > modal.growth_threshold(scale))
 
     def to_dict(self) -> dict:
         return {"model": self.model, "command": "campbell", "method": self.method,
@@ -96,31 +103,40 @@ def _stationary_labels(ps) -> list[str]:
     return [label if r < 0 else "" for label, r in zip(ps.labels, ps.rotor_of)]
 
 
-def _whirl(shapes, labels, axis) -> list[str]:
-    """FW/BW from the orbits of the stationary coordinates about the spin axis: for every
-    stationary node, its translation triplet and its rotation triplet each trace an orbit
-    ``Re(u e^{iωt})``; the sense of ``Re(u) × Im(u)`` along the axis, summed over all of
-    them, is forward (turning with the rotor) or backward. A tilting hub whirls through its
-    rotations, a translating one through its translations."""
-    a = np.asarray(axis, dtype=float)
+ORBIT_PRESENCE = 1e-12   # a mode whose Σ|u|² on the stationary coordinates is below this ×
+#                          the largest of the tracked modes has no whirl label (a blade mode
+#                          whose hub motion is round-off: measured down to 1e-17 on the
+#                          rotating shaft, where real hub orbits are above 3e-8)
+
+
+def stationary_orbits(shapes, labels) -> np.ndarray:
+    """The orbits ``(k, 3, modes)`` of the stationary coordinates in mode ``shapes``: for
+    every stationary node (``labels``: "" for blade coordinates), its translation triplet and
+    its rotation triplet, each where at least two of its three components are coordinates
+    (a missing one is zero). A tilting hub whirls through its rotations, a translating one
+    through its translations."""
     index = {label: i for i, label in enumerate(labels) if label}
     nodes = list(dict.fromkeys(label.rsplit(".", 1)[0] for label in index))
-    normal = np.zeros(shapes.shape[1])
-    size = np.zeros(shapes.shape[1])
+    zero = np.zeros(shapes.shape[1], dtype=complex)
+    orbits = []
     for node in nodes:
         for triplet in (("x", "y", "z"), ("rx", "ry", "rz")):
             rows = [index.get(f"{node}.{d}") for d in triplet]
-            if sum(r is not None for r in rows) < 2:
-                continue
-            u = np.stack([shapes[r] if r is not None else np.zeros(shapes.shape[1]) for r in rows])
-            normal += np.cross(u.real.T, u.imag.T) @ a
-            size += np.sum(np.abs(u) ** 2, axis=0)
-    if not np.any(size):
-        return [""] * shapes.shape[1]
-    return ["" if s < 1e-12 * np.max(size) or abs(n) < 1e-6 * s else ("BW" if n > 0 else "FW")
-            for n, s in zip(normal, size)]
+            if sum(r is not None for r in rows) >= 2:
+                orbits.append([shapes[r] if r is not None else zero for r in rows])
+    return np.array(orbits, dtype=complex).reshape(len(orbits), 3, shapes.shape[1])
 
 
+def _whirl(shapes, labels, axis) -> list[str]:
+    """FW/BW/"" of upper-half-plane modes (``Im s > 0``) from the orbits of the stationary
+    coordinates (:func:`stationary_orbits`) about the spin axis
+    (:func:`fem.modal.whirl_sense`): forward turns with the rotor, backward against; ""
+    also for a mode whose stationary motion is round-off (:data:`ORBIT_PRESENCE`)."""
+    senses = modal.whirl_sense(stationary_orbits(shapes, labels), axis, presence=ORBIT_PRESENCE)
+    return modal.whirl_label(np.atleast_1d(senses))
+
+
+@single_blas_thread()
 def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = None,
                  progress=None, *, workers: int | None = None, scheduler=None, journal=None,
                  resume: bool = False) -> CampbellResult:
@@ -137,21 +153,18 @@ def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = 
     signature = {"command": "campbell", "model": model_digest(model), "method": method}
     candidates = max(3 * count, count + 8)     # the lowest modes only: tracking cannot jump
     #                                            to a stiff one
-    try:
-        with _counter(progress, len(speeds)) as report:
-            points = run_sweep(partial(modes_at, model, method, candidates), speeds,
-                               workers=workers, scheduler=scheduler, journal=journal,
-                               resume=resume, signature=signature, codec=MODES_CODEC,
-                               progress=report)
-    except StructureError as exc:
-        raise structure_error(model, exc) from None
+    with model_errors(model), _counter(progress, len(speeds)) as report:
+        points = run_sweep(partial(modes_at, model, method, candidates), speeds,
+                           workers=workers, scheduler=scheduler, journal=journal,
+                           resume=resume, signature=signature, codec=MODES_CODEC,
+                           progress=report)
     for values, shapes, labels, scale in points:
         if previous is None:
             order = np.arange(min(count, values.size))
         else:
             order = modal.track(previous, shapes, conjugate=True)
         values, shapes = values[order], shapes[:, order]
-        unstable.append(values.real > UNSTABLE_TOLERANCE * max(scale, 1.0))
+        unstable.append(values.real > modal.growth_threshold(scale))   # of the whole spectrum
         previous = shapes
         poles = modal.Poles(values, shapes)
         frequency.append(poles.frequency_hz)

@@ -1,6 +1,15 @@
-"""The one error type for bad input: it names the file, the key path and what is wrong."""
+"""The one error type for bad input: it names the file, the key path and what is wrong.
+
+:func:`model_errors` is the one place where a structure that :mod:`fem` cannot analyse
+(:class:`fem.assembly.StructureError`, which knows the key but not the file) becomes a
+:class:`ModelError` naming the model file as well.
+"""
 
 from __future__ import annotations
+
+from contextlib import contextmanager
+
+from fem.assembly import StructureError
 
 
 class ModelError(Exception):
@@ -29,3 +38,15 @@ class ModelError(Exception):
     def __str__(self) -> str:
         where = f"{self.file}: {self.key}" if self.key else self.file
         return f"{where}: {self.reason}"
+
+
+@contextmanager
+def model_errors(model):
+    """Inside ``with model_errors(model):`` a :class:`~fem.assembly.StructureError` becomes a
+    :class:`ModelError` of ``model``'s file (``model.path``; or ``model`` itself when it is a
+    file name), with the error's key and reason; the traceback of the numerics is dropped
+    (``from None``). Other exceptions pass unchanged."""
+    try:
+        yield
+    except StructureError as exc:
+        raise ModelError(getattr(model, "path", model), exc.key, exc.reason) from None

@@ -1,11 +1,17 @@
 """Figures of stability sweeps. matplotlib is imported here only, lazily, with the Agg
 backend when no figure is given (no window ever opens). Speeds in rad/s, growth rates in
 1/s, frequencies in Hz.
+
+What counts as unstable is read from the results drawn (``StabilityPoint.unstable_mask``,
+``StabilityResult.unstable``, ``CampbellResult.unstable``), all from the one definition in
+:mod:`fem.modal`; this module does not import the analyses.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from fem import modal
 
 UNSTABLE_COLOUR = "#d62728"
 STABLE_COLOUR = "#1f77b4"
@@ -50,10 +56,8 @@ def stability_plot(result, path=None, title=None):
     plt = _pyplot()
     figure, (top, middle, bottom) = plt.subplots(3, 1, sharex=True, figsize=(8, 9.5))
     speeds = result.speeds
-    from whirlmb.analysis import UNSTABLE_TOLERANCE
     for point in result.points:
-        threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(point.exponents))), 1.0)
-        colours = np.where(point.exponents.real > threshold, UNSTABLE_COLOUR, STABLE_COLOUR)
+        colours = np.where(point.unstable_mask, UNSTABLE_COLOUR, STABLE_COLOUR)
         top.scatter(np.full(point.exponents.size, point.speed), point.exponents.real, s=6,
                     c=colours, alpha=0.5, linewidths=0)
         upper = point.exponents.imag >= 0
@@ -82,18 +86,15 @@ def stability_plot(result, path=None, title=None):
 def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
     """Campbell diagram: tracked frequencies (Hz) against speed, with ``nΩ`` lines.
 
-    ``result`` is a :class:`whirlmb.analysis.CampbellResult`; lines join MAC-tracked
+    ``result`` is a :class:`whirlmb.campbell.CampbellResult`; lines join MAC-tracked
     modes, markers are red where the mode is unstable.
     """
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(8, 6))
-    from whirlmb.analysis import UNSTABLE_TOLERANCE
     speeds = result.speeds
-    threshold = UNSTABLE_TOLERANCE * max(2 * np.pi * np.nanmax(result.frequency_hz, initial=0.0), 1.0)
     for mode in range(result.frequency_hz.shape[1]):
         ax.plot(speeds, result.frequency_hz[:, mode], lw=1.0, color="0.3")
-        unstable = (result.growth[:, mode] > threshold if result.unstable is None
-                    else result.unstable[:, mode])
+        unstable = result.unstable[:, mode]
         ax.scatter(speeds[unstable], result.frequency_hz[unstable, mode], s=12,
                    color=UNSTABLE_COLOUR, zorder=3)
     top = np.nanmax(result.frequency_hz) * 1.05 if result.frequency_hz.size else 1.0
@@ -119,22 +120,21 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
     ``StabilityPoint.rayleigh`` where present, else the principal ``Im γ``) is below it, and
     the frequency axis up to it (a fine FE model has hundreds of modes, most of them far above
     the range of interest and aliased by the fixed-step integration)."""
-    from whirlmb.analysis import UNSTABLE_TOLERANCE
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(8, 6))
     top = 0.0
     for point in result.points:
         if point.participation is None:
             raise ValueError("a periodic Campbell diagram needs a Floquet result")
-        threshold = UNSTABLE_TOLERANCE * max(float(np.max(np.abs(point.exponents))), 1.0)
         upper = point.exponents.imag >= 0
         if max_frequency_hz is not None:
             band = point.rayleigh if point.rayleigh is not None else point.exponents.imag
             upper &= band <= 2 * np.pi * max_frequency_hz
-        for gamma, weights in zip(point.exponents[upper], point.participation[upper]):
+        for gamma, weights, unstable in zip(point.exponents[upper], point.participation[upper],
+                                            point.unstable_mask[upper]):
             keep = weights >= min_participation
             frequency = np.abs(gamma.imag + point.harmonics[keep] * point.speed) / (2 * np.pi)
-            colour = UNSTABLE_COLOUR if gamma.real > threshold else STABLE_COLOUR
+            colour = UNSTABLE_COLOUR if unstable else STABLE_COLOUR
             ax.scatter(np.full(frequency.size, point.speed), frequency, s=60 * weights[keep],
                        color=colour, alpha=0.6, linewidths=0)
             top = max(top, float(frequency.max(initial=0.0)))
@@ -178,6 +178,8 @@ def flutter_plot(result, path=None, title=None, frequency_max=None):
     """Growth rate (V-g) and frequency (V-f) of every root against airspeed; the airspeeds
     above the flutter speed shaded. ``result`` is a :class:`whirlmb.flutter.FlutterResult`
     (tracked branches drawn as lines); ``frequency_max`` (rad/s) limits the frequency axis.
+    Red: roots growing beyond round-off (:func:`fem.modal.unstable_mask` of each point's
+    exponents, what ``unstable_mask`` of an :class:`~fem.modal.ExponentSummary` gives).
     Returns the figure; saves a PNG to ``path`` when given."""
     plt = _pyplot()
     figure, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 7.5))
@@ -189,8 +191,8 @@ def flutter_plot(result, path=None, title=None, frequency_max=None):
     for point in result.points:
         upper = point.exponents.imag >= 0
         values = point.exponents[upper]
-        colours = np.where(values.real > 1e-8 * np.maximum(np.abs(values), 1.0),
-                           UNSTABLE_COLOUR, STABLE_COLOUR)
+        colours = np.where(modal.unstable_mask(point.exponents)[upper], UNSTABLE_COLOUR,
+                           STABLE_COLOUR)
         top.scatter(np.full(values.size, point.velocity), values.real, s=8, c=colours,
                     linewidths=0)
         bottom.scatter(np.full(values.size, point.velocity), values.imag, s=8, c=colours,

@@ -33,8 +33,10 @@ EXACT_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
-class TransformedResult:
-    """Eigenvalues of the (averaged) transformed system.
+class TransformedResult(modal.ExponentSummary):
+    """Eigenvalues of the (averaged) transformed system (1/s, rad/s), with the growth
+    rates, ``max_growth``, ``unstable``, frequencies and damping ratios of
+    :class:`fem.modal.ExponentSummary`.
 
     ``periodicity`` is the largest deviation of the transformed matrices from their
     average over a period, relative to their size: 0 (to round-off) means the transform
@@ -51,10 +53,6 @@ class TransformedResult:
     @property
     def exact(self) -> bool:
         return self.periodicity < EXACT_TOLERANCE
-
-    @property
-    def max_growth(self) -> float:
-        return float(np.max(self.exponents.real))
 
 
 def _transform(system: PeriodicSystem, basis, max_harmonic: int, method: str) -> TransformedResult:
