@@ -2,27 +2,55 @@
 
 Bad input — a model file, a key, an option — prints one line naming file, key and reason
 on standard error and exits with status 2; no traceback. Results are written atomically.
+
+Commands. ``modes``, ``stability``, ``campbell`` and ``flutter`` are defined here. Commands
+that live in the packages above ``whirlmb`` (``crosscheck``, ``study``) — or in another
+distribution — register through the entry-point group ``whirlmb.commands``
+(:data:`COMMAND_GROUP`; this distribution's are in ``pyproject.toml``,
+``[project.entry-points."whirlmb.commands"]``), so that this module imports neither. The
+protocol is small:
+
+* the entry point's name is the command's name (``crosscheck = "crosscheck.command:register"``);
+* it names a callable ``register(subparsers)`` that adds the command's sub-parser
+  (``subparsers.add_parser(name, help=...)``), its arguments and its handler
+  (:func:`whirlmb.cli_support.add_output_options` adds ``--json``/``--quiet`` and sets it;
+  or ``set_defaults(handler=..., json=None)``);
+* the handler takes the parsed arguments and returns the JSON payload (a dict, or None);
+  it raises :class:`~whirlmb.errors.ModelError` (e.g. :class:`UsageError`) for bad input.
+
+The shared helpers are in :mod:`whirlmb.cli_support`. An entry point of this distribution
+that is missing (a checkout on ``PYTHONPATH`` whose installed metadata is older, or none) or
+fails to load still appears in ``whirlmb --help``, and running it prints one error line
+saying so (exit 2). Entry points load when the parser is built; the command modules import
+their numerics only inside the handlers, so ``whirlmb --help`` stays fast.
+
+The numerics of every command run on one BLAS thread (:func:`fem.threads.single_blas_thread`)
+unless the user chose a thread count (``OPENBLAS_NUM_THREADS`` …).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import os
 import sys
-import tempfile
-from pathlib import Path
+from functools import partial
+from importlib.metadata import entry_points
 
+from fem.threads import single_blas_thread
+from whirlmb import __version__
+from whirlmb.analysis import METHODS
+from whirlmb.cli_support import (UsageError, add_output_options, check_plot_path, parse_speeds,
+                                 progress, write_json_atomic)
 from whirlmb.errors import ModelError
 
 EXIT_BAD_INPUT = 2
-METHODS = ("floquet", "lti", "coleman")
+COMMAND_GROUP = "whirlmb.commands"
+COMMAND_ORDER = ("modes", "stability", "campbell", "crosscheck", "flutter", "study")
+"""The commands of this distribution in the order ``whirlmb --help`` lists them (the
+entry-point ones among them expected to be registered); other entry points follow."""
 
-
-class UsageError(ModelError):
-    """A bad command-line option (``file`` holds the option's name)."""
-
+__all__ = ["main", "build_parser", "parse_speeds", "write_json_atomic", "UsageError",
+           "METHODS", "COMMAND_GROUP"]
 
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors as one-line :class:`UsageError` (exit 2, no usage dump)."""
@@ -31,58 +59,6 @@ class _Parser(argparse.ArgumentParser):
         hint = " (a value starting with '-' needs '=', e.g. --speeds=-1:2:3)" \
             if "expected one argument" in message else ""
         raise UsageError(self.prog, "", message + hint)
-
-
-def parse_speeds(text: str, option: str = "--speeds") -> list[float]:
-    """``START:STOP:COUNT`` → COUNT speeds from START to STOP inclusive (rad/s)."""
-    parts = text.split(":")
-    if len(parts) != 3:
-        raise UsageError(option, "", f"expected START:STOP:COUNT (e.g. 2:40:39), got '{text}'")
-    try:
-        start, stop = float(parts[0]), float(parts[1])
-        count = int(parts[2])
-    except ValueError:
-        raise UsageError(option, "", f"START and STOP must be numbers and COUNT a whole number, "
-                                     f"got '{text}'") from None
-    if not (math.isfinite(start) and math.isfinite(stop)):
-        raise UsageError(option, "", f"START and STOP must be finite, got '{text}'")
-    if count < 1:
-        raise UsageError(option, "", f"COUNT must be at least 1, got {count}")
-    if start < 0 or stop < start:
-        raise UsageError(option, "", f"need 0 <= START <= STOP, got '{text}'")
-    if count == 1:
-        if start != stop:
-            raise UsageError(option, "", f"COUNT 1 needs START == STOP, got '{text}'")
-        return [start]
-    step = (stop - start) / (count - 1)
-    return [start + i * step for i in range(count)]
-
-
-def write_json_atomic(path: str, payload: dict):
-    """Write ``payload`` as JSON to ``path`` via a temporary file and a rename."""
-    target = Path(path)
-    if target.parent and not target.parent.exists():
-        raise UsageError("--json", "", f"directory '{target.parent}' does not exist")
-    if target.is_dir():
-        raise UsageError("--json", "", f"'{target}' is a directory")
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or ".")
-    try:
-        with os.fdopen(handle, "w") as out:
-            json.dump(payload, out, indent=1)
-            out.write("\n")
-        os.replace(temporary, target)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-
-
-def _progress(iterable, description: str):
-    """A progress bar on a terminal, silence otherwise."""
-    if not sys.stderr.isatty():
-        return iterable
-    from tqdm import tqdm
-    return tqdm(iterable, desc=description, unit="speed", file=sys.stderr)
 
 
 # --- commands ------------------------------------------------------------------------
@@ -103,7 +79,7 @@ def cmd_stability(args) -> dict:
     from whirlmb.analysis import run_stability
     from whirlmb.model import load_model
     speeds = parse_speeds(args.speeds)
-    _check_plot_path(args.plot)
+    check_plot_path(args.plot)
     model = load_model(args.model)
     options = {} if args.steps is None else {"steps": args.steps}
     if args.steps is not None and args.steps < 1:
@@ -115,7 +91,7 @@ def cmd_stability(args) -> dict:
         except ValueError as exc:
             raise UsageError("--integrator", "", str(exc)) from None
     result = run_stability(model, speeds, args.method, args.integrator,
-                           progress=lambda s: _progress(s, args.method), **_sweep_options(args),
+                           progress=lambda s: progress(s, args.method), **_sweep_options(args),
                            reduction=_reduction(args.reduce), **options)
     if args.plot:
         result.plot(args.plot)
@@ -135,14 +111,14 @@ def cmd_campbell(args) -> dict:
     from whirlmb.campbell import run_campbell
     from whirlmb.model import load_model
     speeds = parse_speeds(args.speeds)
-    _check_plot_path(args.plot)
+    check_plot_path(args.plot)
     model = load_model(args.model)
     result = run_campbell(model, speeds, args.method, args.count,
-                          progress=lambda s: _progress(s, "campbell"), **_sweep_options(args))
+                          progress=lambda s: progress(s, "campbell"), **_sweep_options(args))
     if args.plot and args.method == "floquet":
         from whirlmb.analysis import run_stability
         from whirlmb.plots import periodic_campbell_plot
-        sweep = run_stability(model, speeds, "floquet", progress=lambda s: _progress(s, "floquet"),
+        sweep = run_stability(model, speeds, "floquet", progress=lambda s: progress(s, "floquet"),
                               workers=args.workers, scheduler=args.scheduler)
         periodic_campbell_plot(sweep, args.plot,
                                max_frequency_hz=1.2 * float(result.frequency_hz.max()))
@@ -178,10 +154,9 @@ def _reduction(text):
     """``--reduce S,B`` → Reduction(S stationary modes, B modes per blade); 'all' keeps a block."""
     if text is None:
         return None
-    from fem.assembly import StructureError
     from fem.reduction import Reduction
     parts = text.split(",")
-    try:
+    try:                 # Reduction's own StructureError (a count < 1) is a ValueError too
         counts = [None if p.strip() == "all" else int(p) for p in parts]
         if len(counts) != 2:
             raise ValueError
@@ -189,8 +164,6 @@ def _reduction(text):
     except ValueError:
         raise UsageError("--reduce", "", f"expected STATIONARY,BLADE mode counts (whole numbers "
                                          f"or 'all'), e.g. 12,4; got '{text}'") from None
-    except StructureError as exc:
-        raise UsageError("--reduce", "", exc.reason) from None
 
 
 def _sweep_arguments(p, reduce: bool):
@@ -205,56 +178,11 @@ def _sweep_arguments(p, reduce: bool):
                        help="modal reduction: S stationary modes, B modes per blade ('all' keeps)")
 
 
-def _check_plot_path(path):
-    if path is not None and not Path(path).resolve().parent.is_dir():
-        raise UsageError("--plot", "", f"directory of '{path}' does not exist")
-
-
-def cmd_study(args):
-    from studies import STUDIES, load
-    if args.name not in STUDIES:
-        raise UsageError("study", "", f"unknown study '{args.name}'; choose one of "
-                                      + ", ".join(sorted(STUDIES)))
-    out = args.out or f"out/{args.name}"
-    if not args.quiet:
-        print(f"study {args.name}: running, results into {out}/", flush=True)
-    report = load(args.name).main(out)
-    if not args.quiet:
-        print(f"study {args.name}: report {report}")
-    return None
-
-
-def cmd_crosscheck(args) -> dict:
-    from whirlmb.model import load_model
-    _check_plot_path(args.plot)
-    model = load_model(args.model)
-    if not math.isfinite(args.speed) or args.speed <= 0:
-        raise UsageError("--speed", "", f"must be a positive rotor speed in rad/s, got {args.speed}")
-    options = {}
-    if args.velocity is not None:
-        if not math.isfinite(args.velocity) or args.velocity < 0:
-            raise UsageError("--velocity", "", f"must be an airspeed >= 0 in m/s, got {args.velocity}")
-        if model.aero is None:
-            raise ModelError(model.path, "aero", "--velocity needs an [aero] table in the model")
-        options["velocity"] = args.velocity
-    if args.reference is not None:
-        options["reference"] = args.reference
-    from crosscheck import plot_crosscheck, run_crosscheck
-    result = run_crosscheck(model, args.speed, **options)
-    if args.plot:
-        plot_crosscheck(result, args.plot)
-    if not args.quiet:
-        print(f"{model.name} at {args.speed:g} rad/s (Exudyn {result.exudyn_version}): "
-              f"Floquet growth {result.floquet_max_growth:.6g} 1/s, simulated "
-              f"{result.simulated_growth:.6g} ± {result.uncertainty:.2g} 1/s")
-    return result.to_dict()
-
-
 def cmd_flutter(args) -> dict:
     from whirlmb.flutter import run_flutter
     from whirlmb.model import load_model
     velocities = parse_speeds(args.velocities, "--velocities")
-    _check_plot_path(args.plot)
+    check_plot_path(args.plot)
     model = load_model(args.model)
     if model.aero is None:
         raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
@@ -262,7 +190,7 @@ def cmd_flutter(args) -> dict:
     if args.speed is not None and not (math.isfinite(args.speed) and args.speed >= 0):
         raise UsageError("--speed", "", f"must be a rotor speed >= 0 in rad/s, got {args.speed}")
     result = run_flutter(model, velocities, args.speed, args.method,
-                         progress=lambda s: _progress(s, "flutter"))
+                         progress=lambda s: progress(s, "flutter"))
     if args.plot:
         result.plot(args.plot)
     if not args.quiet:
@@ -280,16 +208,14 @@ def cmd_flutter(args) -> dict:
     return result.to_dict()
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="whirlmb", description=(
-        "Stability of structures with spinning rotors (whirl flutter, ground resonance)."))
-    sub = parser.add_subparsers(dest="command", required=True)
-
+def _add_modes(sub):
     p = sub.add_parser("modes", help="undamped modes of the structure at rest")
     p.add_argument("model")
     p.add_argument("--count", type=int, default=None, help="number of modes (default 10)")
-    _common(p, cmd_modes)
+    add_output_options(p, cmd_modes)
 
+
+def _add_stability(sub):
     p = sub.add_parser("stability", help="characteristic exponents over a speed sweep")
     p.add_argument("model")
     p.add_argument("--speeds", required=True, help="START:STOP:COUNT in rad/s, e.g. 2:40:39")
@@ -299,8 +225,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=int, default=None, help="steps per period (fixed-step integrators)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _sweep_arguments(p, reduce=True)
-    _common(p, cmd_stability)
+    add_output_options(p, cmd_stability)
 
+
+def _add_campbell(sub):
     p = sub.add_parser("campbell", help="Campbell diagram over a speed sweep")
     p.add_argument("model")
     p.add_argument("--speeds", required=True)
@@ -309,20 +237,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--count", type=int, default=None, help="modes to track (default 8)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _sweep_arguments(p, reduce=False)
-    _common(p, cmd_campbell)
+    add_output_options(p, cmd_campbell)
 
-    p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
-    p.add_argument("model")
-    p.add_argument("--speed", type=float, required=True, help="rotor speed Ω (rad/s)")
-    p.add_argument("--velocity", type=float, default=None,
-                   help="airspeed (m/s): apply the model's quasi-steady aerodynamic loads "
-                        "in the simulation and the reference (default: none)")
-    p.add_argument("--reference", choices=("floquet", "coleman"), default=None,
-                   help="linear reference: Floquet (default) or the exact Coleman system "
-                        "(identical blades; fast for stiff flexible models)")
-    p.add_argument("--plot", default=None, metavar="OUT.png")
-    _common(p, cmd_crosscheck)
 
+def _add_flutter(sub):
     p = sub.add_parser("flutter", help="aeroelastic stability over airspeed")
     p.add_argument("model")
     p.add_argument("--velocities", required=True,
@@ -334,26 +252,65 @@ def build_parser() -> argparse.ArgumentParser:
                         "blades), k (V-g, no rotors) or floquet (rotors, quasi-steady strips; "
                         "the default when Coleman does not apply)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
-    _common(p, cmd_flutter)
+    add_output_options(p, cmd_flutter)
 
-    p = sub.add_parser("study", help="run a study: figures and report.md into --out")
-    p.add_argument("name")
-    p.add_argument("--out", default=None, help="output folder (default out/NAME)")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    p.set_defaults(handler=cmd_study, json=None)
+
+BUILTIN_COMMANDS = {"modes": _add_modes, "stability": _add_stability,
+                    "campbell": _add_campbell, "flutter": _add_flutter}
+
+
+def registered_commands() -> dict:
+    """``{name: register}`` of the entry points in :data:`COMMAND_GROUP` (module docstring),
+    built-in names excepted; one that fails to load gets a stand-in that says why."""
+    found = {}
+    for point in entry_points(group=COMMAND_GROUP):
+        if point.name in found or point.name in BUILTIN_COMMANDS:
+            continue
+        try:
+            found[point.name] = point.load()
+        except (ImportError, AttributeError) as exc:
+            found[point.name] = _unavailable(point.name, f"its entry point '{point.value}' "
+                                                         f"does not load ({exc})")
+    return found
+
+
+def _unavailable(name: str, reason: str):
+    """A stand-in ``register`` for a command that cannot be run: it takes any arguments and
+    fails with one line naming the command and ``reason`` (exit 2)."""
+    def register(sub):
+        p = sub.add_parser(name, help="(not available: run it for the reason)", add_help=False)
+        p.set_defaults(handler=partial(_refuse, name, reason), json=None, any_arguments=True)
+    return register
+
+
+def _refuse(name: str, reason: str, args):
+    raise UsageError(name, "", f"this command is not available: {reason}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of every command: the built-in ones and the registered ones, in
+    :data:`COMMAND_ORDER`, then any other registered ones by name."""
+    parser = _Parser(prog="whirlmb", description=(
+        "Stability of structures with spinning rotors (whirl flutter, ground resonance)."))
+    parser.add_argument("--version", action="version", version=f"whirlmb {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    commands = {**BUILTIN_COMMANDS, **registered_commands()}
+    missing = (f"no entry point '{{}}' in group '{COMMAND_GROUP}' of the installed whirlmb "
+               "(reinstall it: pip install -e .)")
+    names = list(COMMAND_ORDER) + sorted(set(commands) - set(COMMAND_ORDER))
+    for name in names:
+        commands.get(name, _unavailable(name, missing.format(name)))(sub)
     return parser
-
-
-def _common(p, handler):
-    p.add_argument("--json", default=None, metavar="OUT", help="write results as JSON")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    p.set_defaults(handler=handler)
 
 
 def main(argv=None) -> int:
     try:
-        args = build_parser().parse_args(argv)
-        payload = args.handler(args)
+        parser = build_parser()
+        args, extra = parser.parse_known_args(argv)
+        if extra and not getattr(args, "any_arguments", False):
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")   # as parse_args does
+        with single_blas_thread():
+            payload = args.handler(args)
         if args.json:
             write_json_atomic(args.json, payload)
             if getattr(args, "journal", None) is not None and args.journal.exists():
