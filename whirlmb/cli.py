@@ -52,6 +52,7 @@ entry-point ones among them expected to be registered); other entry points follo
 __all__ = ["main", "build_parser", "parse_speeds", "write_json_atomic", "UsageError",
            "METHODS", "COMMAND_GROUP"]
 
+
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors as one-line :class:`UsageError` (exit 2, no usage dump)."""
 
@@ -297,9 +298,9 @@ def build_parser() -> argparse.ArgumentParser:
     commands = {**BUILTIN_COMMANDS, **registered_commands()}
     missing = (f"no entry point '{{}}' in group '{COMMAND_GROUP}' of the installed whirlmb "
                "(reinstall it: pip install -e .)")
-    names = list(COMMAND_ORDER) + sorted(set(commands) - set(COMMAND_ORDER))
-    for name in names:
-        commands.get(name, _unavailable(name, missing.format(name)))(sub)
+    for name in list(COMMAND_ORDER) + sorted(set(commands) - set(COMMAND_ORDER)):
+        register = commands[name] if name in commands else _unavailable(name, missing.format(name))
+        register(sub)
     return parser
 
 
