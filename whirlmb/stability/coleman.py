@@ -27,13 +27,16 @@ import numpy as np
 
 from fem import modal
 from fem.periodic import PeriodicSystem
+from fem.rotations import axis_rotation, skew
 
 EXACT_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
-class TransformedResult:
-    """Eigenvalues of the (averaged) transformed system.
+class TransformedResult(modal.ExponentSummary):
+    """Eigenvalues of the (averaged) transformed system (1/s, rad/s), with the growth
+    rates, ``max_growth``, ``unstable``, frequencies and damping ratios of
+    :class:`fem.modal.ExponentSummary`.
 
     ``periodicity`` is the largest deviation of the transformed matrices from their
     average over a period, relative to their size: 0 (to round-off) means the transform
@@ -50,10 +53,6 @@ class TransformedResult:
     @property
     def exact(self) -> bool:
         return self.periodicity < EXACT_TOLERANCE
-
-    @property
-    def max_growth(self) -> float:
-        return float(np.max(self.exponents.real))
 
 
 def _transform(system: PeriodicSystem, basis, max_harmonic: int, method: str) -> TransformedResult:
@@ -182,12 +181,12 @@ def rotating_frame(system: PeriodicSystem, axis) -> TransformedResult:
     themselves; blade coordinates are left as they are (already rotating).
     """
     a = np.asarray(axis, dtype=float)
-    A = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    A = skew(a)
     triplets = _stationary_triplets(system)
     n = system.size
 
     def basis(phase):
-        H = np.eye(3) + np.sin(phase) * A + (1 - np.cos(phase)) * A @ A
+        H = axis_rotation(a, phase)
         dH, ddH = A @ H, A @ A @ H
         B, dB, ddB = np.eye(n), np.zeros((n, n)), np.zeros((n, n))
         for rows, present in triplets:
