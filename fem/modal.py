@@ -46,11 +46,11 @@ def growth_threshold(values, tolerance: float = UNSTABLE_TOLERANCE) -> float:
     return tolerance * max(scale, 1.0)
 
 
-def unstable_mask(values) -> np.ndarray:
+def unstable_mask(values, tolerance: float = UNSTABLE_TOLERANCE) -> np.ndarray:
     """Per exponent of ``values`` (1/s, rad/s): is its growth rate above
     :func:`growth_threshold` of them all (a boolean array shaped like ``values``)?"""
     values = np.asarray(values)
-    return values.real > growth_threshold(values)
+    return values.real > growth_threshold(values, tolerance)
 
 
 class ExponentSummary:
@@ -69,9 +69,10 @@ class ExponentSummary:
 
     @property
     def unstable_mask(self) -> np.ndarray:
-        """Per exponent: growing beyond round-off (:func:`unstable_mask`), e.g. to colour
-        the unstable ones in a figure."""
-        return unstable_mask(self.exponents)
+        """Per exponent: growing beyond round-off (:func:`unstable_mask` with
+        :attr:`unstable_tolerance`, so ``unstable == unstable_mask.any()``), e.g. to colour the
+        unstable ones in a figure."""
+        return unstable_mask(self.exponents, self.unstable_tolerance)
 
     @property
     def growth_rates(self) -> np.ndarray:

@@ -125,12 +125,6 @@ def _apply_model_damping(model, M, K, C):
 
 
 # --- the structure at rest -------------------------------------------------------------
-def azimuth_frame(axis, azimuth: float) -> np.ndarray:
-    """Deprecated: use :func:`fem.rotations.axis_rotation` (the same rotation by ``azimuth``
-    rad about the unit ``axis``). Kept until no caller is left."""
-    return axis_rotation(axis, azimuth)
-
-
 def rest_system(model) -> StructuralSystem:
     """The whole structure at Ω = 0, blades at their azimuths (see the module docstring)."""
     stationary = stationary_component(model)
@@ -283,12 +277,6 @@ def stationary_system(model) -> StationarySystem:
     M, K = project(T, stationary.mass), project(T, stationary.stiffness)
     C = _apply_model_damping(model, M, K, project(T, stationary.damping))
     return StationarySystem(stationary, T, tuple(labels), M, C, K)
-
-
-def _stationary_reduced(model):
-    """Deprecated tuple form of :func:`stationary_system` (removed once no caller is left)."""
-    s = stationary_system(model)
-    return s.component, s.transform, list(s.labels), s.mass, s.damping, s.stiffness
 
 
 def _check_common_speed(model):
