@@ -45,13 +45,14 @@ class ThesisBaseline:
         for k in range(rotor.blades):
             first = ns + k * nb
             P = np.zeros((DOFS_PER_NODE + self.blade.component.size, self.size))
-            P[:DOFS_PER_NODE, :ns] = system._dense(base.transform[hub:hub + DOFS_PER_NODE])
-            P[DOFS_PER_NODE:, first:first + nb] = system._dense(self.blade.transform)
+            P[:DOFS_PER_NODE, :ns] = system._dense(base.transform[hub : hub + DOFS_PER_NODE])
+            P[DOFS_PER_NODE:, first : first + nb] = system._dense(self.blade.transform)
             self.maps.append(P)
             block = slice(first, first + nb)
             self.constant[1][block, block] += self.blade.damping
-            self.constant[2][block, block] += (self.blade.stiffness
-                                               + self.speed ** 2 * self.blade.geometric)
+            self.constant[2][block, block] += (
+                self.blade.stiffness + self.speed**2 * self.blade.geometric
+            )
         self.evaluations = 0
 
     def matrices(self, t: float):
@@ -62,12 +63,14 @@ class ThesisBaseline:
         full = self.rotor.coupling == "full"
         spin = skew(axis)
         for k, P in enumerate(self.maps):
-            form = coupling.blade_form(self.blade.component, self.speed)      # quadrature
+            form = coupling.blade_form(self.blade.component, self.speed)  # quadrature
             H = axis_rotation(axis, self.speed * t + 2 * np.pi * k / self.rotor.blades)
             L_v, L_p = coupling.hub_maps(form, H, full)
             zero_v, zero_p = coupling.hub_maps(form, np.zeros((3, 3)), full)
-            dL_v, dL_p = (coupling.hub_maps(form, self.speed * spin @ H, full)[0] - zero_v,
-                          coupling.hub_maps(form, self.speed * spin @ H, full)[1] - zero_p)
+            dL_v, dL_p = (
+                coupling.hub_maps(form, self.speed * spin @ H, full)[0] - zero_v,
+                coupling.hub_maps(form, self.speed * spin @ H, full)[1] - zero_p,
+            )
             Q = form.quadratic
             Mb = L_v.T @ Q @ L_v
             B = L_v.T @ Q @ L_p
@@ -89,8 +92,9 @@ class ThesisBaseline:
         """Φ(t1) e_j by one solve_ivp."""
         x0 = np.zeros(2 * self.size)
         x0[j] = 1.0
-        sol = scipy.integrate.solve_ivp(self.rhs, (0.0, t1), x0, method=method, rtol=rtol,
-                                        atol=atol)
+        sol = scipy.integrate.solve_ivp(
+            self.rhs, (0.0, t1), x0, method=method, rtol=rtol, atol=atol
+        )
         return sol.y[:, -1]
 
     def monodromy(self, t1: float, rtol: float, atol: float, columns=None, method="RK45"):

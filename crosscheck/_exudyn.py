@@ -10,7 +10,7 @@ called: without a display they abort the process.
 from __future__ import annotations
 
 import exudyn as exu
-from exudyn import itemInterface as items   # noqa: F401  (used by the builder)
+from exudyn import itemInterface as items  # noqa: F401  (used by the builder)
 
 exu.config.printToConsole = False
 exu.special.userInterface.SuppressAll(True)

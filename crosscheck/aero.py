@@ -44,12 +44,12 @@ def coordinate_map(system: ExudynSystem) -> tuple[list[int], np.ndarray]:
     for n, name in enumerate(comp.node_names):
         s = system.stationary.get(name)
         if s is None:
-            continue                                    # fully supported: ground
+            continue  # fully supported: ground
         size = 6 if s.rigid else 3
         block = np.zeros((6 * len(comp.node_names), size))
-        block[6 * n:6 * n + 3, :3] = P.T
+        block[6 * n : 6 * n + 3, :3] = P.T
         if s.rigid:
-            block[6 * n + 3:6 * n + 6, 3:] = P.T @ tait_bryan_rates(tait_bryan(s.frame))
+            block[6 * n + 3 : 6 * n + 6, 3:] = P.T @ tait_bryan_rates(tait_bryan(s.frame))
         nodes.append(s.node)
         blocks.append(block)
     return nodes, np.hstack(blocks)
@@ -59,6 +59,7 @@ def aero_matrices(system: ExudynSystem, velocity: float) -> tuple[list[int], tup
     """``(nodes, (M, D, K))``: the aerodynamic terms at airspeed ``velocity`` (m/s) and the
     system's rotor speed on the Exudyn coordinates of ``nodes``."""
     from whirlmb.aero import aero_terms
+
     nodes, T = coordinate_map(system)
     terms = aero_terms(system.model, float(velocity), system.speed)
     return nodes, tuple(T.T @ np.asarray(A, dtype=float) @ T for A in terms)
@@ -68,5 +69,6 @@ def add_aero(system: ExudynSystem, velocity: float) -> int:
     """Add the aerodynamic loads at ``velocity`` (m/s) to the (not yet assembled) system as
     an ``ObjectGenericODE2``; returns its object number."""
     nodes, (M, D, K) = aero_matrices(system, velocity)
-    return system.mbs.AddObject(items.ObjectGenericODE2(
-        nodeNumbers=nodes, massMatrix=M, dampingMatrix=D, stiffnessMatrix=K))
+    return system.mbs.AddObject(
+        items.ObjectGenericODE2(nodeNumbers=nodes, massMatrix=M, dampingMatrix=D, stiffnessMatrix=K)
+    )

@@ -68,16 +68,30 @@ import numpy as np
 
 from crosscheck._exudyn import exu, items, version
 from crosscheck.aero import add_aero
-from crosscheck.frames import (axis_permutation, gimbal_margin, rot_x, rot_y, rot_z, spin_base,
-                               tait_bryan)
+from crosscheck.frames import (
+    axis_permutation,
+    gimbal_margin,
+    rot_x,
+    rot_y,
+    rot_z,
+    spin_base,
+    tait_bryan,
+)
 from crosscheck.initial_state import apply_perturbation, set_initial_state, steady_state
-from crosscheck.system import (AXIS_INDEX, DOFS, Drive, ExudynSystem, FlexibleBlade, RigidBlade,
-                               StationaryNode)
+from crosscheck.system import (
+    AXIS_INDEX,
+    DOFS,
+    Drive,
+    ExudynSystem,
+    FlexibleBlade,
+    RigidBlade,
+    StationaryNode,
+)
 from fem import system as fem_system
 from fem.rotations import axis_rotation, rotation_vector
 from whirlmb.errors import ModelError
 
-GIMBAL_LIMIT = 0.25          # smallest |cos(Tait–Bryan y angle)| allowed along a revolution
+GIMBAL_LIMIT = 0.25  # smallest |cos(Tait–Bryan y angle)| allowed along a revolution
 
 
 class UnsupportedModel(ModelError):
@@ -108,8 +122,9 @@ def check_supported(model) -> None:
     supported = {s.node for s in model.supports}
     for i, link in enumerate(model.rigid):
         if link.slave in supported:
-            _unsupported(model, f"rigid[{i + 1}].to", f"a support on the rigid-link slave "
-                         f"'{link.slave}'")
+            _unsupported(
+                model, f"rigid[{i + 1}].to", f"a support on the rigid-link slave '{link.slave}'"
+            )
     if not model.rotors:
         _unsupported(model, "rotors", "a model without a rotor")
     if len({r.speed for r in model.rotors}) > 1:
@@ -117,8 +132,9 @@ def check_supported(model) -> None:
     fixed = _fixed_dofs(model)
     for b in model.beams:
         if any(model.sections[b.section].cg_offset):
-            _unsupported(model, f"sections.{b.section}.cg_offset",
-                         "a beam section with a mass-centre offset")
+            _unsupported(
+                model, f"sections.{b.section}.cg_offset", "a beam section with a mass-centre offset"
+            )
     _check_massless(model, fixed)
     for ri, rotor in enumerate(model.rotors):
         key = f"rotors[{ri + 1}]"
@@ -128,12 +144,16 @@ def check_supported(model) -> None:
             for b in rotor.beams:
                 section = model.sections[b.section]
                 if any(section.cg_offset):
-                    _unsupported(model, f"sections.{b.section}.cg_offset",
-                                 "a beam section with a mass-centre offset")
+                    _unsupported(
+                        model,
+                        f"sections.{b.section}.cg_offset",
+                        "a beam section with a mass-centre offset",
+                    )
         for j, m in enumerate(rotor.masses):
             if len(set(m.mass)) != 1:
-                _unsupported(model, f"{key}.masses[{j + 1}].m",
-                             "a direction-dependent mass on a blade")
+                _unsupported(
+                    model, f"{key}.masses[{j + 1}].m", "a direction-dependent mass on a blade"
+                )
         roots = {root.node for root in rotor.roots}
         if len(roots) != len(rotor.roots):
             _unsupported(model, f"{key}.roots", "a node attached to the hub twice")
@@ -148,16 +168,19 @@ def _check_massless(model, fixed):
     clusters = {top(n) for n in model.nodes} | on_beams
     for name in model.nodes:
         if name in on_beams or name not in clusters:
-            continue                       # the beam's consistent mass holds every DOF
+            continue  # the beam's consistent mass holds every DOF
         for j in range(6):
             if DOFS[j] in fixed[name]:
                 continue
             if (name in hubs and j < 3) or (name in full_hubs and j >= 3):
-                continue                # the rotor carries the hub's inertia
+                continue  # the rotor carries the hub's inertia
             if (mass[name] if j < 3 else inertia[name])[j % 3] == 0.0:
-                _unsupported(model, f"nodes.{name}",
-                             f"free DOF '{DOFS[j]}' without mass (a massless, statically "
-                             "condensed coordinate)")
+                _unsupported(
+                    model,
+                    f"nodes.{name}",
+                    f"free DOF '{DOFS[j]}' without mass (a massless, statically "
+                    "condensed coordinate)",
+                )
 
 
 def link_master(links):
@@ -169,6 +192,7 @@ def link_master(links):
         while name in master:
             name = master[name]
         return name
+
     return top
 
 
@@ -222,8 +246,9 @@ class _Builder:
         mbs = self.mbs
         self.ground = mbs.AddObject(items.ObjectGround())
         self.ground_node = mbs.AddNode(items.NodePointGround())
-        self.ground_coordinate = mbs.AddMarker(items.MarkerNodeCoordinate(
-            nodeNumber=self.ground_node, coordinate=0))
+        self.ground_coordinate = mbs.AddMarker(
+            items.MarkerNodeCoordinate(nodeNumber=self.ground_node, coordinate=0)
+        )
         self.stationary: dict[str, StationaryNode] = {}
         self.drives: list[Drive] = []
         self.rigid: list[RigidBlade] = []
@@ -231,7 +256,7 @@ class _Builder:
         self.springs = []
         self.rotational_springs = []
         self.hinge_springs = []
-        self.bodies: dict[str, int] = {}        # stationary rigid node → its rigid body
+        self.bodies: dict[str, int] = {}  # stationary rigid node → its rigid body
         self.linked = {n for link in model.rigid for n in (link.master, link.slave)}
 
     # -- helpers
@@ -240,19 +265,23 @@ class _Builder:
         return [float(x) for x in self.P @ np.asarray(v, dtype=float)]
 
     def coordinate_marker(self, node: int, coordinate: int) -> int:
-        return self.mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        return self.mbs.AddMarker(
+            items.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate)
+        )
 
     def fix(self, marker: int):
-        self.mbs.AddObject(items.ObjectConnectorCoordinate(
-            markerNumbers=[self.ground_coordinate, marker]))
+        self.mbs.AddObject(
+            items.ObjectConnectorCoordinate(markerNumbers=[self.ground_coordinate, marker])
+        )
 
     def ground_marker(self, position_model) -> int:
-        return self.mbs.AddMarker(items.MarkerBodyPosition(
-            bodyNumber=self.ground, localPosition=self.exu(position_model)))
+        return self.mbs.AddMarker(
+            items.MarkerBodyPosition(bodyNumber=self.ground, localPosition=self.exu(position_model))
+        )
 
     # -- stationary structure
     def build_stationary(self):
-        model, mbs = self.model, self.mbs
+        model = self.model
         fixed = _fixed_dofs(model)
         mass = {n: np.zeros(3) for n in model.nodes}
         inertia = {n: np.zeros(3) for n in model.nodes}
@@ -271,16 +300,16 @@ class _Builder:
             m = mass.get(name, np.zeros(3))
             J = inertia.get(name, np.zeros(3))
             linked = name in self.linked
-            frame = (frames.get(name, np.eye(3)) if (name in frames or rotations or linked)
-                     else None)
+            frame = frames.get(name, np.eye(3)) if (name in frames or rotations or linked) else None
             if frame is not None:
                 node = self.rigid_stationary_node(name, position, frame, free, rotations, m, J)
             elif free:
                 node = self.point_stationary_node(position, free, m)
             else:
-                continue                                # fully supported: ground
-            self.stationary[name] = StationaryNode(name, node, np.asarray(position, float),
-                                                   free, m, rotations, frame, J)
+                continue  # fully supported: ground
+            self.stationary[name] = StationaryNode(
+                name, node, np.asarray(position, float), free, m, rotations, frame, J
+            )
         if comp is not None:
             self.build_stationary_beams(comp, frames)
         for link in model.rigid:
@@ -292,9 +321,14 @@ class _Builder:
         mbs = self.mbs
         node = mbs.AddNode(items.NodePoint(referenceCoordinates=self.exu(position)))
         M = self.P @ np.diag(mass) @ self.P.T
-        mbs.AddObject(items.ObjectGenericODE2(
-            nodeNumbers=[node], massMatrix=M, stiffnessMatrix=np.zeros((3, 3)),
-            dampingMatrix=np.zeros((3, 3))))
+        mbs.AddObject(
+            items.ObjectGenericODE2(
+                nodeNumbers=[node],
+                massMatrix=M,
+                stiffnessMatrix=np.zeros((3, 3)),
+                dampingMatrix=np.zeros((3, 3)),
+            )
+        )
         for j in range(3):
             if j not in free:
                 self.fix(self.coordinate_marker(node, self.exu_index(j)))
@@ -306,18 +340,28 @@ class _Builder:
         rotary inertia (model axes) as a rigid body of zero mass; supports as coordinate
         constraints (a partly supported rotation needs node axes = global axes)."""
         mbs = self.mbs
-        node = mbs.AddNode(items.NodeRigidBodyRxyz(
-            referenceCoordinates=self.exu(position) + tait_bryan(frame)))
+        node = mbs.AddNode(
+            items.NodeRigidBodyRxyz(referenceCoordinates=self.exu(position) + tait_bryan(frame))
+        )
         if np.any(mass):
             M = np.zeros((6, 6))
             M[:3, :3] = self.P @ np.diag(mass) @ self.P.T
-            mbs.AddObject(items.ObjectGenericODE2(
-                nodeNumbers=[node], massMatrix=M, stiffnessMatrix=np.zeros((6, 6)),
-                dampingMatrix=np.zeros((6, 6))))
+            mbs.AddObject(
+                items.ObjectGenericODE2(
+                    nodeNumbers=[node],
+                    massMatrix=M,
+                    stiffnessMatrix=np.zeros((6, 6)),
+                    dampingMatrix=np.zeros((6, 6)),
+                )
+            )
         J = frame.T @ self.P @ np.diag(inertia) @ self.P.T @ frame
-        self.bodies[name] = mbs.AddObject(items.ObjectRigidBody(
-            nodeNumber=node, mass=0.0, inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2],
-                                                J[0, 1]]))
+        self.bodies[name] = mbs.AddObject(
+            items.ObjectRigidBody(
+                nodeNumber=node,
+                mass=0.0,
+                inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+            )
+        )
         for j in range(3):
             if j not in free:
                 self.fix(self.coordinate_marker(node, self.exu_index(j)))
@@ -326,8 +370,11 @@ class _Builder:
                 self.fix(self.coordinate_marker(node, c))
         elif len(rotations) < 3:
             if not np.allclose(frame, np.eye(3), atol=1e-12):
-                _unsupported(self.model, f"nodes.{name}", "a partly supported rotation of a "
-                             "node whose beam axes are not the global axes")
+                _unsupported(
+                    self.model,
+                    f"nodes.{name}",
+                    "a partly supported rotation of a node whose beam axes are not the global axes",
+                )
             for j in range(3):
                 if j not in rotations:
                     self.fix(self.coordinate_marker(node, 3 + self.exu_index(j)))
@@ -340,19 +387,34 @@ class _Builder:
         masses, so the pair moves and carries inertia exactly as the FE's rigid link."""
         model, mbs = self.model, self.mbs
         slave = self.stationary[link.slave]
-        offset = np.asarray(model.nodes[link.slave], float) - np.asarray(model.nodes[link.master],
-                                                                        float)
+        offset = np.asarray(model.nodes[link.slave], float) - np.asarray(
+            model.nodes[link.master], float
+        )
         master = self.stationary.get(link.master)
         if master is None:
-            marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=self.ground, localHT=exu.HT(
-                rotation=_matrix(slave.frame), translation=self.exu(model.nodes[link.slave]))))
+            marker = mbs.AddMarker(
+                items.MarkerBodyRigid(
+                    bodyNumber=self.ground,
+                    localHT=exu.HT(
+                        rotation=_matrix(slave.frame), translation=self.exu(model.nodes[link.slave])
+                    ),
+                )
+            )
         else:
-            marker = mbs.AddMarker(items.MarkerBodyRigid(
-                bodyNumber=self.bodies[link.master], localHT=exu.HT(
-                    rotation=_matrix(master.frame.T @ slave.frame),
-                    translation=[float(x) for x in master.frame.T @ (self.P @ offset)])))
-        mbs.AddObject(items.ObjectJointGeneric(
-            markerNumbers=[marker, self.blade_marker(node=slave.node)], constrainedAxes=[1] * 6))
+            marker = mbs.AddMarker(
+                items.MarkerBodyRigid(
+                    bodyNumber=self.bodies[link.master],
+                    localHT=exu.HT(
+                        rotation=_matrix(master.frame.T @ slave.frame),
+                        translation=[float(x) for x in master.frame.T @ (self.P @ offset)],
+                    ),
+                )
+            )
+        mbs.AddObject(
+            items.ObjectJointGeneric(
+                markerNumbers=[marker, self.blade_marker(node=slave.node)], constrainedAxes=[1] * 6
+            )
+        )
 
     def exu_index(self, j: int) -> int:
         """Exudyn axis index of model axis ``j``."""
@@ -369,8 +431,11 @@ class _Builder:
                 name = comp.node_names[n]
                 if name in frames:
                     if not np.allclose(frames[name], e.frames[i], atol=1e-9):
-                        _unsupported(self.model, "beams", "a kink or a change of section axes "
-                                     f"at node '{name}'")
+                        _unsupported(
+                            self.model,
+                            "beams",
+                            f"a kink or a change of section axes at node '{name}'",
+                        )
                     continue
                 frames[name] = e.frames[i]
         out = {}
@@ -388,14 +453,16 @@ class _Builder:
     def build_stationary_beams(self, comp, frames):
         """The stationary beams as ``ObjectBeamGeometricallyExact`` on the rigid nodes."""
         e = comp.elements
-        sections = [self.model.sections[b.section] for b in self.model.beams
-                    for _ in range(b.elements)]
+        sections = [
+            self.model.sections[b.section] for b in self.model.beams for _ in range(b.elements)
+        ]
         for i in range(e.count):
             a, b = comp.node_names[e.node1[i]], comp.node_names[e.node2[i]]
             # rows: node axes in section axes (the turn about the beam axis)
             turn = (self.P.T @ frames[a]).T @ e.frames[i].T
-            self.add_beam_element(e, i, sections[i], turn[1:, 1:],
-                                  self.stationary[a].node, self.stationary[b].node)
+            self.add_beam_element(
+                e, i, sections[i], turn[1:, 1:], self.stationary[a].node, self.stationary[b].node
+            )
 
     def add_beam_element(self, e, i, section, T, node1, node2):
         """One geometrically exact beam element of the FE element ``i`` of ``e``; ``T``
@@ -411,8 +478,11 @@ class _Builder:
         data.stiffnessMatrix = stiffness
         data.massPerLength = float(e.mass_per_length[i])
         data.inertia = inertia
-        self.mbs.AddObject(items.ObjectBeamGeometricallyExact(
-            nodeNumbers=[node1, node2], length=float(e.length[i]), sectionData=data))
+        self.mbs.AddObject(
+            items.ObjectBeamGeometricallyExact(
+                nodeNumbers=[node1, node2], length=float(e.length[i]), sectionData=data
+            )
+        )
 
     def add_spring(self, s):
         """A spring/damper to ground or between two nodes: translations as a Cartesian
@@ -420,18 +490,26 @@ class _Builder:
         rotational stiffness acts about the global axes."""
         model, mbs = self.model, self.mbs
         k, c = np.asarray(s.k[:3], float), np.asarray(s.c[:3], float)
-        a = self.position_marker(s.node_a)          # None: a fully supported node
+        a = self.position_marker(s.node_a)  # None: a fully supported node
         b = None if s.node_b is None else self.position_marker(s.node_b)
         if (np.any(k) or np.any(c)) and not (a is None and b is None):
             if a is None:
                 a = self.ground_marker(model.nodes[s.node_a])
             if b is None:
                 b = self.ground_marker(model.nodes[s.node_b if s.node_b else s.node_a])
-            rest = np.zeros(3) if s.node_b is None else (np.asarray(model.nodes[s.node_a])
-                                                          - np.asarray(model.nodes[s.node_b]))
-            mbs.AddObject(items.ObjectConnectorCartesianSpringDamper(
-                markerNumbers=[b, a], stiffness=self.exu(k), damping=self.exu(c),
-                offset=self.exu(rest)))
+            rest = (
+                np.zeros(3)
+                if s.node_b is None
+                else (np.asarray(model.nodes[s.node_a]) - np.asarray(model.nodes[s.node_b]))
+            )
+            mbs.AddObject(
+                items.ObjectConnectorCartesianSpringDamper(
+                    markerNumbers=[b, a],
+                    stiffness=self.exu(k),
+                    damping=self.exu(c),
+                    offset=self.exu(rest),
+                )
+            )
             self.springs.append((s.node_a, s.node_b, k, c))
         kr, cr = np.asarray(s.k[3:], float), np.asarray(s.c[3:], float)
         if not (np.any(kr) or np.any(cr)):
@@ -439,20 +517,30 @@ class _Builder:
         ends = [self.stationary.get(n) if n else None for n in (s.node_a, s.node_b)]
         ends = [h if h is not None and h.rigid else None for h in ends]
         if ends[0] is None and ends[1] is None:
-            return                          # rotational spring on supported rotations
+            return  # rotational spring on supported rotations
         markers = []
         for name, h in zip((s.node_b or s.node_a, s.node_a), (ends[1], ends[0])):
             if h is None:
-                markers.append(mbs.AddMarker(items.MarkerBodyRigid(
-                    bodyNumber=self.ground, localHT=exu.HT(
-                        rotation=_matrix(np.eye(3)), translation=self.exu(model.nodes[name])))))
-            else:                   # marker axes = global axes at rest
+                markers.append(
+                    mbs.AddMarker(
+                        items.MarkerBodyRigid(
+                            bodyNumber=self.ground,
+                            localHT=exu.HT(
+                                rotation=_matrix(np.eye(3)), translation=self.exu(model.nodes[name])
+                            ),
+                        )
+                    )
+                )
+            else:  # marker axes = global axes at rest
                 markers.append(self.blade_marker(node=h.node, rotation=h.frame.T))
         K6, C6 = np.zeros((6, 6)), np.zeros((6, 6))
         K6[3:, 3:] = self.P @ np.diag(kr) @ self.P.T
         C6[3:, 3:] = self.P @ np.diag(cr) @ self.P.T
-        mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=markers, stiffness=K6, damping=C6))
+        mbs.AddObject(
+            items.ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=markers, stiffness=K6, damping=C6
+            )
+        )
         self.rotational_springs.append((s.node_a, s.node_b, kr, cr))
 
     def position_marker(self, name: str):
@@ -468,22 +556,36 @@ class _Builder:
         R0, a, b = spin_base(self.P @ axis_model)
         hub_position = np.asarray(model.nodes[rotor.hub], dtype=float)
         speed = self.speed
-        node = mbs.AddNode(items.NodeRigidBodyRxyz(
-            referenceCoordinates=self.exu(hub_position) + [a, b, 0.0],
-            initialVelocities=[0.0] * 5 + [speed]))
+        node = mbs.AddNode(
+            items.NodeRigidBodyRxyz(
+                referenceCoordinates=self.exu(hub_position) + [a, b, 0.0],
+                initialVelocities=[0.0] * 5 + [speed],
+            )
+        )
         body = mbs.AddObject(items.ObjectRigidBody(nodeNumber=node, mass=0.0, inertia=[0.0] * 6))
         hub = self.stationary.get(rotor.hub)
         frame_node = None
         if rotor.coupling == "full" and hub is not None and hub.rotations:
             frame_node = self.hub_frame(hub, R0, a, b)
             for c in range(5):
-                mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[
-                    self.coordinate_marker(frame_node, c), self.coordinate_marker(node, c)]))
-            mbs.AddObject(items.ObjectConnectorCoordinate(
-                markerNumbers=[self.coordinate_marker(frame_node, 5),
-                               self.coordinate_marker(node, 5)],
-                offsetUserFunction=lambda mbs, t, itemNumber, offset: speed * t,
-                offsetUserFunction_t=lambda mbs, t, itemNumber, offset: speed))
+                mbs.AddObject(
+                    items.ObjectConnectorCoordinate(
+                        markerNumbers=[
+                            self.coordinate_marker(frame_node, c),
+                            self.coordinate_marker(node, c),
+                        ]
+                    )
+                )
+            mbs.AddObject(
+                items.ObjectConnectorCoordinate(
+                    markerNumbers=[
+                        self.coordinate_marker(frame_node, 5),
+                        self.coordinate_marker(node, 5),
+                    ],
+                    offsetUserFunction=lambda mbs, t, itemNumber, offset: speed * t,
+                    offsetUserFunction_t=lambda mbs, t, itemNumber, offset: speed,
+                )
+            )
         else:
             self.partial_drive(node, hub, speed)
         drive = Drive(ri, node, body, rotor.hub, hub_position, R0, axis_model, frame_node)
@@ -502,18 +604,24 @@ class _Builder:
         mbs = self.mbs
         for c in range(3):
             drive = self.coordinate_marker(node, c)
-            j = int(np.flatnonzero(self.P[c])[0])          # model translation of Exudyn c
+            j = int(np.flatnonzero(self.P[c])[0])  # model translation of Exudyn c
             if hub is not None and j in hub.free:
-                mbs.AddObject(items.ObjectConnectorCoordinate(
-                    markerNumbers=[self.coordinate_marker(hub.node, c), drive]))
+                mbs.AddObject(
+                    items.ObjectConnectorCoordinate(
+                        markerNumbers=[self.coordinate_marker(hub.node, c), drive]
+                    )
+                )
             else:
                 self.fix(drive)
         self.fix(self.coordinate_marker(node, 3))
         self.fix(self.coordinate_marker(node, 4))
-        mbs.AddObject(items.ObjectConnectorCoordinate(
-            markerNumbers=[self.ground_coordinate, self.coordinate_marker(node, 5)],
-            offsetUserFunction=lambda mbs, t, itemNumber, offset: speed * t,
-            offsetUserFunction_t=lambda mbs, t, itemNumber, offset: speed))
+        mbs.AddObject(
+            items.ObjectConnectorCoordinate(
+                markerNumbers=[self.ground_coordinate, self.coordinate_marker(node, 5)],
+                offsetUserFunction=lambda mbs, t, itemNumber, offset: speed * t,
+                offsetUserFunction_t=lambda mbs, t, itemNumber, offset: speed,
+            )
+        )
 
     def hub_frame(self, hub: StationaryNode, R0, a: float, b: float) -> int:
         """Full coupling: a massless rigid-body node glued to the hub node (a generic joint
@@ -522,12 +630,19 @@ class _Builder:
         ``(0, 0, Ωt)`` — exactly ``R_drive = R_H Rz(Ωt)`` for Tait–Bryan ``xyz`` angles, so
         linear coordinate constraints prescribe the spin *relative* to the tilting hub."""
         mbs = self.mbs
-        node = mbs.AddNode(items.NodeRigidBodyRxyz(
-            referenceCoordinates=self.exu(hub.position) + [a, b, 0.0]))
+        node = mbs.AddNode(
+            items.NodeRigidBodyRxyz(referenceCoordinates=self.exu(hub.position) + [a, b, 0.0])
+        )
         mbs.AddObject(items.ObjectRigidBody(nodeNumber=node, mass=0.0, inertia=[0.0] * 6))
-        mbs.AddObject(items.ObjectJointGeneric(
-            markerNumbers=[self.blade_marker(node=hub.node, rotation=hub.frame.T @ R0),
-                           self.blade_marker(node=node)], constrainedAxes=[1] * 6))
+        mbs.AddObject(
+            items.ObjectJointGeneric(
+                markerNumbers=[
+                    self.blade_marker(node=hub.node, rotation=hub.frame.T @ R0),
+                    self.blade_marker(node=node),
+                ],
+                constrainedAxes=[1] * 6,
+            )
+        )
         return node
 
     def _section_turn(self, drive: Drive, psi: float, D, frames, key) -> np.ndarray:
@@ -546,55 +661,100 @@ class _Builder:
             if best_score is None or score < best_score - 1e-9:
                 best, best_score = turn, score
         if best is None:
-            _unsupported(self.model, key, "a beam orientation whose Tait–Bryan angles pass "
-                         "near their singularity during a revolution")
+            _unsupported(
+                self.model,
+                key,
+                "a beam orientation whose Tait–Bryan angles pass "
+                "near their singularity during a revolution",
+            )
         return best
 
     def _check_gimbal(self, R0, Q, key):
         """The Tait–Bryan path ``R0 Rz(θ) Q`` over a revolution must avoid |φy| → π/2."""
         if gimbal_margin(R0, Q) < GIMBAL_LIMIT:
-            _unsupported(self.model, key, "an orientation whose Tait–Bryan angles pass "
-                         "near their singularity during a revolution")
+            _unsupported(
+                self.model,
+                key,
+                "an orientation whose Tait–Bryan angles pass "
+                "near their singularity during a revolution",
+            )
 
     def drive_marker(self, drive: Drive, position, rotation) -> int:
         """A rigid marker on the drive body: local position and rotation (drive axes)."""
-        return self.mbs.AddMarker(items.MarkerBodyRigid(
-            bodyNumber=drive.body, localHT=exu.HT(rotation=_matrix(rotation),
-                                                  translation=[float(x) for x in position])))
+        return self.mbs.AddMarker(
+            items.MarkerBodyRigid(
+                bodyNumber=drive.body,
+                localHT=exu.HT(
+                    rotation=_matrix(rotation), translation=[float(x) for x in position]
+                ),
+            )
+        )
 
-    def blade_marker(self, body=None, node=None, rotation=np.eye(3)) -> int:
-        """A rigid marker at a body's reference point or on a rigid node, rotated."""
+    def blade_marker(self, body=None, node=None, rotation=None) -> int:
+        """A rigid marker at a body's reference point or on a rigid node, rotated
+        (``rotation`` default: the identity)."""
+        rotation = np.eye(3) if rotation is None else rotation
         if body is not None:
-            return self.mbs.AddMarker(items.MarkerBodyRigid(
-                bodyNumber=body, localHT=exu.HT(rotation=_matrix(rotation), translation=[0.0] * 3)))
-        return self.mbs.AddMarker(items.MarkerNodeRigid(
-            nodeNumber=node, localHT=exu.HT(rotation=_matrix(rotation), translation=[0.0] * 3)))
+            return self.mbs.AddMarker(
+                items.MarkerBodyRigid(
+                    bodyNumber=body,
+                    localHT=exu.HT(rotation=_matrix(rotation), translation=[0.0] * 3),
+                )
+            )
+        return self.mbs.AddMarker(
+            items.MarkerNodeRigid(
+                nodeNumber=node, localHT=exu.HT(rotation=_matrix(rotation), translation=[0.0] * 3)
+            )
+        )
 
-    def attach_root(self, drive: Drive, blade: int, root_position, handle, hinge, k, c,
-                    body=None, node=None, rotation1=np.eye(3)):
+    def attach_root(
+        self,
+        drive: Drive,
+        blade: int,
+        root_position,
+        handle,
+        hinge,
+        k,
+        c,
+        body=None,
+        node=None,
+        rotation1=None,
+    ):
         """Attach a blade root to the drive frame: a GenericJoint with the ``hinge``
         rotations released (axes: the blade's rotating axes), and a torsional spring/damper
         about every released axis that has ``k`` or ``c``.
 
         ``rotation1`` maps the blade's rotating axes into the blade body's (node's) axes.
         """
-        L = drive.R0.T @ self.P                              # rotating model → drive axes
+        rotation1 = np.eye(3) if rotation1 is None else rotation1
+        L = drive.R0.T @ self.P  # rotating model → drive axes
         psi = 2.0 * np.pi * blade / self.model.rotors[drive.rotor].blades
         rotation0 = rot_z(psi) @ L
         position0 = rotation0 @ np.asarray(root_position, dtype=float)
         constrained = [1, 1, 1] + [0 if d in hinge else 1 for d in ("rx", "ry", "rz")]
-        self.mbs.AddObject(items.ObjectJointGeneric(
-            markerNumbers=[self.drive_marker(drive, position0, rotation0),
-                           self.blade_marker(body, node, rotation1)],
-            constrainedAxes=constrained))
+        self.mbs.AddObject(
+            items.ObjectJointGeneric(
+                markerNumbers=[
+                    self.drive_marker(drive, position0, rotation0),
+                    self.blade_marker(body, node, rotation1),
+                ],
+                constrainedAxes=constrained,
+            )
+        )
         to_z = {"rx": rot_y(np.pi / 2), "ry": rot_x(-np.pi / 2), "rz": np.eye(3)}
         for i, d in enumerate(hinge):
             if k[i] == 0.0 and c[i] == 0.0:
                 continue
-            self.mbs.AddObject(items.ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[self.drive_marker(drive, position0, rotation0 @ to_z[d]),
-                               self.blade_marker(body, node, rotation1 @ to_z[d])],
-                stiffness=float(k[i]), damping=float(c[i])))
+            self.mbs.AddObject(
+                items.ObjectConnectorTorsionalSpringDamper(
+                    markerNumbers=[
+                        self.drive_marker(drive, position0, rotation0 @ to_z[d]),
+                        self.blade_marker(body, node, rotation1 @ to_z[d]),
+                    ],
+                    stiffness=float(k[i]),
+                    damping=float(c[i]),
+                )
+            )
             self.hinge_springs.append((handle, AXIS_INDEX[d], float(k[i])))
 
     def build_rigid_blade(self, drive: Drive, k: int):
@@ -610,12 +770,16 @@ class _Builder:
         for head, members in clusters.items():
             attached = [n for n in members if n in roots]
             if len(attached) != 1:
-                _unsupported(model, f"{key}.roots", f"a rigid blade part through '{head}' with "
-                             f"{len(attached)} hub attachments (need exactly one)")
+                _unsupported(
+                    model,
+                    f"{key}.roots",
+                    f"a rigid blade part through '{head}' with "
+                    f"{len(attached)} hub attachments (need exactly one)",
+                )
         psi = 2.0 * np.pi * k / rotor.blades
         D = axis_rotation(rotor.axis, psi)
-        L = drive.R0.T @ self.P                    # rotating model axes → body axes
-        for head, members in clusters.items():
+        L = drive.R0.T @ self.P  # rotating model axes → body axes
+        for members in clusters.values():
             root = roots[next(n for n in members if n in roots)]
             r_root = np.asarray(rotor.nodes[root.node], dtype=float)
             mass, first, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
@@ -627,22 +791,43 @@ class _Builder:
                 first += m.mass[0] * d
                 inertia += np.diag(m.inertia) + m.mass[0] * (d @ d * np.eye(3) - np.outer(d, d))
             if mass == 0.0 and root.hinge:
-                _unsupported(model, f"{key}.masses", f"a massless hinged blade part at "
-                             f"'{root.node}'")
+                _unsupported(
+                    model, f"{key}.masses", f"a massless hinged blade part at '{root.node}'"
+                )
             com = first / mass if mass > 0.0 else np.zeros(3)
             position = drive.hub_position + D @ r_root
-            R_ref = drive.R0 @ rot_z(psi)          # body axes at t = 0 (Exudyn axes)
-            node = mbs.AddNode(items.NodeRigidBodyRxyz(
-                referenceCoordinates=self.exu(position) + tait_bryan(R_ref)))
-            J = L @ inertia @ L.T                  # about the node, body axes
-            body = mbs.AddObject(items.ObjectRigidBody(
-                nodeNumber=node, mass=float(mass),
-                inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
-                centerOfMass=[float(x) for x in L @ com]))
-            handle = RigidBlade(ri, k, psi, root.node, node, body, r_root, root.hinge,
-                                float(mass), com, inertia, root.k[k], root.c[k], L)
-            self.attach_root(drive, k, r_root, handle, root.hinge, root.k[k], root.c[k],
-                             body=body, rotation1=L)
+            R_ref = drive.R0 @ rot_z(psi)  # body axes at t = 0 (Exudyn axes)
+            node = mbs.AddNode(
+                items.NodeRigidBodyRxyz(referenceCoordinates=self.exu(position) + tait_bryan(R_ref))
+            )
+            J = L @ inertia @ L.T  # about the node, body axes
+            body = mbs.AddObject(
+                items.ObjectRigidBody(
+                    nodeNumber=node,
+                    mass=float(mass),
+                    inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+                    centerOfMass=[float(x) for x in L @ com],
+                )
+            )
+            handle = RigidBlade(
+                ri,
+                k,
+                psi,
+                root.node,
+                node,
+                body,
+                r_root,
+                root.hinge,
+                float(mass),
+                com,
+                inertia,
+                root.k[k],
+                root.c[k],
+                L,
+            )
+            self.attach_root(
+                drive, k, r_root, handle, root.hinge, root.k[k], root.c[k], body=body, rotation1=L
+            )
             self.rigid.append(handle)
 
     def build_flexible_blade(self, drive: Drive, k: int):
@@ -658,8 +843,11 @@ class _Builder:
                 if np.isnan(frames[n, 0, 0]):
                     frames[n] = e.frames[i]
                 elif not np.allclose(frames[n], e.frames[i], atol=1e-9):
-                    _unsupported(model, f"{key}.beams", "a kink or a change of section axes at "
-                                 f"node '{comp.node_names[n]}'")
+                    _unsupported(
+                        model,
+                        f"{key}.beams",
+                        f"a kink or a change of section axes at node '{comp.node_names[n]}'",
+                    )
         if np.any(np.isnan(frames[:, 0, 0])):
             unused = comp.node_names[int(np.flatnonzero(np.isnan(frames[:, 0, 0]))[0])]
             _unsupported(model, f"{key}.nodes.{unused}", "a blade node that is not on a beam")
@@ -672,33 +860,67 @@ class _Builder:
         # the nodes' Tait–Bryan angles stay far from their singularity while the rotor turns
         turn = self._section_turn(drive, psi, D, frames, f"{key}.beams")
         frames = np.einsum("ij,njk->nik", turn, frames)
-        T = turn[1:, 1:]                                   # section (y, z) components
+        T = turn[1:, 1:]  # section (y, z) components
         nodes = []
         for i in range(len(comp.node_names)):
-            R_ref = self.P @ D @ frames[i].T               # node axes, Exudyn axes
+            R_ref = self.P @ D @ frames[i].T  # node axes, Exudyn axes
             position = drive.hub_position + D @ comp.positions[i]
-            nodes.append(mbs.AddNode(items.NodeRigidBodyRxyz(
-                referenceCoordinates=self.exu(position) + tait_bryan(R_ref))))
+            nodes.append(
+                mbs.AddNode(
+                    items.NodeRigidBodyRxyz(
+                        referenceCoordinates=self.exu(position) + tait_bryan(R_ref)
+                    )
+                )
+            )
         sections = [self.model.sections[b.section] for b in rotor.beams for _ in range(b.elements)]
         for i in range(e.count):
             self.add_beam_element(e, i, sections[i], T, nodes[e.node1[i]], nodes[e.node2[i]])
         for m in rotor.masses:
             n = comp.index(m.node)
             J = frames[n] @ np.diag(m.inertia) @ frames[n].T
-            mbs.AddObject(items.ObjectRigidBody(
-                nodeNumber=nodes[n], mass=float(m.mass[0]),
-                inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]]))
+            mbs.AddObject(
+                items.ObjectRigidBody(
+                    nodeNumber=nodes[n],
+                    mass=float(m.mass[0]),
+                    inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+                )
+            )
         r_index = comp.index(root.node)
-        handle = FlexibleBlade(ri, k, psi, tuple(comp.node_names), tuple(nodes),
-                               np.asarray(comp.positions, float), frames, root.node, root.hinge,
-                               root.k[k], root.c[k])
-        self.attach_root(drive, k, comp.positions[r_index], handle, root.hinge, root.k[k],
-                         root.c[k], node=nodes[r_index], rotation1=frames[r_index])
+        handle = FlexibleBlade(
+            ri,
+            k,
+            psi,
+            tuple(comp.node_names),
+            tuple(nodes),
+            np.asarray(comp.positions, float),
+            frames,
+            root.node,
+            root.hinge,
+            root.k[k],
+            root.c[k],
+        )
+        self.attach_root(
+            drive,
+            k,
+            comp.positions[r_index],
+            handle,
+            root.hinge,
+            root.k[k],
+            root.c[k],
+            node=nodes[r_index],
+            rotation1=frames[r_index],
+        )
         self.flexible.append(handle)
 
 
-def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0,
-          velocity: float | None = None) -> ExudynSystem:
+def build(
+    model,
+    speed: float,
+    *,
+    perturbation=None,
+    shear_factor: float = 1.0,
+    velocity: float | None = None,
+) -> ExudynSystem:
     """The Exudyn system of ``model`` spinning at ``speed`` (rad/s), at its steady state plus
     the initial-velocity ``perturbation`` (``{label: value}`` in m/s or rad/s, see the module
     docstring), assembled and ready to simulate. With an airspeed ``velocity`` (m/s) the
@@ -708,15 +930,30 @@ def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0,
     """
     check_supported(model)
     if not speed > 0.0:
-        raise UnsupportedModel(model.path, "", f"spin speed {speed!r} rad/s: the cross-check "
-                               "needs a turning rotor (speed > 0)")
+        raise UnsupportedModel(
+            model.path,
+            "",
+            f"spin speed {speed!r} rad/s: the cross-check needs a turning rotor (speed > 0)",
+        )
     b = _Builder(model, speed, shear_factor)
     b.build_stationary()
     for ri in range(len(model.rotors)):
         b.build_rotor(ri)
-    out = ExudynSystem(b.SC, b.mbs, model, float(speed), b.P, b.stationary, b.drives, b.rigid,
-                       b.flexible, b.springs, b.hinge_springs, b.rotational_springs,
-                       exudyn_version=version())
+    out = ExudynSystem(
+        b.SC,
+        b.mbs,
+        model,
+        float(speed),
+        b.P,
+        b.stationary,
+        b.drives,
+        b.rigid,
+        b.flexible,
+        b.springs,
+        b.hinge_springs,
+        b.rotational_springs,
+        exudyn_version=version(),
+    )
     states = steady_state(out)
     apply_perturbation(out, states, dict(perturbation or {}))
     set_initial_state(out, states)
@@ -729,8 +966,12 @@ def build(model, speed: float, *, perturbation=None, shear_factor: float = 1.0,
 
 
 # --------------------------------------------------------------------------- sensors
-SENSOR_OUTPUTS = {"position": "Position", "velocity": "Velocity",
-                  "rotation": "RotationMatrix", "angular_velocity": "AngularVelocity"}
+SENSOR_OUTPUTS = {
+    "position": "Position",
+    "velocity": "Velocity",
+    "rotation": "RotationMatrix",
+    "angular_velocity": "AngularVelocity",
+}
 
 
 def add_sensors(system: ExudynSystem) -> None:
@@ -746,6 +987,11 @@ def add_sensors(system: ExudynSystem) -> None:
     for n in points + rigid:
         outputs = ("position", "velocity") if n in points else tuple(SENSOR_OUTPUTS)
         for name in outputs:
-            system.sensors[(n, name)] = mbs.AddSensor(items.SensorNode(
-                nodeNumber=n, storeInternal=True, writeToFile=False,
-                outputVariableType=getattr(exu.OutputVariableType, SENSOR_OUTPUTS[name])))
+            system.sensors[(n, name)] = mbs.AddSensor(
+                items.SensorNode(
+                    nodeNumber=n,
+                    storeInternal=True,
+                    writeToFile=False,
+                    outputVariableType=getattr(exu.OutputVariableType, SENSOR_OUTPUTS[name]),
+                )
+            )

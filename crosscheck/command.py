@@ -17,27 +17,35 @@ from whirlmb.errors import ModelError
 def cmd_crosscheck(args) -> dict:
     """Run the cross-check of ``args.model`` at ``args.speed`` (rad/s); the JSON payload."""
     from whirlmb.model import load_model
+
     check_plot_path(args.plot)
     model = load_model(args.model)
     if not math.isfinite(args.speed) or args.speed <= 0:
-        raise UsageError("--speed", "", f"must be a positive rotor speed in rad/s, got {args.speed}")
+        raise UsageError(
+            "--speed", "", f"must be a positive rotor speed in rad/s, got {args.speed}"
+        )
     options = {}
     if args.velocity is not None:
         if not math.isfinite(args.velocity) or args.velocity < 0:
-            raise UsageError("--velocity", "", f"must be an airspeed >= 0 in m/s, got {args.velocity}")
+            raise UsageError(
+                "--velocity", "", f"must be an airspeed >= 0 in m/s, got {args.velocity}"
+            )
         if model.aero is None:
             raise ModelError(model.path, "aero", "--velocity needs an [aero] table in the model")
         options["velocity"] = args.velocity
     if args.reference is not None:
         options["reference"] = args.reference
     from crosscheck import plot_crosscheck, run_crosscheck
+
     result = run_crosscheck(model, args.speed, **options)
     if args.plot:
         plot_crosscheck(result, args.plot)
     if not args.quiet:
-        print(f"{model.name} at {args.speed:g} rad/s (Exudyn {result.exudyn_version}): "
-              f"Floquet growth {result.floquet_max_growth:.6g} 1/s, simulated "
-              f"{result.simulated_growth:.6g} ± {result.uncertainty:.2g} 1/s")
+        print(
+            f"{model.name} at {args.speed:g} rad/s (Exudyn {result.exudyn_version}): "
+            f"Floquet growth {result.floquet_max_growth:.6g} 1/s, simulated "
+            f"{result.simulated_growth:.6g} ± {result.uncertainty:.2g} 1/s"
+        )
     return result.to_dict()
 
 
@@ -46,11 +54,19 @@ def register(sub):
     p = sub.add_parser("crosscheck", help="Floquet against an Exudyn time simulation")
     p.add_argument("model")
     p.add_argument("--speed", type=float, required=True, help="rotor speed Ω (rad/s)")
-    p.add_argument("--velocity", type=float, default=None,
-                   help="airspeed (m/s): apply the model's quasi-steady aerodynamic loads "
-                        "in the simulation and the reference (default: none)")
-    p.add_argument("--reference", choices=("floquet", "coleman"), default=None,
-                   help="linear reference: Floquet (default) or the exact Coleman system "
-                        "(identical blades; fast for stiff flexible models)")
+    p.add_argument(
+        "--velocity",
+        type=float,
+        default=None,
+        help="airspeed (m/s): apply the model's quasi-steady aerodynamic loads "
+        "in the simulation and the reference (default: none)",
+    )
+    p.add_argument(
+        "--reference",
+        choices=("floquet", "coleman"),
+        default=None,
+        help="linear reference: Floquet (default) or the exact Coleman system "
+        "(identical blades; fast for stiff flexible models)",
+    )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     add_output_options(p, cmd_crosscheck)

@@ -19,16 +19,31 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crosscheck.identify import (blade_relabelling, dmd, envelope_growth, fold_frequency,
-                                 lifted_snapshots, stroboscopic_growth)
-from crosscheck.perturbation import (DEFAULT_AMPLITUDE, blade_directions,
-                                     cantilever_perturbation, default_perturbation)
-from crosscheck.record import (SimulationRecord, finite_or_none, identification_channels,
-                               identify_halves, simulate_record)
+from crosscheck.identify import (
+    blade_relabelling,
+    dmd,
+    envelope_growth,
+    fold_frequency,
+    lifted_snapshots,
+    stroboscopic_growth,
+)
+from crosscheck.perturbation import (
+    DEFAULT_AMPLITUDE,
+    blade_directions,
+    cantilever_perturbation,
+    default_perturbation,
+)
+from crosscheck.record import (
+    SimulationRecord,
+    finite_or_none,
+    identification_channels,
+    identify_halves,
+    simulate_record,
+)
 from crosscheck.system import DOFS
 from fem import system as fem_system
 
-DEFAULT_STEP = 1e-3           # s; the field notes' "about 1 ms" (see docs/crosscheck.md)
+DEFAULT_STEP = 1e-3  # s; the field notes' "about 1 ms" (see docs/crosscheck.md)
 DEFAULT_REVOLUTIONS = 10
 
 
@@ -39,6 +54,7 @@ class ModeComparison:
     Exponents are ``Re γ`` (1/s) and ``|Im γ|`` folded modulo Ω into ``[0, Ω/2]`` (rad/s):
     both are defined only modulo the sampling frequency / Ω.
     """
+
     simulated_growth: float
     simulated_frequency: float
     floquet_growth: float
@@ -48,11 +64,17 @@ class ModeComparison:
     def to_dict(self) -> dict:
         """JSON-ready: ``simulated`` and ``floquet`` as ``[growth, frequency]``, non-finite
         values as null."""
-        return {"simulated": [finite_or_none(self.simulated_growth),
-                              finite_or_none(self.simulated_frequency)],
-                "floquet": [finite_or_none(self.floquet_growth),
-                            finite_or_none(self.floquet_frequency)],
-                "amplitude": finite_or_none(self.amplitude)}
+        return {
+            "simulated": [
+                finite_or_none(self.simulated_growth),
+                finite_or_none(self.simulated_frequency),
+            ],
+            "floquet": [
+                finite_or_none(self.floquet_growth),
+                finite_or_none(self.floquet_frequency),
+            ],
+            "amplitude": finite_or_none(self.amplitude),
+        }
 
 
 @dataclass(frozen=True)
@@ -65,6 +87,7 @@ class CrosscheckResult(SimulationRecord):
     ``response`` (K, n) hold the simulated response on all the FE's coordinate ``labels``
     (:class:`~crosscheck.record.SimulationRecord`).
     """
+
     floquet_max_growth: float
     simulated_growth: float
     uncertainty: float
@@ -76,7 +99,7 @@ class CrosscheckResult(SimulationRecord):
     sample_interval: float
     fit_residual: float
     reference: str = "floquet"
-    velocity: float | None = None          # airspeed (m/s) of the aerodynamic loads, if any
+    velocity: float | None = None  # airspeed (m/s) of the aerodynamic loads, if any
 
     @property
     def difference(self) -> float:
@@ -92,21 +115,30 @@ class CrosscheckResult(SimulationRecord):
     def to_dict(self, history: bool = False) -> dict:
         """JSON-ready (MODEL_FORMAT.md keys ``speed``, ``floquet_max_growth``,
         ``simulated_growth`` and more); ``history=True`` adds the time history."""
-        out = {"model": self.model, "command": "crosscheck", "speed": self.speed,
-               "floquet_max_growth": finite_or_none(self.floquet_max_growth),
-               "simulated_growth": finite_or_none(self.simulated_growth),
-               "uncertainty": finite_or_none(self.uncertainty),
-               "envelope_growth": finite_or_none(self.envelope_growth),
-               "envelope_uncertainty": finite_or_none(self.envelope_uncertainty),
-               "frequencies": [m.to_dict() for m in self.frequencies],
-               **self.record_json(),
-               "sample_interval": self.sample_interval,
-               "fit_residual": finite_or_none(self.fit_residual),
-               "perturbation": dict(self.perturbation), "wall_time": self.wall_time,
-               "reference": self.reference, "velocity": self.velocity}
+        out = {
+            "model": self.model,
+            "command": "crosscheck",
+            "speed": self.speed,
+            "floquet_max_growth": finite_or_none(self.floquet_max_growth),
+            "simulated_growth": finite_or_none(self.simulated_growth),
+            "uncertainty": finite_or_none(self.uncertainty),
+            "envelope_growth": finite_or_none(self.envelope_growth),
+            "envelope_uncertainty": finite_or_none(self.envelope_uncertainty),
+            "frequencies": [m.to_dict() for m in self.frequencies],
+            **self.record_json(),
+            "sample_interval": self.sample_interval,
+            "fit_residual": finite_or_none(self.fit_residual),
+            "perturbation": dict(self.perturbation),
+            "wall_time": self.wall_time,
+            "reference": self.reference,
+            "velocity": self.velocity,
+        }
         if history:
-            out["history"] = {"time": self.time.tolist(), "labels": list(self.labels),
-                              "response": self.response.tolist()}
+            out["history"] = {
+                "time": self.time.tolist(),
+                "labels": list(self.labels),
+                "response": self.response.tolist(),
+            }
         return out
 
 
@@ -116,8 +148,11 @@ def _hubs_fixed(model) -> bool:
 
 def _identical_blades(model) -> bool:
     """Every root has the same hinge springs and dampers on all the blades of its rotor."""
-    return all(len({tuple(root.k[k]) + tuple(root.c[k]) for k in range(r.blades)}) == 1
-               for r in model.rotors for root in r.roots)
+    return all(
+        len({tuple(root.k[k]) + tuple(root.c[k]) for k in range(r.blades)}) == 1
+        for r in model.rotors
+        for root in r.roots
+    )
 
 
 def _sampling(model, speed: float, step: float, phases: int, duration: float):
@@ -142,9 +177,13 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     return interval, per_phase * phases, reduced, interval / (per_phase * phases)
 
 
-def reference_exponents(model, speed: float, floquet_options=None,
-                        method: str | None = None,
-                        velocity: float | None = None) -> tuple[np.ndarray, str]:
+def reference_exponents(
+    model,
+    speed: float,
+    floquet_options=None,
+    method: str | None = None,
+    velocity: float | None = None,
+) -> tuple[np.ndarray, str]:
     """The linear analysis to compare with (``method``; default: ``"fixed-hub-lti"`` when
     all hubs are fixed, else ``"floquet"``):
 
@@ -166,12 +205,13 @@ def reference_exponents(model, speed: float, floquet_options=None,
     """
     if method is None:
         method = "fixed-hub-lti" if _hubs_fixed(model) else "floquet"
-    if method == "none":            # simulate and identify only (a reference known apart)
+    if method == "none":  # simulate and identify only (a reference known apart)
         return np.zeros(0, dtype=complex), method
     if method == "fixed-hub-lti":
         if velocity is not None:
-            raise ValueError("the fixed-hub reference has no aerodynamic loads: use coleman "
-                             "or floquet")
+            raise ValueError(
+                "the fixed-hub reference has no aerodynamic loads: use coleman or floquet"
+            )
         values = []
         for ri, rotor in enumerate(model.rotors):
             distinct = {}
@@ -183,35 +223,50 @@ def reference_exponents(model, speed: float, floquet_options=None,
     added = None
     if velocity is not None:
         from whirlmb.aero import aero_terms
+
         added = aero_terms(model, float(velocity), speed)
     ps = fem_system.periodic_system(model, speed, added=added)
     if method == "coleman":
         from whirlmb.stability.coleman import coleman
+
         result = coleman(ps)
         if not result.exact:
-            raise ValueError(f"Coleman transform of {model.name!r} leaves periodic terms "
-                             f"({result.periodicity:.1e}): use the Floquet reference")
+            raise ValueError(
+                f"Coleman transform of {model.name!r} leaves periodic terms "
+                f"({result.periodicity:.1e}): use the Floquet reference"
+            )
         return np.asarray(result.exponents), method
     if method != "floquet":
         raise ValueError(f"reference {method!r}: choose floquet, coleman, fixed-hub-lti or none")
     from whirlmb.stability.floquet import floquet
+
     result = floquet(ps, **(floquet_options or {}))
     return np.asarray(result.exponents), method
 
 
-def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
-                   revolutions: float | None = None, solver: str | None = None,
-                   spectral_radius: float = 0.9, perturbation: dict | None = None,
-                   amplitude: float = DEFAULT_AMPLITUDE, phases: int = 2,
-                   threshold: float = 1e-3, floquet_options: dict | None = None,
-                   shear_factor: float = 1.0, reference: str | None = None,
-                   max_frequency: float | None = None,
-                   blade_dofs: tuple = ("x", "y", "z"),
-                   blade_nodes: int = 4,
-                   velocity: float | None = None,
-                   stationary_nodes: tuple = (),
-                   tolerances: tuple = (1e-6, 1e-8),
-                   max_rank: int | None = None) -> CrosscheckResult:
+def run_crosscheck(
+    model,
+    speed: float,
+    *,
+    step: float = DEFAULT_STEP,
+    revolutions: float | None = None,
+    solver: str | None = None,
+    spectral_radius: float = 0.9,
+    perturbation: dict | None = None,
+    amplitude: float = DEFAULT_AMPLITUDE,
+    phases: int = 2,
+    threshold: float = 1e-3,
+    floquet_options: dict | None = None,
+    shear_factor: float = 1.0,
+    reference: str | None = None,
+    max_frequency: float | None = None,
+    blade_dofs: tuple = ("x", "y", "z"),
+    blade_nodes: int = 4,
+    velocity: float | None = None,
+    stationary_nodes: tuple = (),
+    tolerances: tuple = (1e-6, 1e-8),
+    max_rank: int | None = None,
+) -> CrosscheckResult:
     """Cross-check the Floquet analysis of ``model`` at ``speed`` (rad/s) against an Exudyn
     simulation.
 
@@ -267,24 +322,38 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     if perturbation is None:
         perturbation = default_perturbation(model, amplitude)
     if revolutions is None:
-        revolutions = DEFAULT_REVOLUTIONS if _identical_blades(model) or _hubs_fixed(model) \
-            else 30
+        revolutions = DEFAULT_REVOLUTIONS if _identical_blades(model) or _hubs_fixed(model) else 30
     duration = revolutions * 2.0 * np.pi / speed
     interval, per_interval, reduced, step = _sampling(model, speed, step, phases, duration)
-    run = simulate_record(model, speed, perturbation=perturbation, step=step,
-                          duration=duration, solver=solver, spectral_radius=spectral_radius,
-                          shear_factor=shear_factor, velocity=velocity, tolerances=tolerances)
+    run = simulate_record(
+        model,
+        speed,
+        perturbation=perturbation,
+        step=step,
+        duration=duration,
+        solver=solver,
+        spectral_radius=spectral_radius,
+        shear_factor=shear_factor,
+        velocity=velocity,
+        tolerances=tolerances,
+    )
     labels, response = run.labels, run.response
-    columns = identification_channels(run.system, labels, blade_dofs, blade_nodes,
-                                      stationary_nodes)
+    columns = identification_channels(run.system, labels, blade_dofs, blade_nodes, stationary_nodes)
     used = tuple(labels[i] for i in columns)
     relabel = blade_relabelling(used, model.rotors[0].blades, reduced)
-    estimate = stroboscopic_growth(response[:, columns], step, per_interval, phases=phases,
-                                   relabel=relabel, max_rank=max_rank or 2 * len(labels),
-                                   threshold=threshold)
+    estimate = stroboscopic_growth(
+        response[:, columns],
+        step,
+        per_interval,
+        phases=phases,
+        relabel=relabel,
+        max_rank=max_rank or 2 * len(labels),
+        threshold=threshold,
+    )
     try:
-        envelope, envelope_error = envelope_growth(run.history.time, response[:, columns],
-                                                   max(interval, 2.0 * np.pi / speed))
+        envelope, envelope_error = envelope_growth(
+            run.history.time, response[:, columns], max(interval, 2.0 * np.pi / speed)
+        )
     except ValueError:
         envelope, envelope_error = math.nan, math.nan
     exponents, method = reference_exponents(model, speed, floquet_options, reference, velocity)
@@ -295,11 +364,18 @@ def run_crosscheck(model, speed: float, *, step: float = DEFAULT_STEP,
     return CrosscheckResult(
         **run.record(),
         floquet_max_growth=float(np.max(exponents.real)) if len(exponents) else math.nan,
-        simulated_growth=estimate.growth, uncertainty=estimate.uncertainty,
-        envelope_growth=envelope, envelope_uncertainty=envelope_error, frequencies=modes,
-        floquet_exponents=exponents, simulated_exponents=ident.exponents,
-        sample_interval=interval, fit_residual=ident.residual, reference=method,
-        velocity=None if velocity is None else float(velocity))
+        simulated_growth=estimate.growth,
+        uncertainty=estimate.uncertainty,
+        envelope_growth=envelope,
+        envelope_uncertainty=envelope_error,
+        frequencies=modes,
+        floquet_exponents=exponents,
+        simulated_exponents=ident.exponents,
+        sample_interval=interval,
+        fit_residual=ident.residual,
+        reference=method,
+        velocity=None if velocity is None else float(velocity),
+    )
 
 
 def _match_modes(ident, floquet_exponents, speed, threshold) -> tuple[ModeComparison, ...]:
@@ -313,13 +389,18 @@ def _match_modes(ident, floquet_exponents, speed, threshold) -> tuple[ModeCompar
     for i in ident.significant(threshold):
         g = ident.exponents[i]
         w = float(fold_frequency(g.imag, speed))
-        if any(abs(g.real - a) < 1e-9 * max(1.0, abs(a)) and abs(w - b) < 1e-9 * max(1.0, b)
-               for a, b in seen):
-            continue                                   # the conjugate of a mode listed
+        if any(
+            abs(g.real - a) < 1e-9 * max(1.0, abs(a)) and abs(w - b) < 1e-9 * max(1.0, b)
+            for a, b in seen
+        ):
+            continue  # the conjugate of a mode listed
         seen.append((g.real, w))
         j = int(np.argmin(np.abs(fl_growth - g.real) + np.abs(fl_freq - w)))
-        out.append(ModeComparison(float(g.real), w, float(fl_growth[j]), float(fl_freq[j]),
-                                  float(ident.amplitudes[i])))
+        out.append(
+            ModeComparison(
+                float(g.real), w, float(fl_growth[j]), float(fl_freq[j]), float(ident.amplitudes[i])
+            )
+        )
     return tuple(out)
 
 
@@ -332,6 +413,7 @@ class BladeFrequencies(SimulationRecord):
     ``time`` and ``response`` hold the simulated response on blade 1's identification
     ``labels``; ``elements``: beam elements per blade.
     """
+
     flap: float
     lag: float
     fe_flap: float
@@ -352,12 +434,20 @@ class BladeFrequencies(SimulationRecord):
 
     def to_dict(self) -> dict:
         """JSON-ready: frequencies (rad/s), their uncertainties and the record."""
-        return {"model": self.model, "command": "crosscheck-blade", "speed": self.speed,
-                "flap": self.flap, "lag": self.lag, "fe_flap": self.fe_flap,
-                "fe_lag": self.fe_lag, "flap_uncertainty": finite_or_none(self.flap_uncertainty),
-                "lag_uncertainty": finite_or_none(self.lag_uncertainty),
-                **self.record_json(), "elements": self.elements,
-                "wall_time": self.wall_time}
+        return {
+            "model": self.model,
+            "command": "crosscheck-blade",
+            "speed": self.speed,
+            "flap": self.flap,
+            "lag": self.lag,
+            "fe_flap": self.fe_flap,
+            "fe_lag": self.fe_lag,
+            "flap_uncertainty": finite_or_none(self.flap_uncertainty),
+            "lag_uncertainty": finite_or_none(self.lag_uncertainty),
+            **self.record_json(),
+            "elements": self.elements,
+            "wall_time": self.wall_time,
+        }
 
 
 def _direction_shares(shape, labels, flap, lag):
@@ -379,7 +469,7 @@ def _first_flap_lag(exponents, shapes, labels, flap_dir, lag_dir, keep):
     for i in sorted(keep, key=lambda i: abs(exponents[i].imag)):
         w = abs(exponents[i].imag)
         if w < 1e-6 or abs(exponents[i].real) > 0.05 * w:
-            continue                      # static offset, or a heavily damped fit artefact
+            continue  # static offset, or a heavily damped fit artefact
         f, g = _direction_shares(shapes[:, i], labels, flap_dir, lag_dir)
         if f > 0.5 and math.isnan(flap):
             flap = w
@@ -397,10 +487,18 @@ def fe_blade_frequencies(model, speed: float, rotor: int = 0) -> tuple[float, fl
     return _first_flap_lag(poles.values, poles.shapes, rs.labels, flap_dir, lag_dir, keep)
 
 
-def blade_frequencies(model, speed: float, *, step: float | None = None,
-                      duration: float | None = None, amplitude: float = 0.02,
-                      solver: str | None = None, spectral_radius: float = 0.9,
-                      shear_factor: float = 1.0, rotor: int = 0) -> BladeFrequencies:
+def blade_frequencies(
+    model,
+    speed: float,
+    *,
+    step: float | None = None,
+    duration: float | None = None,
+    amplitude: float = 0.02,
+    solver: str | None = None,
+    spectral_radius: float = 0.9,
+    shear_factor: float = 1.0,
+    rotor: int = 0,
+) -> BladeFrequencies:
     """First flap and lag frequencies (rad/s, rotating frame) of a flexible blade on a fixed
     hub from an Exudyn simulation (Coriolis coupling included), against the FE model.
 
@@ -422,25 +520,46 @@ def blade_frequencies(model, speed: float, *, step: float | None = None,
     step = min(1e-3, period / 400.0) if step is None else float(step)
     duration = max(0.4, 3.0 * period) if duration is None else float(duration)
     _, flap_dir, lag_dir = blade_directions(model, r)
-    run = simulate_record(model, speed, step=step, duration=duration, solver=solver,
-                          perturbation=cantilever_perturbation(model, rotor, amplitude),
-                          spectral_radius=spectral_radius, shear_factor=shear_factor)
+    run = simulate_record(
+        model,
+        speed,
+        step=step,
+        duration=duration,
+        solver=solver,
+        perturbation=cantilever_perturbation(model, rotor, amplitude),
+        spectral_radius=spectral_radius,
+        shear_factor=shear_factor,
+    )
     labels = run.labels
     prefix = f"{r.name}[1]."
-    columns = [i for i in identification_channels(run.system, labels)
-               if labels[i].startswith(prefix)]
+    columns = [
+        i for i in identification_channels(run.system, labels) if labels[i].startswith(prefix)
+    ]
     labels1 = tuple(labels[i] for i in columns)
     values = run.response[:, columns]
 
     def identify(part):
         ident = dmd(lifted_snapshots(part, 2, 2), 2 * step, tolerance=1e-9)
-        return _first_flap_lag(ident.exponents, ident.shapes[:len(labels1)], labels1,
-                               flap_dir, lag_dir, ident.significant(1e-3))
+        return _first_flap_lag(
+            ident.exponents,
+            ident.shapes[: len(labels1)],
+            labels1,
+            flap_dir,
+            lag_dir,
+            ident.significant(1e-3),
+        )
 
     (flap, lag), halves = identify_halves(values, identify)
     flap_u = max(abs(h[0] - flap) for h in halves)
     lag_u = max(abs(h[1] - lag) for h in halves)
     fe_flap, fe_lag = fe_blade_frequencies(model, speed, rotor)
-    return BladeFrequencies(**run.record(labels1, values), flap=flap, lag=lag,
-                            fe_flap=fe_flap, fe_lag=fe_lag, flap_uncertainty=flap_u,
-                            lag_uncertainty=lag_u, elements=sum(b.elements for b in r.beams))
+    return BladeFrequencies(
+        **run.record(labels1, values),
+        flap=flap,
+        lag=lag,
+        fe_flap=fe_flap,
+        fe_lag=fe_lag,
+        flap_uncertainty=flap_u,
+        lag_uncertainty=lag_u,
+        elements=sum(b.elements for b in r.beams),
+    )

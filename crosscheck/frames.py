@@ -66,8 +66,11 @@ def spin_base(axis) -> tuple[np.ndarray, float, float]:
 def tait_bryan(R) -> list:
     """Tait–Bryan angles (φx, φy, φz) of ``R = Rx(φx) Ry(φy) Rz(φz)``."""
     R = np.asarray(R, dtype=float)
-    return [float(np.arctan2(-R[1, 2], R[2, 2])), float(np.arcsin(np.clip(R[0, 2], -1.0, 1.0))),
-            float(np.arctan2(-R[0, 1], R[0, 0]))]
+    return [
+        float(np.arctan2(-R[1, 2], R[2, 2])),
+        float(np.arcsin(np.clip(R[0, 2], -1.0, 1.0))),
+        float(np.arctan2(-R[0, 1], R[0, 0])),
+    ]
 
 
 def tait_bryan_rates(angles) -> np.ndarray:

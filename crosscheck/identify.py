@@ -43,6 +43,7 @@ class Identification:
     residual : ‖X₊ − A X‖ / ‖X₊‖
     rank : the truncation rank used
     """
+
     exponents: np.ndarray
     amplitudes: np.ndarray
     shapes: np.ndarray
@@ -61,17 +62,18 @@ class Identification:
         return int(keep[np.argmax(self.exponents.real[keep])])
 
 
-def dmd(snapshots: np.ndarray, interval: float, *, max_rank: int | None = None,
-        tolerance: float = 1e-10) -> Identification:
+def dmd(
+    snapshots: np.ndarray, interval: float, *, max_rank: int | None = None, tolerance: float = 1e-10
+) -> Identification:
     """Exact DMD of ``snapshots`` (K, m), consecutive samples ``interval`` s apart.
 
     The rank is the number of singular values of the first K−1 snapshots above
     ``tolerance`` × the largest, capped at ``max_rank`` and at K − 2.
     """
-    Z = np.asarray(snapshots, dtype=float).T                    # (m, K)
+    Z = np.asarray(snapshots, dtype=float).T  # (m, K)
     if Z.shape[1] < 3:
         raise ValueError(f"need at least 3 snapshots, got {Z.shape[1]}")
-    scale = np.sqrt(np.mean(Z ** 2, axis=1))
+    scale = np.sqrt(np.mean(Z**2, axis=1))
     scale = np.where(scale > 0, scale, 1.0)
     Zs = Z / scale[:, None]
     X, Y = Zs[:, :-1], Zs[:, 1:]
@@ -82,7 +84,7 @@ def dmd(snapshots: np.ndarray, interval: float, *, max_rank: int | None = None,
     U, sigma, V = U[:, :rank], sigma[:rank], Vh[:rank].conj().T
     A_tilde = U.T @ Y @ V / sigma
     mu, W = np.linalg.eig(A_tilde)
-    modes = (Y @ V / sigma) @ W                                # exact DMD modes (scaled)
+    modes = (Y @ V / sigma) @ W  # exact DMD modes (scaled)
     norms = np.linalg.norm(modes, axis=0)
     modes = modes / np.where(norms > 0, norms, 1.0)
     b = np.linalg.lstsq(modes, Zs[:, 0].astype(complex), rcond=None)[0]
@@ -93,12 +95,13 @@ def dmd(snapshots: np.ndarray, interval: float, *, max_rank: int | None = None,
     residual = float(np.linalg.norm(Y - fit) / np.linalg.norm(Y))
     with np.errstate(divide="ignore"):
         exponents = np.log(mu.astype(complex)) / interval
-    shapes = (modes * scale[:, None])
+    shapes = modes * scale[:, None]
     return Identification(exponents, amplitudes, shapes, float(interval), residual, rank)
 
 
-def lifted_snapshots(values: np.ndarray, samples_per_interval: int, phases: int,
-                     relabel=None, start: int = 0) -> np.ndarray:
+def lifted_snapshots(
+    values: np.ndarray, samples_per_interval: int, phases: int, relabel=None, start: int = 0
+) -> np.ndarray:
     """Snapshots from a uniformly sampled record ``values`` (K, n).
 
     Snapshot ``j`` stacks the rows ``start + j·s + p·s/phases`` (``s`` =
@@ -146,16 +149,24 @@ def blade_relabelling(labels, blades: int, reduced: bool):
 @dataclass(frozen=True)
 class GrowthEstimate:
     """A growth rate (1/s) with its uncertainty and the identification behind it."""
+
     growth: float
     uncertainty: float
-    frequency: float                 # rad/s, |Im γ| of the dominant mode, in [0, π/Δ]
+    frequency: float  # rad/s, |Im γ| of the dominant mode, in [0, π/Δ]
     identification: Identification
-    halves: tuple[float, float]      # growth identified from each half of the record
+    halves: tuple[float, float]  # growth identified from each half of the record
 
 
-def stroboscopic_growth(values: np.ndarray, step: float, samples_per_interval: int, *,
-                        phases: int = 2, relabel=None, max_rank: int | None = None,
-                        threshold: float = 1e-3) -> GrowthEstimate:
+def stroboscopic_growth(
+    values: np.ndarray,
+    step: float,
+    samples_per_interval: int,
+    *,
+    phases: int = 2,
+    relabel=None,
+    max_rank: int | None = None,
+    threshold: float = 1e-3,
+) -> GrowthEstimate:
     """Dominant growth rate of a record sampled every ``step`` s (see the module docstring)."""
     snapshots = lifted_snapshots(values, samples_per_interval, phases, relabel)
     interval = samples_per_interval * step
@@ -164,7 +175,7 @@ def stroboscopic_growth(values: np.ndarray, step: float, samples_per_interval: i
     gamma = full.exponents[k]
     half = len(snapshots) // 2
     estimates = []
-    for part in (snapshots[:half + 1], snapshots[half:]):
+    for part in (snapshots[: half + 1], snapshots[half:]):
         if len(part) < 4:
             estimates.append(np.nan)
             continue
@@ -174,8 +185,13 @@ def stroboscopic_growth(values: np.ndarray, step: float, samples_per_interval: i
         estimates.append(float(candidates[np.argmin(np.abs(candidates - gamma))].real))
     spread = [abs(e - gamma.real) for e in estimates if np.isfinite(e)]
     uncertainty = max(spread) if spread else float("nan")
-    return GrowthEstimate(float(gamma.real), float(uncertainty), float(abs(gamma.imag)), full,
-                          (estimates[0], estimates[1]))
+    return GrowthEstimate(
+        float(gamma.real),
+        float(uncertainty),
+        float(abs(gamma.imag)),
+        full,
+        (estimates[0], estimates[1]),
+    )
 
 
 def envelope_growth(time: np.ndarray, values: np.ndarray, interval: float) -> tuple[float, float]:
@@ -183,10 +199,10 @@ def envelope_growth(time: np.ndarray, values: np.ndarray, interval: float) -> tu
     fitted over the second half of the record; uncertainty = half the difference of the
     slopes over its two quarters. Returns (growth, uncertainty)."""
     v = np.asarray(values, dtype=float)
-    scale = np.sqrt(np.mean(v ** 2, axis=0))
+    scale = np.sqrt(np.mean(v**2, axis=0))
     norm = np.linalg.norm(v / np.where(scale > 0, scale, 1.0), axis=1)
     bins = np.floor((time - time[0]) / interval + 1e-9).astype(int)
-    count = bins.max()                                   # drop the last, partial interval
+    count = bins.max()  # drop the last, partial interval
     peaks = np.array([norm[bins == i].max() for i in range(count)])
     centres = time[0] + (np.arange(count) + 0.5) * interval
     ok = peaks > 0

@@ -26,12 +26,13 @@ from fem import system as fem_system
 class NodeState:
     """Initial state of one Exudyn node (Exudyn axes): what :func:`steady_state` and
     :func:`apply_perturbation` compute and :func:`set_initial_state` writes."""
-    kind: str                               # "point" or "rxyz"
-    displacement: np.ndarray                # translation from the reference position (m)
-    velocity: np.ndarray                    # m/s
-    reference: np.ndarray | None = None     # reference rotation matrix
-    rotation: np.ndarray | None = None      # initial rotation matrix
-    angular_velocity: np.ndarray | None = None   # global ω (rad/s)
+
+    kind: str  # "point" or "rxyz"
+    displacement: np.ndarray  # translation from the reference position (m)
+    velocity: np.ndarray  # m/s
+    reference: np.ndarray | None = None  # reference rotation matrix
+    rotation: np.ndarray | None = None  # initial rotation matrix
+    angular_velocity: np.ndarray | None = None  # global ω (rad/s)
 
 
 def steady_state(system: ExudynSystem) -> dict[int, NodeState]:
@@ -40,16 +41,18 @@ def steady_state(system: ExudynSystem) -> dict[int, NodeState]:
     states: dict[int, NodeState] = {}
     for s in system.stationary.values():
         if s.rigid:
-            states[s.node] = NodeState("rxyz", np.zeros(3), np.zeros(3), s.frame, s.frame,
-                                        np.zeros(3))
+            states[s.node] = NodeState(
+                "rxyz", np.zeros(3), np.zeros(3), s.frame, s.frame, np.zeros(3)
+            )
         else:
             states[s.node] = NodeState("point", np.zeros(3), np.zeros(3))
     for d in system.drives:
         omega = speed * (P @ d.axis)
         states[d.node] = NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0, omega)
         if d.frame_node is not None:
-            states[d.frame_node] = NodeState("rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0,
-                                              np.zeros(3))
+            states[d.frame_node] = NodeState(
+                "rxyz", np.zeros(3), np.zeros(3), d.R0, d.R0, np.zeros(3)
+            )
     for b in system.rigid_blades:
         d = system.drive(b.rotor)
         omega = speed * (P @ d.axis)
@@ -74,9 +77,9 @@ def steady_state(system: ExudynSystem) -> dict[int, NodeState]:
 def centrifugal_deflection(model, rotor: int, blade: int, speed: float) -> dict[str, float]:
     """The FE blade's rotating steady state ``(K − Ω² K₁) q₀ = Ω² f₁`` by label (m, rad),
     in the hub frame (the steady state of a moving hub too: the hub at rest)."""
-    b = fem_system.blade_model(model, rotor, blade)      # hub frame; the hub at rest
-    K = b.stiffness - speed ** 2 * b.softening
-    q0 = np.linalg.lstsq(K, speed ** 2 * np.asarray(b.centrifugal).ravel(), rcond=1e-12)[0]
+    b = fem_system.blade_model(model, rotor, blade)  # hub frame; the hub at rest
+    K = b.stiffness - speed**2 * b.softening
+    q0 = np.linalg.lstsq(K, speed**2 * np.asarray(b.centrifugal).ravel(), rcond=1e-12)[0]
     return dict(zip(b.labels, q0))
 
 
@@ -91,8 +94,10 @@ def parse_label(label: str) -> tuple:
         return ("blade", match["rotor"], int(match["blade"]) - 1, match["node"], match["dof"])
     head, _, dof = label.rpartition(".")
     if dof not in DOFS or not head:
-        raise ValueError(f"bad coordinate label {label!r}: expected 'node.dof' or "
-                         f"'rotor[k].node.dof' with dof in {DOFS}")
+        raise ValueError(
+            f"bad coordinate label {label!r}: expected 'node.dof' or "
+            f"'rotor[k].node.dof' with dof in {DOFS}"
+        )
     return ("stationary", head, dof)
 
 
@@ -126,8 +131,9 @@ def apply_perturbation(system: ExudynSystem, states: dict, perturbation: dict) -
             if s is None or (j < 3 and j not in s.free) or (j >= 3 and j - 3 not in s.rotations):
                 raise ValueError(f"perturbation {label!r}: not a free stationary DOF")
             if any(link.slave == name for link in system.model.rigid):
-                raise ValueError(f"perturbation {label!r}: '{name}' follows a rigid link "
-                                 "(perturb its master)")
+                raise ValueError(
+                    f"perturbation {label!r}: '{name}' follows a rigid link (perturb its master)"
+                )
             if j < 3:
                 _move_stationary(system, states, s, value * P[:, j], np.zeros(3))
             else:
@@ -160,7 +166,7 @@ def _move_stationary(system: ExudynSystem, states: dict, s: StationaryNode, dv, 
     state.velocity = state.velocity + dv
     if state.kind == "rxyz":
         state.angular_velocity = state.angular_velocity + dw
-    for link in system.model.rigid:             # the rigid-link slaves move rigidly with it
+    for link in system.model.rigid:  # the rigid-link slaves move rigidly with it
         if link.master == s.name:
             slave = system.stationary[link.slave]
             arm = system.P @ (slave.position - s.position)

@@ -14,7 +14,7 @@ from crosscheck.builder import beam_nodes
 from crosscheck.system import DOFS
 from fem import system as fem_system
 
-DEFAULT_AMPLITUDE = 1e-3      # m/s and rad/s of the initial-velocity perturbation
+DEFAULT_AMPLITUDE = 1e-3  # m/s and rad/s of the initial-velocity perturbation
 
 
 def default_perturbation(model, amplitude: float = DEFAULT_AMPLITUDE) -> dict[str, float]:
@@ -28,7 +28,7 @@ def default_perturbation(model, amplitude: float = DEFAULT_AMPLITUDE) -> dict[st
         fixed[s.node].update(s.dofs)
     on_beams = beam_nodes(model)
     hubs = {r.hub for r in model.rotors}
-    slaves = {link.slave for link in model.rigid}          # they move with their master
+    slaves = {link.slave for link in model.rigid}  # they move with their master
     for name in model.nodes:
         if (name in on_beams and name not in hubs) or name in slaves:
             continue
@@ -88,8 +88,9 @@ def blade_directions(model, rotor) -> tuple[str, np.ndarray, np.ndarray]:
     return tip, axis, lag / np.linalg.norm(lag)
 
 
-def blade_pattern_perturbation(model, weights, amplitude: float = 1e-2,
-                               rotor: int = 0) -> dict[str, float]:
+def blade_pattern_perturbation(
+    model, weights, amplitude: float = 1e-2, rotor: int = 0
+) -> dict[str, float]:
     """:func:`cantilever_perturbation` on every blade ``k`` of a flexible
     rotor scaled by ``weights[k]`` (e.g. ``1 + cos ψ_k``: collective and cyclic modes only)."""
     r = model.rotors[rotor]
@@ -100,5 +101,5 @@ def blade_pattern_perturbation(model, weights, amplitude: float = 1e-2,
         if w == 0.0:
             continue
         for label, value in base.items():
-            out[f"{r.name}[{k + 1}]." + label[len(prefix):]] = float(w) * value
+            out[f"{r.name}[{k + 1}]." + label[len(prefix) :]] = float(w) * value
     return out

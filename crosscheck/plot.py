@@ -41,7 +41,7 @@ def plot_crosscheck(result, path=None, *, label: str | None = None, dpi: int = 1
     y = q[:, column]
     centres, peaks = _peaks(t, y, revolution)
     keep = peaks > 0
-    late = keep & (centres >= centres[len(centres) // 2])     # where the dominant mode rules
+    late = keep & (centres >= centres[len(centres) // 2])  # where the dominant mode rules
     gamma_f, gamma_s = result.floquet_max_growth, result.simulated_growth
 
     def fitted(gamma):
@@ -53,23 +53,38 @@ def plot_crosscheck(result, path=None, *, label: str | None = None, dpi: int = 1
     left.plot(t, y, lw=0.8, color="C0", label=f"Exudyn: {result.labels[column]}")
     A = fitted(gamma_f)
     envelope = A * np.exp(gamma_f * t)
-    left.plot(t, envelope, "--", color="C3", lw=1.2, label=f"Floquet ±A e^(γt), γ = {gamma_f:.4g} 1/s")
+    left.plot(
+        t, envelope, "--", color="C3", lw=1.2, label=f"Floquet ±A e^(γt), γ = {gamma_f:.4g} 1/s"
+    )
     left.plot(t, -envelope, "--", color="C3", lw=1.2)
     left.set_xlabel("time (s)")
     left.set_ylabel(result.labels[column].rsplit(".", 1)[1] + " (m or rad)")
     left.legend(loc="upper left", fontsize=8)
     left.grid(alpha=0.3)
     right.semilogy(centres[keep], peaks[keep], "o", ms=4, color="C0", label="peak per revolution")
-    right.semilogy(centres, fitted(gamma_f) * np.exp(gamma_f * centres), "--", color="C3",
-                   label=f"Floquet γ = {gamma_f:.5g} 1/s")
-    right.semilogy(centres, fitted(gamma_s) * np.exp(gamma_s * centres), ":", color="k",
-                   label=f"identified γ = {gamma_s:.5g} ± {result.uncertainty:.1g} 1/s")
+    right.semilogy(
+        centres,
+        fitted(gamma_f) * np.exp(gamma_f * centres),
+        "--",
+        color="C3",
+        label=f"Floquet γ = {gamma_f:.5g} 1/s",
+    )
+    right.semilogy(
+        centres,
+        fitted(gamma_s) * np.exp(gamma_s * centres),
+        ":",
+        color="k",
+        label=f"identified γ = {gamma_s:.5g} ± {result.uncertainty:.1g} 1/s",
+    )
     right.set_xlabel("time (s)")
     right.set_ylabel("amplitude")
     right.legend(loc="upper left", fontsize=8)
     right.grid(alpha=0.3, which="both")
-    figure.suptitle(f"{result.model}: Ω = {result.speed:g} rad/s — Exudyn {result.exudyn_version}, "
-                    f"{result.solver}, h = {result.step * 1e3:.3g} ms", fontsize=10)
+    figure.suptitle(
+        f"{result.model}: Ω = {result.speed:g} rad/s — Exudyn {result.exudyn_version}, "
+        f"{result.solver}, h = {result.step * 1e3:.3g} ms",
+        fontsize=10,
+    )
     figure.tight_layout()
     if path is not None:
         figure.savefig(path)

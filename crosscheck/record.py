@@ -40,6 +40,7 @@ class SimulationRecord:
     and ``response`` (K, n) hold the simulated response on the FE's coordinate ``labels``
     (all of them, or the ones the result kept); ``wall_time`` (s) of the simulation.
     """
+
     model: str
     speed: float
     exudyn_version: str
@@ -55,14 +56,19 @@ class SimulationRecord:
     def record_json(self) -> dict:
         """The JSON keys of the record that every result writes: ``exudyn_version``,
         ``solver``, ``step`` (s), ``duration`` (s)."""
-        return {"exudyn_version": self.exudyn_version, "solver": self.solver,
-                "step": self.step, "duration": self.duration}
+        return {
+            "exudyn_version": self.exudyn_version,
+            "solver": self.solver,
+            "step": self.step,
+            "duration": self.duration,
+        }
 
 
 @dataclass(frozen=True)
 class Simulation:
     """One simulated run: the Exudyn ``system``, its stored ``history``, the response
     ``(labels, response (K, n))`` on the FE's coordinates, and the run's settings."""
+
     system: ExudynSystem
     history: TimeHistory
     labels: tuple[str, ...]
@@ -74,21 +80,34 @@ class Simulation:
         """The :class:`SimulationRecord` fields of this run, as keyword arguments, for a
         result that keeps the coordinates ``labels`` with their ``response`` (default: all
         of them)."""
-        return dict(model=self.system.model.name, speed=self.system.speed,
-                    exudyn_version=self.system.exudyn_version, solver=self.history.solver,
-                    step=self.history.step, duration=float(self.duration),
-                    perturbation=dict(self.perturbation),
-                    labels=tuple(self.labels if labels is None else labels),
-                    time=self.history.time,
-                    response=self.response if response is None else response,
-                    wall_time=self.history.wall_time)
+        return dict(
+            model=self.system.model.name,
+            speed=self.system.speed,
+            exudyn_version=self.system.exudyn_version,
+            solver=self.history.solver,
+            step=self.history.step,
+            duration=float(self.duration),
+            perturbation=dict(self.perturbation),
+            labels=tuple(self.labels if labels is None else labels),
+            time=self.history.time,
+            response=self.response if response is None else response,
+            wall_time=self.history.wall_time,
+        )
 
 
-def simulate_record(model, speed: float, *, perturbation: dict, step: float,
-                    duration: float, solver: str | None = None,
-                    spectral_radius: float = 0.9, shear_factor: float = 1.0,
-                    velocity: float | None = None,
-                    tolerances: tuple = (1e-6, 1e-8)) -> Simulation:
+def simulate_record(
+    model,
+    speed: float,
+    *,
+    perturbation: dict,
+    step: float,
+    duration: float,
+    solver: str | None = None,
+    spectral_radius: float = 0.9,
+    shear_factor: float = 1.0,
+    velocity: float | None = None,
+    tolerances: tuple = (1e-6, 1e-8),
+) -> Simulation:
     """Build, simulate and read: the Exudyn twin of ``model`` at ``speed`` (rad/s) started at
     its rotating steady state plus the initial velocities ``perturbation``
     (:func:`crosscheck.builder.build`, with the aerodynamic loads at airspeed ``velocity``
@@ -100,12 +119,18 @@ def simulate_record(model, speed: float, *, perturbation: dict, step: float,
 
     Raises :class:`crosscheck.builder.UnsupportedModel` for what the twin cannot represent.
     """
-    system = build(model, speed, perturbation=perturbation, shear_factor=shear_factor,
-                   velocity=velocity)
-    history = simulate(system, duration + 0.5 * step, step,
-                       solver=default_solver(model) if solver is None else solver,
-                       spectral_radius=spectral_radius, absolute_tolerance=tolerances[0],
-                       relative_tolerance=tolerances[1])
+    system = build(
+        model, speed, perturbation=perturbation, shear_factor=shear_factor, velocity=velocity
+    )
+    history = simulate(
+        system,
+        duration + 0.5 * step,
+        step,
+        solver=default_solver(model) if solver is None else solver,
+        spectral_radius=spectral_radius,
+        absolute_tolerance=tolerances[0],
+        relative_tolerance=tolerances[1],
+    )
     labels, response = coordinates(system, history)
     return Simulation(system, history, labels, response, float(duration), dict(perturbation))
 
@@ -118,16 +143,22 @@ def identify_halves(values: np.ndarray, identify) -> tuple:
     return identify(values), (identify(values[:half]), identify(values[half:]))
 
 
-def identification_channels(system: ExudynSystem, labels, blade_dofs=("x", "y", "z"),
-                            blade_nodes: int = 4, stationary_nodes=()) -> list[int]:
+def identification_channels(
+    system: ExudynSystem,
+    labels,
+    blade_dofs=("x", "y", "z"),
+    blade_nodes: int = 4,
+    stationary_nodes=(),
+) -> list[int]:
     """Columns of the response used for identification: everything, except that a flexible
     blade contributes only the translations ``blade_dofs`` (rotating axes) of up to
     ``blade_nodes`` nodes (tip included) — enough to see its modes, and a small snapshot
     matrix keeps the DMD cheap — and a stationary beam only its hub node's coordinates (and
     those of the beam nodes named in ``stationary_nodes``)."""
     keep = set(range(len(labels)))
-    on_beams = (beam_nodes(system.model) - {r.hub for r in system.model.rotors}
-                - set(stationary_nodes))
+    on_beams = (
+        beam_nodes(system.model) - {r.hub for r in system.model.rotors} - set(stationary_nodes)
+    )
     for i, label in enumerate(labels):
         if "[" not in label and label.rsplit(".", 1)[0] in on_beams:
             keep.discard(i)
@@ -140,7 +171,7 @@ def identification_channels(system: ExudynSystem, labels, blade_dofs=("x", "y", 
         prefix = f"{rotor.name}[{b.blade + 1}]."
         for i, label in enumerate(labels):
             if label.startswith(prefix):
-                node, dof = label[len(prefix):].rsplit(".", 1)
+                node, dof = label[len(prefix) :].rsplit(".", 1)
                 if node not in chosen or dof not in blade_dofs:
                     keep.discard(i)
     return sorted(keep)

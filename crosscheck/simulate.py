@@ -40,14 +40,16 @@ def default_solver(model) -> str:
     Newton's iteration at 1 ms steps, while generalized-α with ρ∞ = 0.9 damps them and the
     first modes only by ~1e-4 1/s —, else ``"trapezoidal"`` (TrapezoidalIndex2,
     non-dissipative: point masses, rigid blades and springs)."""
-    return "generalized-alpha" if model.beams or any(r.beams for r in model.rotors) \
-        else "trapezoidal"
+    return (
+        "generalized-alpha" if model.beams or any(r.beams for r in model.rotors) else "trapezoidal"
+    )
 
 
 @dataclass(frozen=True)
 class TimeHistory:
     """Stored node states: ``time`` (K,) s and, per ``(node, quantity)``, arrays (K, 3) or
     (K, 3, 3) (rotation matrices), Exudyn axes; plus the run's settings and wall time."""
+
     time: np.ndarray
     states: dict
     step: float
@@ -58,10 +60,18 @@ class TimeHistory:
         return self.states[(node, quantity)]
 
 
-def simulate(system: ExudynSystem, duration: float, step: float, *,
-             solver: str | None = None, spectral_radius: float = 0.9,
-             absolute_tolerance: float = 1e-6, relative_tolerance: float = 1e-8,
-             modified_newton: bool = True, verbose: int = 0) -> TimeHistory:
+def simulate(
+    system: ExudynSystem,
+    duration: float,
+    step: float,
+    *,
+    solver: str | None = None,
+    spectral_radius: float = 0.9,
+    absolute_tolerance: float = 1e-6,
+    relative_tolerance: float = 1e-8,
+    modified_newton: bool = True,
+    verbose: int = 0,
+) -> TimeHistory:
     """Integrate ``system`` from its initial state over ``duration`` s with constant ``step``
     (s); every step is stored. ``solver``: ``"trapezoidal"`` (TrapezoidalIndex2) or
     ``"generalized-alpha"`` (index 3, ``spectral_radius`` ρ∞ < 1); default
@@ -77,7 +87,7 @@ def simulate(system: ExudynSystem, duration: float, step: float, *,
     ti = settings.timeIntegration
     ti.numberOfSteps = steps
     ti.endTime = steps * step
-    ti.verboseMode = verbose                 # shown only if exu.config.printToConsole
+    ti.verboseMode = verbose  # shown only if exu.config.printToConsole
     ti.adaptiveStep = False
     ti.newton.absoluteTolerance = absolute_tolerance
     ti.newton.relativeTolerance = relative_tolerance
@@ -112,8 +122,10 @@ def check_rotor_turns(system: ExudynSystem, history: TimeHistory) -> None:
         expected = system.speed * t
         error = float(np.max(np.abs(angle - expected)))
         if error > 1e-6 * max(1.0, float(expected[-1])):
-            raise RuntimeError(f"rotor {system.model.rotors[d.rotor].name!r} did not turn as "
-                               f"prescribed: angle error {error:.3g} rad after {t[-1]:.3g} s")
+            raise RuntimeError(
+                f"rotor {system.model.rotors[d.rotor].name!r} did not turn as "
+                f"prescribed: angle error {error:.3g} rad after {t[-1]:.3g} s"
+            )
 
 
 def drive_angle(system: ExudynSystem, history: TimeHistory, drive) -> np.ndarray:
@@ -122,8 +134,11 @@ def drive_angle(system: ExudynSystem, history: TimeHistory, drive) -> np.ndarray
     if drive.frame_node is None:
         R = np.einsum("ji,tjk->tik", drive.R0, history.get(drive.node, "rotation"))
     else:
-        R = np.einsum("tji,tjk->tik", history.get(drive.frame_node, "rotation"),
-                      history.get(drive.node, "rotation"))
+        R = np.einsum(
+            "tji,tjk->tik",
+            history.get(drive.frame_node, "rotation"),
+            history.get(drive.node, "rotation"),
+        )
     return np.unwrap(np.arctan2(R[:, 1, 0], R[:, 0, 0]))
 
 
@@ -142,7 +157,7 @@ def coordinates(system: ExudynSystem, history: TimeHistory) -> tuple[tuple[str, 
     labels, columns = [], []
     for s in system.stationary.values():
         reference = P @ s.position
-        displacement = (history.get(s.node, "position") - reference) @ P    # model axes
+        displacement = (history.get(s.node, "position") - reference) @ P  # model axes
         for j in s.free:
             labels.append(f"{s.name}.{DOFS[j]}")
             columns.append(displacement[:, j])
@@ -171,7 +186,7 @@ def coordinates(system: ExudynSystem, history: TimeHistory) -> tuple[tuple[str, 
             x = history.get(node, "position") - hub
             u = np.einsum("tji,tj->ti", G, x) - b.positions[i]
             R = history.get(node, "rotation")
-            relative = np.einsum("tji,tjk->tik", G, R) @ b.frames[i]      # ≈ exp(θ̃), rotating
+            relative = np.einsum("tji,tjk->tik", G, R) @ b.frames[i]  # ≈ exp(θ̃), rotating
             theta = rotation_vector(relative)
             values = np.hstack([u, theta])
             for j, dof in enumerate(DOFS):
@@ -193,6 +208,7 @@ class Energy:
     symmetric about that axis (isotropic hub); ``kinetic + potential`` alone is not: the
     drive does work on the blades whenever they lag.
     """
+
     time: np.ndarray
     kinetic: np.ndarray
     potential: np.ndarray
@@ -205,7 +221,7 @@ def _rotary(s, history: TimeHistory, P) -> tuple[np.ndarray, np.ndarray]:
     rotary inertia."""
     if not (s.rigid and np.any(s.inertia)):
         return 0.0, np.zeros((len(history.time), 3))
-    A = history.get(s.node, "rotation") @ s.frame.T          # rotation from rest
+    A = history.get(s.node, "rotation") @ s.frame.T  # rotation from rest
     J = np.einsum("tij,jk,tlk->til", A, P @ np.diag(s.inertia) @ P.T, A)
     w = history.get(s.node, "angular_velocity")
     Jw = np.einsum("tij,tj->ti", J, w)
@@ -228,8 +244,8 @@ def energy(system: ExudynSystem, history: TimeHistory) -> Energy:
     if not tilting:
         axis = np.tile(P @ d.axis, (count, 1))
     else:
-        axis = history.get(d.node, "rotation")[:, :, 2]      # R_drive e_z: the tilted axis
-    origin = P @ d.hub_position                    # moments about the hub's rest position
+        axis = history.get(d.node, "rotation")[:, :, 2]  # R_drive e_z: the tilted axis
+    origin = P @ d.hub_position  # moments about the hub's rest position
     T = np.zeros(count)
     L = np.zeros(count)
     for s in system.stationary.values():
@@ -238,14 +254,17 @@ def energy(system: ExudynSystem, history: TimeHistory) -> Energy:
         p = v @ M
         rotary_energy, rotary_momentum = _rotary(s, history, P)
         T += 0.5 * np.einsum("ti,ti->t", v, p) + rotary_energy
-        if not tilting:             # tilting: the rotor's momentum alone (docstring)
+        if not tilting:  # tilting: the rotor's momentum alone (docstring)
             L += np.einsum("ti,ti->t", np.cross(x - origin, p) + rotary_momentum, axis)
     for b in system.rigid_blades:
         x, v = history.get(b.node, "position"), history.get(b.node, "velocity")
         R, w = history.get(b.node, "rotation"), history.get(b.node, "angular_velocity")
         c_local = b.body_axes @ b.com
-        J_local = b.body_axes @ (b.inertia - b.mass * (b.com @ b.com * np.eye(3)
-                                                       - np.outer(b.com, b.com))) @ b.body_axes.T
+        J_local = (
+            b.body_axes
+            @ (b.inertia - b.mass * (b.com @ b.com * np.eye(3) - np.outer(b.com, b.com)))
+            @ b.body_axes.T
+        )
         c = R @ c_local
         xc, vc = x + c, v + np.cross(w, c)
         Jw = np.einsum("tij,jk,tlk,tl->ti", R, J_local, R, w)
@@ -253,21 +272,26 @@ def energy(system: ExudynSystem, history: TimeHistory) -> Energy:
         L += np.einsum("ti,ti->t", b.mass * np.cross(xc - origin, vc) + Jw, axis)
     V = np.zeros(len(history.time))
     for node_a, node_b, k, _ in system.springs:
+
         def displacement(name):
             s = system.stationary.get(name)
             if s is None:
                 return np.zeros((len(history.time), 3))
             return (history.get(s.node, "position") - P @ s.position) @ P
+
         du = displacement(node_a) - (displacement(node_b) if node_b else 0.0)
-        V += 0.5 * du ** 2 @ np.asarray(k)
+        V += 0.5 * du**2 @ np.asarray(k)
     labels, q = coordinates(system, history)
     for node_a, node_b, kr, _ in system.rotational_springs:
+
         def rotation(name):
             label = [f"{name}.r{c}" for c in "xyz"]
-            return np.column_stack([q[:, labels.index(x)] if x in labels else np.zeros(count)
-                                    for x in label])
+            return np.column_stack(
+                [q[:, labels.index(x)] if x in labels else np.zeros(count) for x in label]
+            )
+
         dtheta = rotation(node_a) - (rotation(node_b) if node_b else 0.0)
-        V += 0.5 * dtheta ** 2 @ np.asarray(kr)
+        V += 0.5 * dtheta**2 @ np.asarray(kr)
     for handle, axis_index, k in system.hinge_springs:
         rotor = system.model.rotors[handle.rotor]
         label = f"{rotor.name}[{handle.blade + 1}].{handle.root}.{DOFS[3 + axis_index]}"

@@ -25,14 +25,15 @@ AXIS_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 0, "ry": 1, "rz": 2}
 class StationaryNode:
     """A stationary node: an Exudyn ``NodePoint`` (rotations supported, not on a beam) or a
     ``NodeRigidBodyRxyz`` (free rotations, or a node of a stationary beam)."""
+
     name: str
     node: int
-    position: np.ndarray                   # model axes (m)
-    free: tuple[int, ...]                  # model translation indices that are free
-    mass: np.ndarray                       # (3,) effective mass per model direction (kg)
-    rotations: tuple[int, ...] = ()        # model rotation indices that are free
-    frame: np.ndarray | None = None        # rigid node: reference rotation (Exudyn axes)
-    inertia: np.ndarray = field(default_factory=lambda: np.zeros(3))   # model axes (kg m²)
+    position: np.ndarray  # model axes (m)
+    free: tuple[int, ...]  # model translation indices that are free
+    mass: np.ndarray  # (3,) effective mass per model direction (kg)
+    rotations: tuple[int, ...] = ()  # model rotation indices that are free
+    frame: np.ndarray | None = None  # rigid node: reference rotation (Exudyn axes)
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros(3))  # model axes (kg m²)
 
     @property
     def rigid(self) -> bool:
@@ -43,45 +44,48 @@ class StationaryNode:
 @dataclass
 class Drive:
     """The prescribed-rotation frame of a rotor."""
+
     rotor: int
     node: int
     body: int
     hub: str
-    hub_position: np.ndarray               # model axes (m)
-    R0: np.ndarray                         # Exudyn axes: R_drive(t) = R0 Rz(Ωt)
-    axis: np.ndarray                       # spin axis, model axes
-    frame_node: int | None = None          # full coupling: the hub frame node (tilts)
+    hub_position: np.ndarray  # model axes (m)
+    R0: np.ndarray  # Exudyn axes: R_drive(t) = R0 Rz(Ωt)
+    axis: np.ndarray  # spin axis, model axes
+    frame_node: int | None = None  # full coupling: the hub frame node (tilts)
 
 
 @dataclass
 class RigidBlade:
     """One rigid body of a rigid blade: its root on the hub, its lumped masses."""
+
     rotor: int
-    blade: int                             # 0-based
+    blade: int  # 0-based
     azimuth: float
     root: str
     node: int
     body: int
-    root_position: np.ndarray              # rotating frame (azimuth 0), model axes (m)
+    root_position: np.ndarray  # rotating frame (azimuth 0), model axes (m)
     hinge: tuple[str, ...]
     mass: float
-    com: np.ndarray                        # from the root, rotating model axes (m)
-    inertia: np.ndarray                    # about the root, rotating model axes (kg m²)
-    spring: tuple[float, ...]              # hinge stiffness per released axis
+    com: np.ndarray  # from the root, rotating model axes (m)
+    inertia: np.ndarray  # about the root, rotating model axes (kg m²)
+    spring: tuple[float, ...]  # hinge stiffness per released axis
     damper: tuple[float, ...]
-    body_axes: np.ndarray                  # rotating model axes → body axes (3×3)
+    body_axes: np.ndarray  # rotating model axes → body axes (3×3)
 
 
 @dataclass
 class FlexibleBlade:
     """Beam nodes of one flexible blade."""
+
     rotor: int
     blade: int
     azimuth: float
     names: tuple[str, ...]
     nodes: tuple[int, ...]
-    positions: np.ndarray                  # (n, 3) rotating frame, model axes (m)
-    frames: np.ndarray                     # (n, 3, 3) node frames: rows = local axes (model)
+    positions: np.ndarray  # (n, 3) rotating frame, model axes (m)
+    frames: np.ndarray  # (n, 3, 3) node frames: rows = local axes (model)
     root: str
     hinge: tuple[str, ...]
     spring: tuple[float, ...]
@@ -91,18 +95,19 @@ class FlexibleBlade:
 @dataclass
 class ExudynSystem:
     """An Exudyn model of a whirlmb model at one spin speed, with the handles to read it."""
+
     SC: object
     mbs: object
     model: object
     speed: float
-    P: np.ndarray                          # Exudyn axes = P · model axes
+    P: np.ndarray  # Exudyn axes = P · model axes
     stationary: dict[str, StationaryNode]
     drives: list[Drive]
     rigid_blades: list[RigidBlade]
     flexible_blades: list[FlexibleBlade]
-    springs: list[tuple]                   # (node a, node b or None, k (3,), model axes)
-    hinge_springs: list[tuple]             # (blade handle, axis index, k)
-    rotational_springs: list = field(default_factory=list)   # (node a, node b, k (3,), c)
+    springs: list[tuple]  # (node a, node b or None, k (3,), model axes)
+    hinge_springs: list[tuple]  # (blade handle, axis index, k)
+    rotational_springs: list = field(default_factory=list)  # (node a, node b, k (3,), c)
     sensors: dict = field(default_factory=dict)
     perturbation: dict = field(default_factory=dict)
     exudyn_version: str = ""

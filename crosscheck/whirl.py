@@ -21,13 +21,18 @@ import numpy as np
 
 from crosscheck.identify import dmd, lifted_snapshots
 from crosscheck.perturbation import blade_pattern_perturbation, default_perturbation
-from crosscheck.record import (SimulationRecord, finite_or_none, identification_channels,
-                               identify_halves, simulate_record)
+from crosscheck.record import (
+    SimulationRecord,
+    finite_or_none,
+    identification_channels,
+    identify_halves,
+    simulate_record,
+)
 from fem import modal
 from fem import system as fem_system
 
-SAMPLES_PER_PERIOD = 20       # samples per period of the fastest compared mode
-PERIOD_ERROR = 1e-4           # target Newmark period error (ω h)² / 12 of the fastest mode
+SAMPLES_PER_PERIOD = 20  # samples per period of the fastest compared mode
+PERIOD_ERROR = 1e-4  # target Newmark period error (ω h)² / 12 of the fastest mode
 
 
 @dataclass(frozen=True)
@@ -39,6 +44,7 @@ class WhirlFrequencies(SimulationRecord):
     ``fe_growth[i]``), ``uncertainty[i]`` the frequency spread between the two halves of the
     record. ``time`` and ``response`` hold the stationary coordinates ``labels``.
     """
+
     simulated: tuple[float, ...]
     fe: tuple[float, ...]
     growth: tuple[float, ...]
@@ -52,13 +58,22 @@ class WhirlFrequencies(SimulationRecord):
 
     def to_dict(self) -> dict:
         """JSON-ready: frequencies (rad/s), growth rates (1/s), non-finite ones as null."""
+
         def clean(values):
             return [finite_or_none(v) for v in values]
-        return {"model": self.model, "command": "crosscheck-whirl", "speed": self.speed,
-                "simulated": clean(self.simulated), "fe": clean(self.fe),
-                "growth": clean(self.growth), "fe_growth": clean(self.fe_growth),
-                "uncertainty": clean(self.uncertainty), **self.record_json(),
-                "wall_time": self.wall_time}
+
+        return {
+            "model": self.model,
+            "command": "crosscheck-whirl",
+            "speed": self.speed,
+            "simulated": clean(self.simulated),
+            "fe": clean(self.fe),
+            "growth": clean(self.growth),
+            "fe_growth": clean(self.fe_growth),
+            "uncertainty": clean(self.uncertainty),
+            **self.record_json(),
+            "wall_time": self.wall_time,
+        }
 
 
 def fe_poles(model, speed: float, tolerance: float = 1e-9) -> np.ndarray:
@@ -66,16 +81,26 @@ def fe_poles(model, speed: float, tolerance: float = 1e-9) -> np.ndarray:
     system is periodic (anisotropic support or rotor: use :func:`run_crosscheck`)."""
     ps = fem_system.periodic_system(model, speed)
     if not ps.is_time_invariant(tolerance):
-        raise ValueError(f"{model.name!r} at {speed} rad/s is time-periodic (anisotropic hub "
-                         "or rotor): whirl frequencies are not defined, use run_crosscheck")
+        raise ValueError(
+            f"{model.name!r} at {speed} rad/s is time-periodic (anisotropic hub "
+            "or rotor): whirl frequencies are not defined, use run_crosscheck"
+        )
     return modal.poles(*ps.averaged()).values
 
 
-def whirl_frequencies(model, speed: float, *, modes: int | None = None,
-                      step: float | None = None, duration: float | None = None,
-                      perturbation: dict | None = None, amplitude: float = 1e-3,
-                      solver: str | None = None, spectral_radius: float = 0.9,
-                      shear_factor: float = 1.0) -> WhirlFrequencies:
+def whirl_frequencies(
+    model,
+    speed: float,
+    *,
+    modes: int | None = None,
+    step: float | None = None,
+    duration: float | None = None,
+    perturbation: dict | None = None,
+    amplitude: float = 1e-3,
+    solver: str | None = None,
+    spectral_radius: float = 0.9,
+    shear_factor: float = 1.0,
+) -> WhirlFrequencies:
     """Whirl frequencies of ``model`` at ``speed`` (rad/s) from an Exudyn simulation against
     the FE poles.
 
@@ -99,9 +124,16 @@ def whirl_frequencies(model, speed: float, *, modes: int | None = None,
         duration = 6.0 * 2.0 * math.pi / slow
     if perturbation is None:
         perturbation = default_perturbation(model, amplitude)
-    run = simulate_record(model, speed, perturbation=perturbation, step=step,
-                          duration=duration, solver=solver, spectral_radius=spectral_radius,
-                          shear_factor=shear_factor)
+    run = simulate_record(
+        model,
+        speed,
+        perturbation=perturbation,
+        step=step,
+        duration=duration,
+        solver=solver,
+        spectral_radius=spectral_radius,
+        shear_factor=shear_factor,
+    )
     labels = run.labels
     names = set(run.system.stationary)
     columns = [i for i, label in enumerate(labels) if label.rsplit(".", 1)[0] in names]
@@ -109,8 +141,12 @@ def whirl_frequencies(model, speed: float, *, modes: int | None = None,
     stride = max(1, int(2.0 * math.pi / fast / SAMPLES_PER_PERIOD / step))
 
     def identify(part):
-        ident = dmd(lifted_snapshots(part[::stride], 2, 2), 2 * stride * step,
-                    max_rank=2 * len(upper) + 2 * len(columns), tolerance=1e-9)
+        ident = dmd(
+            lifted_snapshots(part[::stride], 2, 2),
+            2 * stride * step,
+            max_rank=2 * len(upper) + 2 * len(columns),
+            tolerance=1e-9,
+        )
         keep = [i for i in ident.significant(1e-4) if ident.exponents[i].imag > 0]
         found = ident.exponents[keep]
         out = []
@@ -125,8 +161,12 @@ def whirl_frequencies(model, speed: float, *, modes: int | None = None,
     spread = np.max([np.abs(part.imag - whole.imag) for part in halves], axis=0)
     return WhirlFrequencies(
         **run.record(tuple(labels[i] for i in columns), values),
-        simulated=tuple(whole.imag), fe=tuple(upper.imag), growth=tuple(whole.real),
-        fe_growth=tuple(upper.real), uncertainty=tuple(spread))
+        simulated=tuple(whole.imag),
+        fe=tuple(upper.imag),
+        growth=tuple(whole.real),
+        fe_growth=tuple(upper.real),
+        uncertainty=tuple(spread),
+    )
 
 
 # --------------------------------------------------------------------------- multi-blade
@@ -144,6 +184,7 @@ class MultiBladeModes(SimulationRecord):
     change of each identified eigenvalue between the two halves of the record. ``time`` and
     ``response`` hold the identification's channels (multi-blade coordinates) ``labels``.
     """
+
     simulated: np.ndarray
     reference: np.ndarray
     amplitudes: np.ndarray
@@ -157,22 +198,33 @@ class MultiBladeModes(SimulationRecord):
 
     def to_dict(self) -> dict:
         """JSON-ready: eigenvalues as ``[Re (1/s), Im (rad/s)]`` pairs and the record."""
+
         def pairs(values):
             return [[float(v.real), float(v.imag)] for v in values]
-        return {"model": self.model, "command": "crosscheck-multiblade", "speed": self.speed,
-                "simulated": pairs(self.simulated), "reference": pairs(self.reference),
-                "amplitudes": [float(a) for a in self.amplitudes],
-                "uncertainty": [float(u) for u in self.uncertainty],
-                **self.record_json(), "wall_time": self.wall_time}
+
+        return {
+            "model": self.model,
+            "command": "crosscheck-multiblade",
+            "speed": self.speed,
+            "simulated": pairs(self.simulated),
+            "reference": pairs(self.reference),
+            "amplitudes": [float(a) for a in self.amplitudes],
+            "uncertainty": [float(u) for u in self.uncertainty],
+            **self.record_json(),
+            "wall_time": self.wall_time,
+        }
 
 
 def coleman_reference(model, speed: float) -> np.ndarray:
     """Exponents of the FE Coleman model (ValueError unless the transform is exact)."""
     from whirlmb.stability.coleman import coleman
+
     result = coleman(fem_system.periodic_system(model, speed))
     if not result.exact:
-        raise ValueError(f"{model.name!r} is not isotropic (Coleman periodicity "
-                         f"{result.periodicity:.1e}): use run_crosscheck")
+        raise ValueError(
+            f"{model.name!r} is not isotropic (Coleman periodicity "
+            f"{result.periodicity:.1e}): use run_crosscheck"
+        )
     return np.asarray(result.exponents)
 
 
@@ -181,6 +233,7 @@ def to_multiblade(labels, response, time, model, speed: float):
     (the FE's Coleman basis: ``q_k = Σ_j w_j(ψ_k) y_j``, ``ψ_k = Ωt + 2πk/N``, solved for
     ``y`` at every time); other coordinates unchanged. Returns (labels, values)."""
     from whirlmb.stability.coleman import _multiblade_slots, _weight
+
     out_labels, out = [], []
     groups = {}
     for i, label in enumerate(labels):
@@ -209,12 +262,20 @@ def to_multiblade(labels, response, time, model, speed: float):
     return tuple(out_labels), np.column_stack(out)
 
 
-def multiblade_modes(model, speed: float, *, step: float = 5e-4,
-                     duration: float | None = None, perturbation: dict | None = None,
-                     amplitude: float = 1e-2, solver: str | None = None,
-                     spectral_radius: float = 0.9, threshold: float = 1e-2,
-                     max_frequency: float | None = None,
-                     shear_factor: float = 1.0) -> MultiBladeModes:
+def multiblade_modes(
+    model,
+    speed: float,
+    *,
+    step: float = 5e-4,
+    duration: float | None = None,
+    perturbation: dict | None = None,
+    amplitude: float = 1e-2,
+    solver: str | None = None,
+    spectral_radius: float = 0.9,
+    threshold: float = 1e-2,
+    max_frequency: float | None = None,
+    shear_factor: float = 1.0,
+) -> MultiBladeModes:
     """Eigenvalues of an isotropic model at ``speed`` (rad/s) from an Exudyn simulation in
     multi-blade coordinates, against the FE's exact Coleman model.
 
@@ -234,31 +295,53 @@ def multiblade_modes(model, speed: float, *, step: float = 5e-4,
     if perturbation is None:
         N = model.rotors[0].blades
         perturbation = blade_pattern_perturbation(
-            model, 1.0 + np.cos(2.0 * np.pi * np.arange(N) / N), amplitude)
-    run = simulate_record(model, speed, perturbation=perturbation, step=step,
-                          duration=duration, solver=solver, spectral_radius=spectral_radius,
-                          shear_factor=shear_factor)
+            model, 1.0 + np.cos(2.0 * np.pi * np.arange(N) / N), amplitude
+        )
+    run = simulate_record(
+        model,
+        speed,
+        perturbation=perturbation,
+        step=step,
+        duration=duration,
+        solver=solver,
+        spectral_radius=spectral_radius,
+        shear_factor=shear_factor,
+    )
     labels = run.labels
     hubs = {r.hub for r in model.rotors}
-    columns = [i for i in identification_channels(run.system, labels)
-               if labels[i].rsplit(".", 1)[0] in hubs or "[" in labels[i]]
-    labels, values = to_multiblade(tuple(labels[i] for i in columns), run.response[:, columns],
-                                   run.history.time, model, speed)
+    columns = [
+        i
+        for i in identification_channels(run.system, labels)
+        if labels[i].rsplit(".", 1)[0] in hubs or "[" in labels[i]
+    ]
+    labels, values = to_multiblade(
+        tuple(labels[i] for i in columns), run.response[:, columns], run.history.time, model, speed
+    )
 
     def identify(part):
         ident = dmd(lifted_snapshots(part, 2, 2), 2 * step, tolerance=1e-9)
-        keep = [i for i in ident.significant(1e-6) if ident.exponents[i].imag > 1e-6
-                and (max_frequency is None or ident.exponents[i].imag <= max_frequency)]
+        keep = [
+            i
+            for i in ident.significant(1e-6)
+            if ident.exponents[i].imag > 1e-6
+            and (max_frequency is None or ident.exponents[i].imag <= max_frequency)
+        ]
         amplitudes = ident.amplitudes[keep] / np.max(ident.amplitudes[keep])
         strong = amplitudes > threshold
         return ident.exponents[keep][strong], amplitudes[strong]
 
     (found, amplitudes), parts = identify_halves(values, identify)
     halves = [part[0] for part in parts]
-    spread = np.array([max(np.min(np.abs(h - g)) if len(h) else math.inf for h in halves)
-                       for g in found])
+    spread = np.array(
+        [max(np.min(np.abs(h - g)) if len(h) else math.inf for h in halves) for g in found]
+    )
     upper = reference[reference.imag > 0]
     nearest = np.array([upper[int(np.argmin(np.abs(upper - g)))] for g in found])
-    return MultiBladeModes(**run.record(labels, values), simulated=found, reference=nearest,
-                           amplitudes=amplitudes, uncertainty=spread,
-                           reference_exponents=reference)
+    return MultiBladeModes(
+        **run.record(labels, values),
+        simulated=found,
+        reference=nearest,
+        amplitudes=amplitudes,
+        uncertainty=spread,
+        reference_exponents=reference,
+    )

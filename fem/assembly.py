@@ -27,26 +27,27 @@ class StructureError(ValueError):
         self.reason = reason
         super().__init__(f"{key}: {reason}" if key else reason)
 
-    def __reduce__(self):                 # picklable: sweeps send errors back from workers
+    def __reduce__(self):  # picklable: sweeps send errors back from workers
         return type(self), (self.key, self.reason)
 
 
 @dataclass(frozen=True)
 class BeamElements:
     """Element data, one entry per element (arrays of shape (nel,) unless stated)."""
-    node1: np.ndarray          # node indices (int)
+
+    node1: np.ndarray  # node indices (int)
     node2: np.ndarray
-    frames: np.ndarray         # (nel, 3, 3), rows = local axes in component coordinates
-    length: np.ndarray         # m
-    EA: np.ndarray             # N
-    EIy: np.ndarray            # N m²
-    EIz: np.ndarray            # N m²
-    GJ: np.ndarray             # N m²
+    frames: np.ndarray  # (nel, 3, 3), rows = local axes in component coordinates
+    length: np.ndarray  # m
+    EA: np.ndarray  # N
+    EIy: np.ndarray  # N m²
+    EIz: np.ndarray  # N m²
+    GJ: np.ndarray  # N m²
     mass_per_length: np.ndarray  # kg/m
-    cg_y: np.ndarray           # m
-    cg_z: np.ndarray           # m
+    cg_y: np.ndarray  # m
+    cg_z: np.ndarray  # m
     torsional_inertia: np.ndarray  # kg m (per length, about the mass centre)
-    polar_radius_sq: np.ndarray    # m², (Iy + Iz)/A
+    polar_radius_sq: np.ndarray  # m², (Iy + Iz)/A
 
     @property
     def count(self) -> int:
@@ -55,8 +56,9 @@ class BeamElements:
     def dofs(self) -> np.ndarray:
         """(nel, 12) component DOF indices of each element."""
         base = np.arange(DOFS_PER_NODE)
-        return np.hstack([self.node1[:, None] * DOFS_PER_NODE + base,
-                          self.node2[:, None] * DOFS_PER_NODE + base])
+        return np.hstack(
+            [self.node1[:, None] * DOFS_PER_NODE + base, self.node2[:, None] * DOFS_PER_NODE + base]
+        )
 
 
 @dataclass(frozen=True)
@@ -66,8 +68,9 @@ class Component:
     ``point_masses`` keeps each lumped mass as (node index, 6×6 mass block) for the
     kinetic-energy forms of :mod:`fem.coupling`; ``axis`` is the spin axis of a blade.
     """
+
     node_names: tuple[str, ...]
-    positions: np.ndarray      # (n, 3), m
+    positions: np.ndarray  # (n, 3), m
     mass: sp.csr_matrix
     stiffness: sp.csr_matrix
     damping: sp.csr_matrix
@@ -123,12 +126,17 @@ def _element_data(rows, positions) -> BeamElements:
         return np.array([f(s) for s in secs], dtype=float)
 
     return BeamElements(
-        node1=n1, node2=n2, frames=frames,
+        node1=n1,
+        node2=n2,
+        frames=frames,
         length=np.linalg.norm(positions[n2] - positions[n1], axis=1) if rows else np.zeros(0),
-        EA=prop(lambda s: s.material.E * s.A), EIy=prop(lambda s: s.material.E * s.Iy),
-        EIz=prop(lambda s: s.material.E * s.Iz), GJ=prop(lambda s: s.material.G * s.J),
+        EA=prop(lambda s: s.material.E * s.A),
+        EIy=prop(lambda s: s.material.E * s.Iy),
+        EIz=prop(lambda s: s.material.E * s.Iz),
+        GJ=prop(lambda s: s.material.G * s.J),
         mass_per_length=prop(lambda s: s.mass_per_length),
-        cg_y=prop(lambda s: s.cg_offset[0]), cg_z=prop(lambda s: s.cg_offset[1]),
+        cg_y=prop(lambda s: s.cg_offset[0]),
+        cg_z=prop(lambda s: s.cg_offset[1]),
         torsional_inertia=prop(lambda s: s.torsional_inertia),
         polar_radius_sq=prop(lambda s: (s.Iy + s.Iz) / s.A),
     )
@@ -161,8 +169,9 @@ def beam_matrices(elements: BeamElements, size: int):
         return empty, empty
     e = elements
     K = beam.to_global(beam.local_stiffness(e.length, e.EA, e.EIy, e.EIz, e.GJ), e.frames)
-    M = beam.to_global(beam.local_mass(e.length, e.mass_per_length, e.cg_y, e.cg_z,
-                                       e.torsional_inertia), e.frames)
+    M = beam.to_global(
+        beam.local_mass(e.length, e.mass_per_length, e.cg_y, e.cg_z, e.torsional_inertia), e.frames
+    )
     dofs = e.dofs()
     return scatter(M, dofs, size), scatter(K, dofs, size)
 
@@ -178,14 +187,17 @@ def point_mass_blocks(mass, inertia, frame=None):
 
 def spring_blocks(k, c):
     """12×12 stiffness and damping of a six-DOF spring between two nodes (u_a − u_b)."""
+
     def pair(values):
         d = np.diag(np.asarray(values, dtype=float))
         return np.block([[d, -d], [-d, d]])
+
     return pair(k), pair(c)
 
 
-def assemble_component(nodes: dict, beams, sections, masses=(), springs=(), axis=None,
-                       key_prefix="") -> Component:
+def assemble_component(
+    nodes: dict, beams, sections, masses=(), springs=(), axis=None, key_prefix=""
+) -> Component:
     """Mesh and assemble one component.
 
     ``nodes`` maps names to positions (m); ``beams``, ``masses`` and ``springs`` are the model
@@ -212,8 +224,16 @@ def assemble_component(nodes: dict, beams, sections, masses=(), springs=(), axis
     M = M + _sum_blocks([(b, _node_dofs(i)) for i, b in lumped], size)
     K = K + _sum_blocks(extra_K, size)
     C = _sum_blocks(extra_C, size)
-    return Component(names, positions, M.tocsr(), K.tocsr(), C.tocsr(), elements, lumped,
-                     None if axis is None else np.asarray(axis, dtype=float))
+    return Component(
+        names,
+        positions,
+        M.tocsr(),
+        K.tocsr(),
+        C.tocsr(),
+        elements,
+        lumped,
+        None if axis is None else np.asarray(axis, dtype=float),
+    )
 
 
 def _node_dofs(i: int) -> np.ndarray:
@@ -225,5 +245,7 @@ def _sum_blocks(blocks, size) -> sp.csr_matrix:
     total = sp.csr_matrix((size, size))
     for width in sorted({len(d) for _, d in blocks}):
         group = [(b, d) for b, d in blocks if len(d) == width]
-        total = total + scatter(np.array([b for b, _ in group]), np.array([d for _, d in group]), size)
+        total = total + scatter(
+            np.array([b for b, _ in group]), np.array([d for _, d in group]), size
+        )
     return total

@@ -17,6 +17,7 @@ torsion in the mass and rotating-frame matrices.  Rotating-frame terms follow fr
 kinetic energy ½∫ m |u̇ + ω × (x_c + u)|² dx of a structure spinning about an axis through
 the origin.  SI units throughout (m, N, kg, s, rad).
 """
+
 import numpy as np
 
 from fem.rotations import skew
@@ -24,16 +25,16 @@ from fem.rotations import skew
 PARALLEL_TOLERANCE = 1e-6  # |x × up| / |up| below this: up is "parallel" to the element
 
 # Local DOF indices of the interpolated fields.
-AXIAL_DOFS = np.array([0, 6])           # u1, u2
-TORSION_DOFS = np.array([3, 9])         # θx1, θx2
-V_DOFS = np.array([1, 5, 7, 11])        # v1, θz1, v2, θz2
-W_DOFS = np.array([2, 4, 8, 10])        # w1, θy1, w2, θy2
+AXIAL_DOFS = np.array([0, 6])  # u1, u2
+TORSION_DOFS = np.array([3, 9])  # θx1, θx2
+V_DOFS = np.array([1, 5, 7, 11])  # v1, θz1, v2, θz2
+W_DOFS = np.array([2, 4, 8, 10])  # w1, θy1, w2, θy2
 W_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])  # w-plane Hermite signs, since θy = −w'
 
 # Quadrature point counts (n-point Gauss is exact for polynomial degree 2n − 1).
-STIFFNESS_POINTS = 2   # u'², θx'² degree 0; v''², w''² degree 2
-GEOMETRIC_POINTS = 3   # linear P times v'², w'² (degree 4): degree 5
-MASS_POINTS = 4        # cubic N_c times cubic N_c: degree 6 (also x_c·N_c, degree 4)
+STIFFNESS_POINTS = 2  # u'², θx'² degree 0; v''², w''² degree 2
+GEOMETRIC_POINTS = 3  # linear P times v'², w'² (degree 4): degree 5
+MASS_POINTS = 4  # cubic N_c times cubic N_c: degree 6 (also x_c·N_c, degree 4)
 
 
 def _elementwise(*arrays):
@@ -43,13 +44,13 @@ def _elementwise(*arrays):
 
 def _gram(coefficient, maps):
     """Pointwise c Bᵀ B, (npts, nel, 12, 12), for c (npts, nel) and B (npts, nel, k, 12)."""
-    return np.einsum('pn,pnki,pnkj->pnij', coefficient, maps, maps)
+    return np.einsum("pn,pnki,pnkj->pnij", coefficient, maps, maps)
 
 
 def _integrate(length, weights, integrand):
     """∫_0^L f dx ≈ L Σ w_p f(ξ_p) for f (npts, nel, ...)."""
     scale = np.asarray(weights)[:, None] * np.asarray(length)[None, :]
-    return np.einsum('pn,pn...->n...', scale, integrand)
+    return np.einsum("pn,pn...->n...", scale, integrand)
 
 
 def gauss_points(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -62,12 +63,21 @@ def _hermite(length, xi):
     """Cubic Hermite functions H1..H4 and their first and second x-derivatives,
     each (npts, nel, 4); length in m."""
     s, L = np.broadcast_arrays(np.asarray(xi, dtype=float)[:, None], length[None, :])
-    values = np.stack([1 - 3 * s**2 + 2 * s**3, L * (s - 2 * s**2 + s**3),
-                       3 * s**2 - 2 * s**3, L * (s**3 - s**2)], -1)
-    slopes = np.stack([(6 * s**2 - 6 * s) / L, 1 - 4 * s + 3 * s**2,
-                       (6 * s - 6 * s**2) / L, 3 * s**2 - 2 * s], -1)
-    curvatures = np.stack([(12 * s - 6) / L**2, (6 * s - 4) / L,
-                           (6 - 12 * s) / L**2, (6 * s - 2) / L], -1)
+    values = np.stack(
+        [
+            1 - 3 * s**2 + 2 * s**3,
+            L * (s - 2 * s**2 + s**3),
+            3 * s**2 - 2 * s**3,
+            L * (s**3 - s**2),
+        ],
+        -1,
+    )
+    slopes = np.stack(
+        [(6 * s**2 - 6 * s) / L, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / L, 3 * s**2 - 2 * s], -1
+    )
+    curvatures = np.stack(
+        [(12 * s - 6) / L**2, (6 * s - 4) / L, (6 - 12 * s) / L**2, (6 * s - 2) / L], -1
+    )
     return values, slopes, curvatures
 
 
@@ -90,8 +100,8 @@ def shape_functions(length, xi) -> tuple[np.ndarray, np.ndarray]:
     translations[:, :, 1, V_DOFS] = hermite
     translations[:, :, 2, W_DOFS] = hermite * W_SIGNS
     rotations[:, :, 0, TORSION_DOFS] = linear
-    rotations[:, :, 1, W_DOFS] = -hermite_slopes * W_SIGNS   # θy = −w'
-    rotations[:, :, 2, V_DOFS] = hermite_slopes              # θz = v'
+    rotations[:, :, 1, W_DOFS] = -hermite_slopes * W_SIGNS  # θy = −w'
+    rotations[:, :, 2, V_DOFS] = hermite_slopes  # θz = v'
     return translations, rotations
 
 
@@ -134,7 +144,7 @@ def element_frames(node1, node2, up) -> np.ndarray:
     span = node2 - node1
     length = np.linalg.norm(span, axis=1)
     if np.any(length <= 0.0):
-        raise ValueError('element_frames: zero-length element')
+        raise ValueError("element_frames: zero-length element")
     axes_x = span / length[:, None]
     defaults = _default_up(axes_x)
     if up is None:
@@ -148,7 +158,9 @@ def element_frames(node1, node2, up) -> np.ndarray:
     norm_z = np.linalg.norm(axes_z, axis=1)
     bad = norm_z <= PARALLEL_TOLERANCE * np.linalg.norm(up, axis=1)  # also catches up = 0
     if np.any(bad):
-        raise ValueError(f'element_frames: up is (nearly) parallel to elements {np.flatnonzero(bad)}')
+        raise ValueError(
+            f"element_frames: up is (nearly) parallel to elements {np.flatnonzero(bad)}"
+        )
     axes_z /= norm_z[:, None]
     return np.stack([axes_x, np.cross(axes_z, axes_x), axes_z], axis=1)
 
@@ -158,7 +170,7 @@ def transformation(R) -> np.ndarray:
     R = np.asarray(R, dtype=float)
     T = np.zeros(R.shape[:-2] + (12, 12))
     for block in range(4):
-        T[..., 3 * block:3 * block + 3, 3 * block:3 * block + 3] = R
+        T[..., 3 * block : 3 * block + 3, 3 * block : 3 * block + 3] = R
     return T
 
 
@@ -170,7 +182,7 @@ def to_global(matrices_local, R) -> np.ndarray:
 
 def vector_to_global(vectors_local, R) -> np.ndarray:
     """Tᵀ f for local element vectors f (nel,12)."""
-    return np.einsum('nji,nj->ni', transformation(R), vectors_local)
+    return np.einsum("nji,nj->ni", transformation(R), vectors_local)
 
 
 def local_stiffness(length, EA, EIy, EIz, GJ) -> np.ndarray:
@@ -181,8 +193,12 @@ def local_stiffness(length, EA, EIy, EIz, GJ) -> np.ndarray:
     xi, weights = gauss_points(STIFFNESS_POINTS)
     slopes, twist_rate, curvatures = shape_derivatives(length, xi)
     ones = np.ones((len(xi), 1))
-    integrand = (_gram(ones * EA, slopes[:, :, 0:1]) + _gram(ones * EIz, curvatures[:, :, 0:1])
-                 + _gram(ones * EIy, curvatures[:, :, 1:2]) + _gram(ones * GJ, twist_rate[:, :, None]))
+    integrand = (
+        _gram(ones * EA, slopes[:, :, 0:1])
+        + _gram(ones * EIz, curvatures[:, :, 0:1])
+        + _gram(ones * EIy, curvatures[:, :, 1:2])
+        + _gram(ones * GJ, twist_rate[:, :, None])
+    )
     return _integrate(length, weights, integrand)
 
 
@@ -201,8 +217,9 @@ def local_mass(length, mass_per_length, cg_y, cg_z, torsional_inertia) -> np.nda
     per length (kg/m) taken at the mass centre offset (cg_y, cg_z) (m), and
     torsional_inertia I_x the polar mass moment of inertia per length about the MASS CENTRE
     (kg m), i.e. m·r_g². No bending rotary inertia (Euler–Bernoulli)."""
-    length, m, cg_y, cg_z, inertia = _elementwise(length, mass_per_length, cg_y, cg_z,
-                                                  torsional_inertia)
+    length, m, cg_y, cg_z, inertia = _elementwise(
+        length, mass_per_length, cg_y, cg_z, torsional_inertia
+    )
     xi, weights = gauss_points(MASS_POINTS)
     centre_maps = mass_centre_shape(length, xi, cg_y, cg_z)
     _, rotations = shape_functions(length, xi)
@@ -216,8 +233,9 @@ def local_geometric_stiffness(length, axial_force_1, axial_force_2, polar_radius
     linearly from axial_force_1 at node 1 to axial_force_2 at node 2:
     ∫ P (u'² + v'² + w'²) dx + ∫ P r_p² θx'² dx, with r_p² = (Iy+Iz)/A (m²), from the
     Green–Lagrange strain (u'² kept: it stiffens a centrifugally loaded bar)."""
-    length, force_1, force_2, radius_sq = _elementwise(length, axial_force_1, axial_force_2,
-                                                       polar_radius_sq)
+    length, force_1, force_2, radius_sq = _elementwise(
+        length, axial_force_1, axial_force_2, polar_radius_sq
+    )
     xi, weights = gauss_points(GEOMETRIC_POINTS)
     slopes, twist_rate, _ = shape_derivatives(length, xi)
     force = (1 - xi)[:, None] * force_1 + xi[:, None] * force_2
@@ -241,22 +259,25 @@ def rotating_matrices(node1, node2, R, length, mass_per_length, cg_y, cg_z, axis
     R_transposed = np.swapaxes(R, -1, -2)
     global_maps = R_transposed @ mass_centre_shape(length, xi, cg_y, cg_z) @ transformation(R)
     offset = np.stack([np.zeros_like(cg_y), cg_y, cg_z], -1)
-    centre_offset = np.einsum('nij,nj->ni', R_transposed, offset)
+    centre_offset = np.einsum("nij,nj->ni", R_transposed, offset)
     centres = (node1 + centre_offset)[None] + xi[:, None, None] * (node2 - node1)[None]
     spin = skew(axis)
     spin_sq = spin.T @ spin
     mass_maps = m[None, :, None, None] * global_maps
     G1 = 2 * _integrate(length, weights, np.swapaxes(mass_maps, -1, -2) @ spin @ global_maps)
     K1 = _integrate(length, weights, np.swapaxes(mass_maps, -1, -2) @ spin_sq @ global_maps)
-    f1 = _integrate(length, weights, np.einsum('pnki,kl,pnl->pni', mass_maps, spin_sq, centres))
+    f1 = _integrate(length, weights, np.einsum("pnki,kl,pnl->pni", mass_maps, spin_sq, centres))
     return G1, K1, f1
 
 
-def axial_end_forces(local_displacements, local_loads, local_stiffness_matrices) -> tuple[np.ndarray, np.ndarray]:
+def axial_end_forces(
+    local_displacements, local_loads, local_stiffness_matrices
+) -> tuple[np.ndarray, np.ndarray]:
     """From element local DOFs q (nel,12), the element's consistent local load vector f
     (nel,12) and local stiffness K (nel,12,12): element end forces F = K q − f (N); returns the
     axial force (N, tension positive) at node 1 (= −F[0]) and node 2 (= F[6]). Exact at the
     nodes for a uniform bar under distributed axial load (1D superconvergence)."""
-    end_forces = (np.einsum('nij,nj->ni', local_stiffness_matrices, local_displacements)
-                  - local_loads)
+    end_forces = (
+        np.einsum("nij,nj->ni", local_stiffness_matrices, local_displacements) - local_loads
+    )
     return -end_forces[:, 0], end_forces[:, 6]

@@ -33,8 +33,9 @@ class Link:
     0..2): rotations that get their own hinge angle (added to the tied part, if any); the
     remaining rotations are fixed. ``rotation_coupled`` is ``c``.
     """
+
     master: int
-    offset: np.ndarray                 # d, master coordinates (m)
+    offset: np.ndarray  # d, master coordinates (m)
     frame: np.ndarray = field(default_factory=lambda: np.eye(3))  # Q
     rotation_coupled: bool = True
     tied: tuple[bool, bool, bool] = (True, True, True)
@@ -57,23 +58,29 @@ class ConstraintBuilder:
 
     def __init__(self, node_names):
         self.node_names = list(node_names)
-        self.fixed = {}                  # node -> set of DOF indices
-        self.links = {}                  # slave node -> Link
+        self.fixed = {}  # node -> set of DOF indices
+        self.links = {}  # slave node -> Link
         self.hinge_labels = []
 
     def fix(self, node: int, dofs, key=""):
         if node in self.links:
-            raise StructureError(key, f"node '{self.node_names[node]}' follows a link; "
-                                      "it cannot also be supported")
+            raise StructureError(
+                key, f"node '{self.node_names[node]}' follows a link; it cannot also be supported"
+            )
         self.fixed.setdefault(node, set()).update(dofs)
 
     def link(self, slave: int, link: Link):
         if slave in self.links:
-            raise StructureError(link.key, f"node '{self.node_names[slave]}' already follows "
-                                           f"node '{self.node_names[self.links[slave].master]}'")
+            raise StructureError(
+                link.key,
+                f"node '{self.node_names[slave]}' already follows "
+                f"node '{self.node_names[self.links[slave].master]}'",
+            )
         if slave in self.fixed:
-            raise StructureError(link.key, f"node '{self.node_names[slave]}' is supported; "
-                                           "it cannot also follow a link")
+            raise StructureError(
+                link.key,
+                f"node '{self.node_names[slave]}' is supported; it cannot also follow a link",
+            )
         self.links[slave] = link
 
     def build(self) -> tuple[sp.csr_matrix, tuple[str, ...], dict]:
@@ -139,5 +146,6 @@ def link_geometric_stiffness(link_loads, size: int) -> sp.csr_matrix:
         vals.append(block.ravel())
     if not rows:
         return sp.csr_matrix((size, size))
-    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(size, size))
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(size, size)
+    )

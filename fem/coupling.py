@@ -34,15 +34,16 @@ from fem import inertia
 from fem.periodic import HARMONICS, derivative_coefficients, fit_harmonics
 from fem.rotations import axis_rotation, skew
 
-HUB = 9   # σ (3), w (3), β_r (3) lead the variable vector z
+HUB = 9  # σ (3), w (3), β_r (3) lead the variable vector z
 
 
 @dataclass(frozen=True)
 class BladeForm:
     """``T = ½ zᵀ Q z + ℓᵀ z`` of one blade at speed Ω, ``z = [σ, w, β_r, q̇, q]``."""
-    quadratic: np.ndarray    # Q, (9 + 2n, 9 + 2n)
-    linear: np.ndarray       # ℓ, (9 + 2n)
-    size: int                # n, the blade's (full) DOF count
+
+    quadratic: np.ndarray  # Q, (9 + 2n, 9 + 2n)
+    linear: np.ndarray  # ℓ, (9 + 2n)
+    size: int  # n, the blade's (full) DOF count
     speed: float
 
     def velocity(self) -> slice:
@@ -57,27 +58,30 @@ def _translational(points, axis, speed):
     W, r, N = points.weight, points.position, points.maps
     k = N.shape[2]
     A = skew(axis)
-    c = r @ A.T                                     # ã r, (P, 3)
+    c = r @ A.T  # ã r, (P, 3)
     E = np.zeros((len(W), 3, HUB + 2 * k))
     E[:, :, 0:3] = np.eye(3)
     E[:, :, 3:6] = -skew(r)
     E[:, :, 6:9] = -speed * skew(c)
-    E[:, :, HUB:HUB + k] = N
-    E[:, :, HUB + k:] = speed * A @ N
-    g = np.einsum('pij,pj->pi', W, speed * c)       # W e₀, e₀ = Ω ã r
-    Q = np.einsum('pki,pkl,plj->pij', E, W, E)
+    E[:, :, HUB : HUB + k] = N
+    E[:, :, HUB + k :] = speed * A @ N
+    g = np.einsum("pij,pj->pi", W, speed * c)  # W e₀, e₀ = Ω ã r
+    Q = np.einsum("pki,pkl,plj->pij", E, W, E)
     g_skew = skew(g)
     q_vel, q_pos = slice(HUB, HUB + k), slice(HUB + k, HUB + 2 * k)
-    _bilinear(Q, slice(6, 9), q_vel, -g_skew @ N)               # g·(β × u̇)
-    _bilinear(Q, slice(6, 9), q_pos, -speed * g_skew @ A @ N)   # g·(β × Ω ã u)
-    _bilinear(Q, slice(3, 6), q_pos, -g_skew @ N)               # g·(w × u)
-    gr = np.einsum('pi,pj->pij', r, g)
-    dot = np.einsum('pi,pi->p', g, r)[:, None, None] * np.eye(3)
-    _bilinear(Q, slice(3, 6), slice(6, 9), 0.5 * (gr + np.swapaxes(gr, 1, 2)) - dot)  # ½ g·(w̃β̃ + β̃w̃) r
-    gc = np.einsum('pi,pj->pij', g, c)
-    Q[:, 6:9, 6:9] += speed * (0.5 * (gc + np.swapaxes(gc, 1, 2))
-                               - np.einsum('pi,pi->p', g, c)[:, None, None] * np.eye(3))  # ½ Ω g·β̃²ã r
-    return Q, np.einsum('pki,pk->pi', E, g)
+    _bilinear(Q, slice(6, 9), q_vel, -g_skew @ N)  # g·(β × u̇)
+    _bilinear(Q, slice(6, 9), q_pos, -speed * g_skew @ A @ N)  # g·(β × Ω ã u)
+    _bilinear(Q, slice(3, 6), q_pos, -g_skew @ N)  # g·(w × u)
+    gr = np.einsum("pi,pj->pij", r, g)
+    dot = np.einsum("pi,pi->p", g, r)[:, None, None] * np.eye(3)
+    _bilinear(
+        Q, slice(3, 6), slice(6, 9), 0.5 * (gr + np.swapaxes(gr, 1, 2)) - dot
+    )  # ½ g·(w̃β̃ + β̃w̃) r
+    gc = np.einsum("pi,pj->pij", g, c)
+    Q[:, 6:9, 6:9] += speed * (
+        0.5 * (gc + np.swapaxes(gc, 1, 2)) - np.einsum("pi,pi->p", g, c)[:, None, None] * np.eye(3)
+    )  # ½ Ω g·β̃²ã r
+    return Q, np.einsum("pki,pk->pi", E, g)
 
 
 def _rotational(points, axis, speed):
@@ -88,20 +92,20 @@ def _rotational(points, axis, speed):
     A = skew(a)
     E = np.zeros((len(J), 3, HUB + 2 * k))
     E[:, :, 3:6] = np.eye(3)
-    E[:, :, HUB:HUB + k] = N
-    E[:, :, HUB + k:] = speed * A @ N
-    g = speed * J @ a                                # Ω J a
-    Q = np.einsum('pki,pkl,plj->pij', E, J, E)
+    E[:, :, HUB : HUB + k] = N
+    E[:, :, HUB + k :] = speed * A @ N
+    g = speed * J @ a  # Ω J a
+    Q = np.einsum("pki,pkl,plj->pij", E, J, E)
     g_skew = skew(g)
     q_vel, q_pos = slice(HUB, HUB + k), slice(HUB + k, HUB + 2 * k)
     Nt = np.swapaxes(N, 1, 2)
-    _bilinear(Q, slice(6, 9), slice(3, 6), 0.5 * g_skew)             # −½ g·(β × w)
-    _bilinear(Q, q_pos, q_vel, 0.5 * Nt @ g_skew @ N)                # −½ g·(θ × θ̇)
-    _bilinear(Q, q_pos, slice(3, 6), Nt @ g_skew)                    # −g·(θ × w)
-    ga = np.einsum('pi,j->pij', g, a)
+    _bilinear(Q, slice(6, 9), slice(3, 6), 0.5 * g_skew)  # −½ g·(β × w)
+    _bilinear(Q, q_pos, q_vel, 0.5 * Nt @ g_skew @ N)  # −½ g·(θ × θ̇)
+    _bilinear(Q, q_pos, slice(3, 6), Nt @ g_skew)  # −g·(θ × w)
+    ga = np.einsum("pi,j->pij", g, a)
     P = speed * (0.5 * (ga + np.swapaxes(ga, 1, 2)) - (g @ a)[:, None, None] * np.eye(3))
-    Q[:, q_pos, q_pos] += Nt @ P @ N                                 # ½ Ω g·θ̃²a
-    return Q, np.einsum('pki,pk->pi', E, g)
+    Q[:, q_pos, q_pos] += Nt @ P @ N  # ½ Ω g·θ̃²a
+    return Q, np.einsum("pki,pk->pi", E, g)
 
 
 def _bilinear(Q, rows, cols, X):
@@ -113,8 +117,9 @@ def _bilinear(Q, rows, cols, X):
 def _scatter(Q_local, l_local, dofs, size, Q, ell):
     """Add per-point local forms to the blade form (local q_e DOFs → blade DOFs)."""
     k = dofs.shape[1]
-    index = np.concatenate([np.broadcast_to(np.arange(HUB), (len(dofs), HUB)),
-                            HUB + dofs, HUB + size + dofs], axis=1)
+    index = np.concatenate(
+        [np.broadcast_to(np.arange(HUB), (len(dofs), HUB)), HUB + dofs, HUB + size + dofs], axis=1
+    )
     rows = np.repeat(index, HUB + 2 * k, axis=1).ravel()
     cols = np.tile(index, (1, HUB + 2 * k)).ravel()
     np.add.at(Q, (rows, cols), Q_local.ravel())
@@ -164,6 +169,7 @@ def hub_maps(form: BladeForm, frame: np.ndarray, full: bool):
 @dataclass(frozen=True)
 class CoupledTerms:
     """Harmonic coefficients (5, 6 + n, ...) of one blade's inertial terms on ξ = [s, β, q]."""
+
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
@@ -183,8 +189,9 @@ def coupled_terms(form: BladeForm, axis, azimuth: float, full: bool) -> CoupledT
     for phase in phases:
         L_v, L_p = hub_maps(form, axis_rotation(axis, phase + azimuth), full)
         QLv, QLp = form.quadratic @ L_v, form.quadratic @ L_p
-        samples.append((L_v.T @ QLv, L_v.T @ QLp, L_p.T @ QLp, L_v.T @ form.linear,
-                        L_p.T @ form.linear))
+        samples.append(
+            (L_v.T @ QLv, L_v.T @ QLp, L_p.T @ QLp, L_v.T @ form.linear, L_p.T @ form.linear)
+        )
     if speed > 0:
         M, B, S, b, a = (fit_harmonics(np.array(s)) for s in zip(*samples))
     else:

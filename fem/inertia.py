@@ -21,10 +21,11 @@ from fem.assembly import DOFS_PER_NODE, Component
 @dataclass(frozen=True)
 class MassPoints:
     """``P`` weighted points, each with ``k`` DOFs."""
-    weight: np.ndarray      # (P, 3, 3)
-    position: np.ndarray    # (P, 3)
-    maps: np.ndarray        # (P, 3, k)
-    dofs: np.ndarray        # (P, k) component DOF indices
+
+    weight: np.ndarray  # (P, 3, 3)
+    position: np.ndarray  # (P, 3)
+    maps: np.ndarray  # (P, 3, k)
+    dofs: np.ndarray  # (P, k) component DOF indices
 
     @property
     def count(self) -> int:
@@ -37,16 +38,18 @@ def _beam_points(component: Component):
     xi, weights = beam.gauss_points(beam.MASS_POINTS)
     T = beam.transformation(e.frames)
     Rt = np.swapaxes(e.frames, -1, -2)
-    centre = Rt @ beam.mass_centre_shape(e.length, xi, e.cg_y, e.cg_z) @ T     # (p, n, 3, 12)
+    centre = Rt @ beam.mass_centre_shape(e.length, xi, e.cg_y, e.cg_z) @ T  # (p, n, 3, 12)
     _, rotations = beam.shape_functions(e.length, xi)
     rotation_maps = Rt @ rotations @ T
-    offset = np.einsum('nji,nj->ni', e.frames, np.stack([0 * e.cg_y, e.cg_y, e.cg_z], -1))
+    offset = np.einsum("nji,nj->ni", e.frames, np.stack([0 * e.cg_y, e.cg_y, e.cg_z], -1))
     p1, p2 = component.positions[e.node1], component.positions[e.node2]
     positions = p1[None] + offset[None] + xi[:, None, None] * (p2 - p1)[None]
-    scale = weights[:, None] * e.length[None, :]                              # (p, n)
+    scale = weights[:, None] * e.length[None, :]  # (p, n)
     mass = (scale * e.mass_per_length)[..., None, None] * np.eye(3)
     axis_x = e.frames[:, 0, :]
-    torsion = (scale * e.torsional_inertia)[..., None, None] * np.einsum('ni,nj->nij', axis_x, axis_x)[None]
+    torsion = (scale * e.torsional_inertia)[..., None, None] * np.einsum(
+        "ni,nj->nij", axis_x, axis_x
+    )[None]
     dofs = np.broadcast_to(e.dofs()[None], (len(xi),) + e.dofs().shape)
 
     def flat(a):
@@ -67,9 +70,15 @@ def _lumped_points(component: Component):
     nodes = np.array([n for n, _ in component.point_masses], dtype=int)
     blocks = np.array([b for _, b in component.point_masses]).reshape(count, 6, 6)
     positions = component.positions[nodes] if count else np.zeros((0, 3))
-    dofs = (DOFS_PER_NODE * nodes[:, None] + np.arange(DOFS_PER_NODE)) if count else np.zeros((0, 6), int)
-    return (MassPoints(blocks[:, :3, :3], positions, maps_t, dofs),
-            MassPoints(blocks[:, 3:, 3:], positions, maps_r, dofs))
+    dofs = (
+        (DOFS_PER_NODE * nodes[:, None] + np.arange(DOFS_PER_NODE))
+        if count
+        else np.zeros((0, 6), int)
+    )
+    return (
+        MassPoints(blocks[:, :3, :3], positions, maps_t, dofs),
+        MassPoints(blocks[:, 3:, 3:], positions, maps_r, dofs),
+    )
 
 
 def mass_points(component: Component) -> tuple[list[MassPoints], list[MassPoints]]:

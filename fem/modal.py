@@ -57,6 +57,7 @@ class ExponentSummary:
     """Growth rates, stability, frequencies and damping ratios of ``self.exponents``.
     ``unstable_tolerance``: the relative neutral band of :attr:`unstable` (a subclass whose
     exponents carry a larger, measured error names its own)."""
+
     damping_at_zero = 0.0
     unstable_tolerance = UNSTABLE_TOLERANCE
 
@@ -65,7 +66,8 @@ class ExponentSummary:
         """The largest growth rate is positive beyond round-off (:func:`growth_threshold`
         with :attr:`unstable_tolerance`)."""
         return bool(self.exponents.size) and self.max_growth > growth_threshold(
-            self.exponents, self.unstable_tolerance)
+            self.exponents, self.unstable_tolerance
+        )
 
     @property
     def unstable_mask(self) -> np.ndarray:
@@ -101,6 +103,7 @@ class ExponentSummary:
 @dataclass(frozen=True)
 class Modes:
     """Undamped modes: natural frequencies (Hz, ascending) and mass-normalised shapes (columns)."""
+
     frequency_hz: np.ndarray
     shapes: np.ndarray
 
@@ -117,6 +120,7 @@ class Poles(ExponentSummary):
     Sorted by |Im s| then Re s. ``frequency_hz = |Im s|/2π``, ``damping_ratio = −Re s/|s|``
     (:class:`ExponentSummary`, with ``exponents`` the poles).
     """
+
     values: np.ndarray
     shapes: np.ndarray
 
@@ -128,12 +132,17 @@ class Poles(ExponentSummary):
 
 # --- whirl sense ------------------------------------------------------------------------------
 FORWARD, BACKWARD, UNDETERMINED = 1, -1, 0
-WHIRL_TOLERANCE = 1e-6      # |orbit normal| below this × orbit size: no whirl sense
-ORBIT_PRESENCE = 1e-24      # orbit size Σ|u|² at most this × the largest of the modes: none
+WHIRL_TOLERANCE = 1e-6  # |orbit normal| below this × orbit size: no whirl sense
+ORBIT_PRESENCE = 1e-24  # orbit size Σ|u|² at most this × the largest of the modes: none
 
 
-def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE,
-                presence: float = ORBIT_PRESENCE) -> np.ndarray:
+def whirl_sense(
+    orbits,
+    spin,
+    frequency=None,
+    tolerance: float = WHIRL_TOLERANCE,
+    presence: float = ORBIT_PRESENCE,
+) -> np.ndarray:
     """Whirl sense of modes ``e^{st}``: +1 forward (turning with the rotor), −1 backward, 0
     undetermined.
 
@@ -164,8 +173,11 @@ def whirl_sense(orbits, spin, frequency=None, tolerance: float = WHIRL_TOLERANCE
         scale = np.maximum(np.abs(f), 1.0)
         sense = np.where(np.abs(omega) <= 1e-9 * scale, UNDETERMINED, sense)
     largest = np.max(size, initial=0.0)
-    sense = np.where((size <= presence * largest) | (size == 0)
-                     | (np.abs(normal) < tolerance * size), UNDETERMINED, sense)
+    sense = np.where(
+        (size <= presence * largest) | (size == 0) | (np.abs(normal) < tolerance * size),
+        UNDETERMINED,
+        sense,
+    )
     return int(sense[0]) if single else sense.astype(int)
 
 
@@ -195,7 +207,7 @@ def _singular_mass_modes(M, K):
     values, vectors = la.eig(K, M)
     finite = np.isfinite(values) & (np.abs(values) < 1e300)
     values, vectors = values[finite].real, vectors[:, finite].real
-    norms = np.sqrt(np.abs(np.einsum('ij,ik,kj->j', vectors, M, vectors)))
+    norms = np.sqrt(np.abs(np.einsum("ij,ik,kj->j", vectors, M, vectors)))
     return values, vectors / np.where(norms > 0, norms, 1.0)
 
 
@@ -215,8 +227,9 @@ def poles(mass, damping, stiffness) -> Poles:
         MK, MC = np.hsplit(la.solve(M, np.hstack([K, C])), 2)
         values, vectors = la.eig(np.block([[zero, eye], [-MK, -MC]]))
     else:
-        values, vectors = la.eig(np.block([[zero, eye], [-K, -C]]),
-                                 np.block([[eye, zero], [zero, M]]))
+        values, vectors = la.eig(
+            np.block([[zero, eye], [-K, -C]]), np.block([[eye, zero], [zero, M]])
+        )
     finite = np.isfinite(values) & (np.abs(values) < 1e300)
     values, vectors = values[finite], vectors[:n, finite]
     order = np.lexsort((values.real, np.round(np.abs(values.imag), 9)))

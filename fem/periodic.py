@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-HARMONICS = 5   # constant, cos Ωt, sin Ωt, cos 2Ωt, sin 2Ωt
+HARMONICS = 5  # constant, cos Ωt, sin Ωt, cos 2Ωt, sin 2Ωt
 
 
 def harmonic_weights(phase: float) -> np.ndarray:
@@ -24,8 +24,9 @@ def harmonic_weights(phase: float) -> np.ndarray:
 
 def harmonic_rate_weights(phase: float, speed: float) -> np.ndarray:
     """d/dt of :func:`harmonic_weights` at ``φ = Ωt``."""
-    return speed * np.array([0.0, -np.sin(phase), np.cos(phase), -2 * np.sin(2 * phase),
-                             2 * np.cos(2 * phase)])
+    return speed * np.array(
+        [0.0, -np.sin(phase), np.cos(phase), -2 * np.sin(2 * phase), 2 * np.cos(2 * phase)]
+    )
 
 
 def fit_harmonics(samples: np.ndarray) -> np.ndarray:
@@ -35,7 +36,7 @@ def fit_harmonics(samples: np.ndarray) -> np.ndarray:
     by five equispaced samples, so this is exact, not a fit in the least-squares sense.
     """
     phases = 2 * np.pi * np.arange(HARMONICS) / HARMONICS
-    basis = np.array([harmonic_weights(p) for p in phases])           # (5 samples, 5 harmonics)
+    basis = np.array([harmonic_weights(p) for p in phases])  # (5 samples, 5 harmonics)
     return np.tensordot(np.linalg.inv(basis), samples, axes=(1, 0))
 
 
@@ -70,6 +71,7 @@ class PeriodicSystem:
         coordinates. Blade coordinates of one rotor come blade by blade in the same order,
         which the multi-blade (Coleman) transform relies on.
     """
+
     speed: float
     mass: np.ndarray
     damping: np.ndarray
@@ -101,8 +103,11 @@ class PeriodicSystem:
     def matrices(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, C, K) at time t (s)."""
         w = harmonic_weights(self.speed * t)
-        return (np.tensordot(w, self.mass, 1), np.tensordot(w, self.damping, 1),
-                np.tensordot(w, self.stiffness, 1))
+        return (
+            np.tensordot(w, self.mass, 1),
+            np.tensordot(w, self.damping, 1),
+            np.tensordot(w, self.stiffness, 1),
+        )
 
     def force(self, t: float) -> np.ndarray:
         return harmonic_weights(self.speed * t) @ self.forcing
@@ -117,7 +122,7 @@ class PeriodicSystem:
         rows = np.max(np.abs(self.mass), axis=(0, 2)) + np.max(np.abs(self.damping), axis=(0, 2))
         return np.flatnonzero(rows <= 1e-14 * scale)
 
-    def condensed(self) -> "PeriodicSystem":
+    def condensed(self) -> PeriodicSystem:
         """Static (Guyan) condensation of the massless coordinates — exact, since they carry
         no inertia or damping. Their stiffness coupling must be time-invariant (it is for
         blade DOFs, whose elastic stiffness is constant); a ValueError says otherwise."""
@@ -125,9 +130,13 @@ class PeriodicSystem:
         if drop.size == 0:
             return self
         keep = np.setdiff1d(np.arange(self.size), drop)
-        if np.max(np.abs(self.stiffness[1:][:, drop, :])) > 1e-12 * np.max(np.abs(self.stiffness[0])):
-            raise ValueError("massless coordinates with time-varying stiffness cannot be condensed: "
-                             + ", ".join(self.labels[i] for i in drop[:3]))
+        if np.max(np.abs(self.stiffness[1:][:, drop, :])) > 1e-12 * np.max(
+            np.abs(self.stiffness[0])
+        ):
+            raise ValueError(
+                "massless coordinates with time-varying stiffness cannot be condensed: "
+                + ", ".join(self.labels[i] for i in drop[:3])
+            )
         K0 = self.stiffness[0]
         recovery = -la.solve(K0[np.ix_(drop, drop)], K0[np.ix_(drop, keep)])
         T = np.zeros((self.size, keep.size))
@@ -141,19 +150,28 @@ class PeriodicSystem:
         if self.permutation is not None:
             position = {old: new for new, old in enumerate(keep)}
             permutation = np.array([position[self.permutation[i]] for i in keep])
+
         def kept(values):
             return None if values is None else tuple(values[i] for i in keep)
 
-        return PeriodicSystem(self.speed, project(self.mass), project(self.damping),
-                              project(self.stiffness), self.forcing @ T,
-                              kept(self.labels), self.blades, permutation,
-                              kept(self.rotor_of), kept(self.blade_of))
+        return PeriodicSystem(
+            self.speed,
+            project(self.mass),
+            project(self.damping),
+            project(self.stiffness),
+            self.forcing @ T,
+            kept(self.labels),
+            self.blades,
+            permutation,
+            kept(self.rotor_of),
+            kept(self.blade_of),
+        )
 
     def state_matrix(self, t: float) -> np.ndarray:
         """First-order ``A(t)`` of ``x = [q, q']``: ``x' = A(t) x``."""
         M, C, K = self.matrices(t)
         n = self.size
-        premultiplied = la.solve(M, np.hstack([K, C]), assume_a="sym")     # M⁻¹[K C]
+        premultiplied = la.solve(M, np.hstack([K, C]), assume_a="sym")  # M⁻¹[K C]
         A = np.zeros((2 * n, 2 * n))
         A[:n, n:] = np.eye(n)
         A[n:, :n] = -premultiplied[:, :n]

@@ -38,8 +38,11 @@ def static_solve(stiffness: np.ndarray, load: np.ndarray, key: str = "") -> np.n
         pass
     q, *_ = la.lstsq(K, f, cond=1e-12)
     if _residual(K, q, f) > MECHANISM_TOLERANCE:
-        raise StructureError(key, "the centrifugal load drives an unrestrained mechanism "
-                                  "(a free hinge or a missing support in the direction of the load)")
+        raise StructureError(
+            key,
+            "the centrifugal load drives an unrestrained mechanism "
+            "(a free hinge or a missing support in the direction of the load)",
+        )
     return q
 
 
@@ -55,11 +58,18 @@ def beam_axial_forces(component: Component, displacement: np.ndarray):
         return np.zeros(0), np.zeros(0)
     T = beam.transformation(e.frames)
     dofs = e.dofs()
-    q_local = np.einsum('nij,nj->ni', T, displacement[dofs])
-    _, _, f1 = beam.rotating_matrices(component.positions[e.node1], component.positions[e.node2],
-                                      e.frames, e.length, e.mass_per_length, e.cg_y, e.cg_z,
-                                      component.axis)
-    f_local = np.einsum('nij,nj->ni', T, f1)
+    q_local = np.einsum("nij,nj->ni", T, displacement[dofs])
+    _, _, f1 = beam.rotating_matrices(
+        component.positions[e.node1],
+        component.positions[e.node2],
+        e.frames,
+        e.length,
+        e.mass_per_length,
+        e.cg_y,
+        e.cg_z,
+        component.axis,
+    )
+    f_local = np.einsum("nij,nj->ni", T, f1)
     K_local = beam.local_stiffness(e.length, e.EA, e.EIy, e.EIz, e.GJ)
     return beam.axial_end_forces(q_local, f_local, K_local)
 
@@ -70,12 +80,15 @@ def beam_geometric_stiffness(component: Component, displacement: np.ndarray) -> 
     if e.count == 0:
         return sp.csr_matrix((component.size, component.size))
     force_1, force_2 = beam_axial_forces(component, displacement)
-    Kg = beam.to_global(beam.local_geometric_stiffness(e.length, force_1, force_2,
-                                                       e.polar_radius_sq), e.frames)
+    Kg = beam.to_global(
+        beam.local_geometric_stiffness(e.length, force_1, force_2, e.polar_radius_sq), e.frames
+    )
     return scatter(Kg, e.dofs(), component.size)
 
 
-def link_loads(component: Component, links: dict, displacement: np.ndarray, centrifugal: np.ndarray):
+def link_loads(
+    component: Component, links: dict, displacement: np.ndarray, centrifugal: np.ndarray
+):
     """(first unlinked master, offset from it, static load) for every rigid-link slave.
 
     The load a slave passes on is its centrifugal load minus the elastic forces of the
@@ -89,18 +102,20 @@ def link_loads(component: Component, links: dict, displacement: np.ndarray, cent
         while node in links:
             offset = offset + component.positions[node] - component.positions[links[node].master]
             node = links[node].master
-        out.append((node, offset, net[DOFS_PER_NODE * slave: DOFS_PER_NODE * slave + 3]))
+        out.append((node, offset, net[DOFS_PER_NODE * slave : DOFS_PER_NODE * slave + 3]))
     return out
 
 
-def geometric_stiffness(component: Component, links: dict, displacement: np.ndarray,
-                        centrifugal: np.ndarray) -> sp.csr_matrix:
+def geometric_stiffness(
+    component: Component, links: dict, displacement: np.ndarray, centrifugal: np.ndarray
+) -> sp.csr_matrix:
     """Unit-speed geometric stiffness ``K_g1`` of beams and rigid links (full component DOFs).
 
     ``links`` maps slave node to :class:`fem.constraints.Link` for the component's own rigid
     links; ``displacement`` is the full-DOF prestress under the full-DOF unit-speed
     ``centrifugal`` load."""
     Kg = beam_geometric_stiffness(component, displacement)
-    Kg_links = link_geometric_stiffness(link_loads(component, links, displacement, centrifugal),
-                                        component.size)
+    Kg_links = link_geometric_stiffness(
+        link_loads(component, links, displacement, centrifugal), component.size
+    )
     return (Kg + Kg_links).tocsr()

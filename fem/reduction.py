@@ -46,7 +46,7 @@ from fem import modal
 from fem.assembly import StructureError
 from fem.periodic import PeriodicSystem
 
-DEFAULT_TRACK = 8         # averaged-system poles (Im s > 0, lowest |s|) the estimate follows
+DEFAULT_TRACK = 8  # averaged-system poles (Im s > 0, lowest |s|) the estimate follows
 
 
 @dataclass(frozen=True)
@@ -56,6 +56,7 @@ class Reduction:
     ``stationary_modes`` — modes of the stationary structure; ``blade_modes`` — fixed-interface
     modes per blade; ``track`` — poles followed by the error estimate.
     """
+
     stationary_modes: int | None = None
     blade_modes: int | None = None
     track: int = DEFAULT_TRACK
@@ -66,18 +67,24 @@ class Reduction:
         for name in ("stationary_modes", "blade_modes", "track"):
             value = getattr(self, name)
             if value is not None and (not isinstance(value, (int, np.integer)) or value < 1):
-                raise StructureError(f"reduction.{name}", f"must be a whole number of at least 1, "
-                                                          f"got {value!r}")
+                raise StructureError(
+                    f"reduction.{name}", f"must be a whole number of at least 1, got {value!r}"
+                )
 
     def to_dict(self) -> dict:
-        return {"stationary_modes": self.stationary_modes, "blade_modes": self.blade_modes,
-                "track": self.track, "static": self.static,
-                "estimate": self.estimate}
+        return {
+            "stationary_modes": self.stationary_modes,
+            "blade_modes": self.blade_modes,
+            "track": self.track,
+            "static": self.static,
+            "estimate": self.estimate,
+        }
 
 
 @dataclass(frozen=True)
 class ReducedSystem:
     """A reduced periodic system: ``q = basis @ η``; ``error`` the estimate (module docstring)."""
+
     system: PeriodicSystem
     basis: np.ndarray
     error: float
@@ -105,8 +112,11 @@ def block_modes(mass: np.ndarray, stiffness: np.ndarray, count: int | None) -> n
     try:
         _, vectors = la.eigh(K, M, subset_by_index=[0, count - 1])
     except la.LinAlgError:
-        raise StructureError("reduction", "a block's averaged mass matrix is not positive "
-                                          "definite: it cannot be reduced by modes") from None
+        raise StructureError(
+            "reduction",
+            "a block's averaged mass matrix is not positive "
+            "definite: it cannot be reduced by modes",
+        ) from None
     return vectors
 
 
@@ -118,10 +128,14 @@ def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) 
     rows = np.arange(system.size)[index]
     others = np.setdiff1d(np.arange(system.size), rows)
     loads = [system.damping[0][index, index] @ modes]
-    loads += [c[index, index] @ modes for X in (system.mass, system.damping, system.stiffness)
-              for c in X[1:]]
-    loads += [c[np.ix_(rows, others)] for X in (system.mass, system.damping, system.stiffness)
-              for c in X]
+    loads += [
+        c[index, index] @ modes
+        for X in (system.mass, system.damping, system.stiffness)
+        for c in X[1:]
+    ]
+    loads += [
+        c[np.ix_(rows, others)] for X in (system.mass, system.damping, system.stiffness) for c in X
+    ]
     F = np.hstack(loads)
     F = F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
     M, K = system.mass[0][index, index], system.stiffness[0][index, index]
@@ -131,13 +145,15 @@ def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) 
         S = la.solve(0.5 * (K + K.T), F, assume_a="sym")
     except la.LinAlgError:
         return np.zeros((modes.shape[0], 0))
-    S -= modes @ (modes.T @ (M @ S))                     # M-orthogonal to the modes
+    S -= modes @ (modes.T @ (M @ S))  # M-orthogonal to the modes
     u, sigma, _ = la.svd(S, full_matrices=False)
     keep = sigma > 1e-8 * max(sigma[0] if sigma.size else 0.0, 1e-300)
     return u[:, keep]
 
 
-def block_basis(system: PeriodicSystem, index: slice, count: int | None, static: bool) -> np.ndarray:
+def block_basis(
+    system: PeriodicSystem, index: slice, count: int | None, static: bool
+) -> np.ndarray:
     """Modes of a block, with its static corrections when ``static``, re-diagonalised
     (Rayleigh–Ritz on the averaged M, K: columns mass-normalised, ascending frequency)."""
     M0, K0 = system.mass[0][index, index], system.stiffness[0][index, index]
@@ -148,7 +164,9 @@ def block_basis(system: PeriodicSystem, index: slice, count: int | None, static:
     if extra.shape[1] == 0:
         return modes
     basis = np.hstack([modes, extra])
-    _, vectors = la.eigh(basis.T @ (0.5 * (K0 + K0.T)) @ basis, basis.T @ (0.5 * (M0 + M0.T)) @ basis)
+    _, vectors = la.eigh(
+        basis.T @ (0.5 * (K0 + K0.T)) @ basis, basis.T @ (0.5 * (M0 + M0.T)) @ basis
+    )
     return basis @ vectors
 
 
@@ -158,7 +176,9 @@ def reduction_basis(system: PeriodicSystem, reduction: Reduction):
     parts, shared = [], {}
     for rotor, blade, index in blocks(system):
         count = reduction.stationary_modes if rotor < 0 else reduction.blade_modes
-        key = (rotor, index.stop - index.start) if system.permutation is not None else (rotor, blade)
+        key = (
+            (rotor, index.stop - index.start) if system.permutation is not None else (rotor, blade)
+        )
         if rotor < 0 or key not in shared:
             vectors = block_basis(system, index, count, reduction.static)
             if rotor >= 0:
@@ -169,12 +189,16 @@ def reduction_basis(system: PeriodicSystem, reduction: Reduction):
     labels, rotor_of, blade_of, first = [], [], [], {}
     column = 0
     for rotor, blade, index, vectors in parts:
-        V[index, column:column + vectors.shape[1]] = vectors
+        V[index, column : column + vectors.shape[1]] = vectors
         first[index.start] = column
         prefix = "stationary" if rotor < 0 else system.labels[index.start].split(".")[0]
-        reduced = vectors.shape[1] < vectors.shape[0] or not np.array_equal(vectors, np.eye(len(vectors)))
-        labels += [f"{prefix}.mode{j + 1}" if reduced else system.labels[index.start + j]
-                   for j in range(vectors.shape[1])]
+        reduced = vectors.shape[1] < vectors.shape[0] or not np.array_equal(
+            vectors, np.eye(len(vectors))
+        )
+        labels += [
+            f"{prefix}.mode{j + 1}" if reduced else system.labels[index.start + j]
+            for j in range(vectors.shape[1])
+        ]
         rotor_of += [rotor] * vectors.shape[1]
         blade_of += [blade] * vectors.shape[1]
         column += vectors.shape[1]
@@ -196,7 +220,9 @@ def _permutation(system, parts, first):
             out += range(start, start + width)
             continue
         target = int(perm[index.start])
-        if target not in first or not np.array_equal(perm[index], target + np.arange(index.stop - index.start)):
+        if target not in first or not np.array_equal(
+            perm[index], target + np.arange(index.stop - index.start)
+        ):
             return None
         out += range(first[target], first[target] + width)
     return np.array(out)
@@ -208,12 +234,20 @@ def reduce_onto(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicS
     V, labels, rotor_of, blade_of, permutation = reduction_basis(system, reduction)
 
     def onto(coefficients):
-        return np.einsum('ji,hjk,kl->hil', V, coefficients, V, optimize=True)
+        return np.einsum("ji,hjk,kl->hil", V, coefficients, V, optimize=True)
 
-    reduced = PeriodicSystem(system.speed, onto(system.mass), onto(system.damping),
-                             onto(system.stiffness), system.forcing @ V, labels,
-                             system.blades if permutation is not None else 1, permutation,
-                             rotor_of, blade_of)
+    reduced = PeriodicSystem(
+        system.speed,
+        onto(system.mass),
+        onto(system.damping),
+        onto(system.stiffness),
+        system.forcing @ V,
+        labels,
+        system.blades if permutation is not None else 1,
+        permutation,
+        rotor_of,
+        blade_of,
+    )
     return reduced, V
 
 
@@ -236,7 +270,7 @@ def lowest_poles(system: PeriodicSystem, count: int) -> np.ndarray:
     A[:n, n:] = np.eye(n)
     A[n:] = -la.solve(M, np.hstack([K, C]), assume_a="sym")
     shift = 0.01j * max(system.speed, 1.0)
-    start = np.ones(size, dtype=complex)          # fixed start vector: reproducible results
+    start = np.ones(size, dtype=complex)  # fixed start vector: reproducible results
     return eigs(A.astype(complex), k=count, sigma=shift, v0=start, return_eigenvectors=False)
 
 

@@ -33,8 +33,10 @@ def rotation_vector(R) -> np.ndarray:
     ``(..., 3, 3)`` → ``(..., 3)``. Near π the axis is taken from the symmetric part
     ``R + I = 2 n nᵀ``."""
     R = np.asarray(R, dtype=float)
-    w = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
-                        R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    w = 0.5 * np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]],
+        axis=-1,
+    )
     sin = np.linalg.norm(w, axis=-1)
     cos = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
     angle = np.arctan2(sin, cos)

@@ -30,6 +30,7 @@ DOF_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 @dataclass(frozen=True)
 class StructuralSystem:
     """``M q'' + C q' + K q = 0`` on reduced coordinates named by ``labels``."""
+
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
@@ -49,6 +50,7 @@ class RotatingSystem:
     ``coriolis`` G₁ (skew), ``softening`` K₁, ``geometric`` K_g1 and ``centrifugal`` f₁ are at
     unit speed: G = Ω G₁, K_Ω = Ω² K₁, K_g = Ω² K_g1, f_c = Ω² f₁.
     """
+
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
@@ -60,8 +62,11 @@ class RotatingSystem:
 
     def matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, C, K) at spin speed ``speed`` (rad/s)."""
-        return (self.mass, self.damping + speed * self.coriolis,
-                self.stiffness + speed ** 2 * (self.geometric - self.softening))
+        return (
+            self.mass,
+            self.damping + speed * self.coriolis,
+            self.stiffness + speed**2 * (self.geometric - self.softening),
+        )
 
     def poles(self, speed: float) -> modal.Poles:
         return modal.poles(*self.matrices(speed))
@@ -80,14 +85,22 @@ def project(T, matrix) -> np.ndarray:
 
 # --- components ------------------------------------------------------------------------
 def stationary_component(model) -> Component:
-    return assemble_component(dict(model.nodes), model.beams, model.sections, model.masses,
-                              model.springs)
+    return assemble_component(
+        dict(model.nodes), model.beams, model.sections, model.masses, model.springs
+    )
 
 
 def blade_component(model, rotor_index: int) -> Component:
     rotor = model.rotors[rotor_index]
-    return assemble_component(dict(rotor.nodes), rotor.beams, model.sections, rotor.masses, (),
-                              axis=np.asarray(rotor.axis), key_prefix=f"rotors[{rotor_index + 1}].")
+    return assemble_component(
+        dict(rotor.nodes),
+        rotor.beams,
+        model.sections,
+        rotor.masses,
+        (),
+        axis=np.asarray(rotor.axis),
+        key_prefix=f"rotors[{rotor_index + 1}].",
+    )
 
 
 def _internal_links(component: Component, rigid, key: str, offset_nodes: int = 0) -> dict:
@@ -95,15 +108,19 @@ def _internal_links(component: Component, rigid, key: str, offset_nodes: int = 0
     links = {}
     for i, r in enumerate(rigid):
         m, s = component.index(r.master), component.index(r.slave)
-        links[s + offset_nodes] = Link(m + offset_nodes,
-                                       component.positions[s] - component.positions[m],
-                                       key=f"{key}[{i + 1}].to")
+        links[s + offset_nodes] = Link(
+            m + offset_nodes,
+            component.positions[s] - component.positions[m],
+            key=f"{key}[{i + 1}].to",
+        )
     return links
 
 
 def _supports(builder: ConstraintBuilder, component: Component, supports):
     for i, s in enumerate(supports):
-        builder.fix(component.index(s.node), [DOF_INDEX[d] for d in s.dofs], key=f"supports[{i + 1}]")
+        builder.fix(
+            component.index(s.node), [DOF_INDEX[d] for d in s.dofs], key=f"supports[{i + 1}]"
+        )
 
 
 def _check_restrained(M, K, labels):
@@ -114,8 +131,11 @@ def _check_restrained(M, K, labels):
     if np.any(empty):
         label = labels[int(np.flatnonzero(empty)[0])]
         node, dof = label.rsplit(".", 1)
-        raise StructureError(f"nodes.{node}", f"DOF '{dof}' has neither mass nor stiffness "
-                                              "(not restrained): add a support, a spring or a mass")
+        raise StructureError(
+            f"nodes.{node}",
+            f"DOF '{dof}' has neither mass nor stiffness "
+            "(not restrained): add a support, a spring or a mass",
+        )
 
 
 def _apply_model_damping(model, M, K, C):
@@ -140,16 +160,25 @@ def rest_system(model) -> StructuralSystem:
             frame = axis_rotation(rotor.axis, 2.0 * np.pi * k / rotor.blades)
             blocks.append(blade)
             names += [f"{rotor.name}[{k + 1}].{n}" for n in blade.node_names]
-            builder_links.update(_internal_links(blade, rotor.rigid, f"rotors[{ri + 1}].rigid", offset))
+            builder_links.update(
+                _internal_links(blade, rotor.rigid, f"rotors[{ri + 1}].rigid", offset)
+            )
             for j, root in enumerate(rotor.roots):
                 node = blade.index(root.node) + offset
                 released = tuple(DOF_INDEX[h] - 3 for h in root.hinge)
                 full = rotor.coupling == "full"
                 builder_links[node] = Link(
-                    hub, frame @ blade.positions[blade.index(root.node)], frame=frame,
-                    rotation_coupled=full, tied=(full,) * 3, released=released,
-                    key=f"rotors[{ri + 1}].roots[{j + 1}].node")
-                hinge_values += [((node, r), root.k[k][i], root.c[k][i]) for i, r in enumerate(released)]
+                    hub,
+                    frame @ blade.positions[blade.index(root.node)],
+                    frame=frame,
+                    rotation_coupled=full,
+                    tied=(full,) * 3,
+                    released=released,
+                    key=f"rotors[{ri + 1}].roots[{j + 1}].node",
+                )
+                hinge_values += [
+                    ((node, r), root.k[k][i], root.c[k][i]) for i, r in enumerate(released)
+                ]
             offset += len(blade.node_names)
     builder = ConstraintBuilder(names)
     _supports(builder, stationary, model.supports)
@@ -178,6 +207,7 @@ class BladeModel:
     modal damping, ``geometric`` the unit-speed K_g1 of the centrifugal prestress,
     ``coriolis``/``softening``/``centrifugal`` the unit-speed rotating-frame terms.
     """
+
     component: Component
     transform: sp.csr_matrix
     labels: tuple[str, ...]
@@ -201,8 +231,11 @@ def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
     for j, root in enumerate(rotor.roots):
         node = comp.index(root.node)
         released = [DOF_INDEX[h] for h in root.hinge]
-        builder.fix(node, [d for d in range(DOFS_PER_NODE) if d not in released],
-                    key=f"{key}.roots[{j + 1}].node")
+        builder.fix(
+            node,
+            [d for d in range(DOFS_PER_NODE) if d not in released],
+            key=f"{key}.roots[{j + 1}].node",
+        )
         for i, d in enumerate(released):
             K_full[DOFS_PER_NODE * node + d, DOFS_PER_NODE * node + d] += root.k[blade][i]
             C_full[DOFS_PER_NODE * node + d, DOFS_PER_NODE * node + d] += root.c[blade][i]
@@ -215,11 +248,10 @@ def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
     q0 = prestress.static_solve(K, T.T @ f1, key=key)
     Kg = project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1))
     softening = project(T, K1)
-    if labels:                  # a rigid blade (all its DOFs constrained) is fine too
+    if labels:  # a rigid blade (all its DOFs constrained) is fine too
         _check_restrained(M, K + Kg + softening, labels)
     C = _apply_model_damping(model, M, K, project(T, comp.damping))
-    return BladeModel(comp, T, labels, M, C, K, Kg, project(T, G1), softening,
-                      np.asarray(T.T @ f1))
+    return BladeModel(comp, T, labels, M, C, K, Kg, project(T, G1), softening, np.asarray(T.T @ f1))
 
 
 def hub_is_fixed(model, rotor) -> bool:
@@ -234,12 +266,22 @@ def fixed_hub_system(model, rotor_index: int = 0, blade: int = 0) -> RotatingSys
     """Blade number ``blade`` (0-based) of a rotor on a fully supported hub, rotating frame."""
     rotor = model.rotors[rotor_index]
     if not hub_is_fixed(model, rotor):
-        raise StructureError(f"rotors[{rotor_index + 1}].hub",
-                             f"hub '{rotor.hub}' is not fully supported: a rotor on a moving "
-                             "hub needs the coupled (periodic) system")
+        raise StructureError(
+            f"rotors[{rotor_index + 1}].hub",
+            f"hub '{rotor.hub}' is not fully supported: a rotor on a moving "
+            "hub needs the coupled (periodic) system",
+        )
     b = blade_model(model, rotor_index, blade)
-    return RotatingSystem(b.mass, b.damping, b.stiffness, b.coriolis, b.softening, b.geometric,
-                          b.centrifugal, b.labels)
+    return RotatingSystem(
+        b.mass,
+        b.damping,
+        b.stiffness,
+        b.coriolis,
+        b.softening,
+        b.geometric,
+        b.centrifugal,
+        b.labels,
+    )
 
 
 # --- the coupled, time-periodic system ----------------------------------------------------
@@ -253,6 +295,7 @@ class StationarySystem:
     ``labels`` — the reduced coordinates; ``mass``, ``damping`` (with the model's modal
     damping), ``stiffness`` — dense, on the reduced coordinates (SI units).
     """
+
     component: Component
     transform: sp.csr_matrix
     labels: tuple[str, ...]
@@ -283,9 +326,11 @@ def _check_common_speed(model):
     speeds = {r.speed for r in model.rotors}
     if len(speeds) > 1:
         i = next(i for i, r in enumerate(model.rotors) if r.speed != model.rotors[0].speed)
-        raise StructureError(f"rotors[{i + 1}].speed",
-                             "rotors spin at different nominal speeds; a Floquet analysis needs "
-                             "one common period (use equal speeds, co- or counter-rotating)")
+        raise StructureError(
+            f"rotors[{i + 1}].speed",
+            "rotors spin at different nominal speeds; a Floquet analysis needs "
+            "one common period (use equal speeds, co- or counter-rotating)",
+        )
 
 
 def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
@@ -307,7 +352,7 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
     if added is not None:
         M_s, C_s, K_s = (X + base.project(A) for X, A in zip((M_s, C_s, K_s), added))
     labels = list(labels)
-    blocks = []                       # (rotor index, blade index, BladeModel, first column)
+    blocks = []  # (rotor index, blade index, BladeModel, first column)
     offset = len(labels)
     for ri, rotor in enumerate(model.rotors):
         cache = {}
@@ -329,25 +374,38 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
         rotor = model.rotors[ri]
         if id(b) not in forms:
             forms[id(b)] = coupling.blade_form(b.component, speed)
-        terms = coupling.coupled_terms(forms[id(b)], np.asarray(rotor.axis),
-                                       2 * np.pi * k / rotor.blades, rotor.coupling == "full")
+        terms = coupling.coupled_terms(
+            forms[id(b)],
+            np.asarray(rotor.axis),
+            2 * np.pi * k / rotor.blades,
+            rotor.coupling == "full",
+        )
         hub = DOFS_PER_NODE * stationary.index(rotor.hub)
         P = np.zeros((DOFS_PER_NODE + b.component.size, n))
-        P[:DOFS_PER_NODE, :ns] = _dense(T_stat[hub:hub + DOFS_PER_NODE])
-        P[DOFS_PER_NODE:, first:first + len(b.labels)] = _dense(b.transform)
+        P[:DOFS_PER_NODE, :ns] = _dense(T_stat[hub : hub + DOFS_PER_NODE])
+        P[DOFS_PER_NODE:, first : first + len(b.labels)] = _dense(b.transform)
         mass += P.T @ terms.mass @ P
         damping += P.T @ terms.damping @ P
         stiffness += P.T @ terms.stiffness @ P
         forcing += terms.forcing @ P
         block = slice(first, first + len(b.labels))
         damping[0, block, block] += b.damping
-        stiffness[0, block, block] += b.stiffness + speed ** 2 * b.geometric
+        stiffness[0, block, block] += b.stiffness + speed**2 * b.geometric
     rotor_of, blade_of = [-1] * ns, [-1] * ns
     for ri, k, b, _ in blocks:
         rotor_of += [ri] * len(b.labels)
         blade_of += [k] * len(b.labels)
-    full = PeriodicSystem(speed, mass, damping, stiffness, forcing, tuple(labels),
-                          *_blade_symmetry(model, blocks, n), tuple(rotor_of), tuple(blade_of))
+    full = PeriodicSystem(
+        speed,
+        mass,
+        damping,
+        stiffness,
+        forcing,
+        tuple(labels),
+        *_blade_symmetry(model, blocks, n),
+        tuple(rotor_of),
+        tuple(blade_of),
+    )
     try:
         return full.condensed()
     except ValueError as exc:
@@ -357,12 +415,13 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
 def _blade_symmetry(model, blocks, size):
     """(N, permutation) for the T/N reduction: all rotors with the same N identical blades."""
     counts = {r.blades for r in model.rotors}
-    if len(counts) != 1 or any(len({id(b) for ri2, _, b, _ in blocks if ri2 == ri}) != 1
-                               for ri in range(len(model.rotors))):
+    if len(counts) != 1 or any(
+        len({id(b) for ri2, _, b, _ in blocks if ri2 == ri}) != 1 for ri in range(len(model.rotors))
+    ):
         return 1, None
     blades = counts.pop()
     permutation = np.arange(size)
     for ri, k, b, first in blocks:
         nxt = next(f for r2, k2, _, f in blocks if r2 == ri and k2 == (k + 1) % blades)
-        permutation[first:first + len(b.labels)] = np.arange(nxt, nxt + len(b.labels))
+        permutation[first : first + len(b.labels)] = np.arange(nxt, nxt + len(b.labels))
     return blades, permutation

@@ -20,8 +20,13 @@ from __future__ import annotations
 import os
 from contextlib import contextmanager
 
-THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "MKL_NUM_THREADS",
-                    "BLIS_NUM_THREADS", "OMP_NUM_THREADS")
+THREAD_VARIABLES = (
+    "OPENBLAS_NUM_THREADS",
+    "GOTO_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "BLIS_NUM_THREADS",
+    "OMP_NUM_THREADS",
+)
 """Environment variables by which a user chooses the BLAS thread count."""
 
 
@@ -30,7 +35,7 @@ def user_chose_threads() -> bool:
     return any(os.environ.get(name, "").strip() for name in THREAD_VARIABLES)
 
 
-_depth = 0          # single_blas_thread blocks open in this process
+_depth = 0  # single_blas_thread blocks open in this process
 
 
 @contextmanager
@@ -44,6 +49,7 @@ def single_blas_thread():
         yield
         return
     from threadpoolctl import threadpool_limits
+
     with threadpool_limits(limits=1, user_api="blas"):
         _depth += 1
         try:

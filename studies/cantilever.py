@@ -22,9 +22,9 @@ MESHES = (2, 4, 8, 16, 32)
 
 @dataclass(frozen=True)
 class CantileverResult:
-    analytic_hz: np.ndarray        # (2 planes, 4 modes)
-    computed_hz: dict              # elements -> (2, 4)
-    thesis_constant_error: float   # relative error of ω₃ with the thesis's 7.885
+    analytic_hz: np.ndarray  # (2 planes, 4 modes)
+    computed_hz: dict  # elements -> (2, 4)
+    thesis_constant_error: float  # relative error of ω₃ with the thesis's 7.885
 
 
 def _data():
@@ -36,8 +36,12 @@ def analytic(data) -> np.ndarray:
     mat, sec = data["materials"]["steel"], data["sections"]["bar"]
     area, length = sec["b"] * sec["h"], 1.0
     planes = (sec["b"] * sec["h"] ** 3 / 12, sec["h"] * sec["b"] ** 3 / 12)
-    return np.array([BETA_L ** 2 * np.sqrt(mat["E"] * I / (mat["rho"] * area * length ** 4))
-                     / (2 * np.pi) for I in planes])
+    return np.array(
+        [
+            BETA_L**2 * np.sqrt(mat["E"] * I / (mat["rho"] * area * length**4)) / (2 * np.pi)
+            for I in planes
+        ]
+    )
 
 
 def bending(elements: int) -> np.ndarray:
@@ -58,7 +62,7 @@ def bending(elements: int) -> np.ndarray:
 
 def compute() -> CantileverResult:
     reference = analytic(_data())
-    thesis = 7.885 ** 2 / BETA_L[2] ** 2 - 1
+    thesis = 7.885**2 / BETA_L[2] ** 2 - 1
     return CantileverResult(reference, {n: bending(n) for n in MESHES}, thesis)
 
 
@@ -67,9 +71,11 @@ def figures(result: CantileverResult, out):
     figure, ax = plt.subplots(figsize=(6, 4.5))
     meshes = np.array(MESHES)
     for mode in range(4):
-        errors = [abs(result.computed_hz[n][0, mode] / result.analytic_hz[0, mode] - 1) for n in MESHES]
+        errors = [
+            abs(result.computed_hz[n][0, mode] / result.analytic_hz[0, mode] - 1) for n in MESHES
+        ]
         ax.loglog(meshes, errors, "o-", label=f"mode {mode + 1}")
-    ax.loglog(meshes, 0.5 * meshes ** -4.0, "k--", lw=0.8, label="slope −4")
+    ax.loglog(meshes, 0.5 * meshes**-4.0, "k--", lw=0.8, label="slope −4")
     ax.set_xlabel("elements")
     ax.set_ylabel("relative frequency error (–)")
     ax.set_title("Cantilever: convergence of the bending frequencies")
@@ -85,20 +91,32 @@ def observed_order(result: CantileverResult, mode: int = 3) -> float:
 
 def report(result: CantileverResult, figures) -> str:
     fe = result.computed_hz[16]
-    rows = [(f"{plane} {m + 1}", f"{result.analytic_hz[p, m]:.4f}", f"{fe[p, m]:.4f}",
-             f"{(fe[p, m] / result.analytic_hz[p, m] - 1) * 100:+.4f}")
-            for p, plane in enumerate(("soft", "stiff")) for m in range(4)]
-    return "\n\n".join([
-        "# Cantilever (thesis §2.2)",
-        "Steel bar 1 m × 0.02 × 0.01 m (thesis Table 2.2 is missing; the geometry is ours), "
-        "clamped. Reference: ω = (βL)² √(EI/(ρAL⁴)) with βL = 1.87510, 4.69409, 7.85476, "
-        f"10.99554. The thesis's eq. 2.20 prints 7.885 for the third constant: that would be "
-        f"{result.thesis_constant_error * 100:.2f} % too high on ω₃.",
-        "## Frequencies with 16 elements (Hz)",
-        table(["mode", "analytic", "whirlmb", "error %"], rows),
-        f"## Convergence\n\nObserved order of mode 4 between 8 and 16 elements: "
-        f"{observed_order(result):.2f} (Hermite cubics: 4).\n\n![convergence]({figures['convergence']})",
-    ]) + "\n"
+    rows = [
+        (
+            f"{plane} {m + 1}",
+            f"{result.analytic_hz[p, m]:.4f}",
+            f"{fe[p, m]:.4f}",
+            f"{(fe[p, m] / result.analytic_hz[p, m] - 1) * 100:+.4f}",
+        )
+        for p, plane in enumerate(("soft", "stiff"))
+        for m in range(4)
+    ]
+    return (
+        "\n\n".join(
+            [
+                "# Cantilever (thesis §2.2)",
+                "Steel bar 1 m × 0.02 × 0.01 m (thesis Table 2.2 is missing; the geometry is ours), "
+                "clamped. Reference: ω = (βL)² √(EI/(ρAL⁴)) with βL = 1.87510, 4.69409, 7.85476, "
+                f"10.99554. The thesis's eq. 2.20 prints 7.885 for the third constant: that would be "
+                f"{result.thesis_constant_error * 100:.2f} % too high on ω₃.",
+                "## Frequencies with 16 elements (Hz)",
+                table(["mode", "analytic", "whirlmb", "error %"], rows),
+                f"## Convergence\n\nObserved order of mode 4 between 8 and 16 elements: "
+                f"{observed_order(result):.2f} (Hermite cubics: 4).\n\n![convergence]({figures['convergence']})",
+            ]
+        )
+        + "\n"
+    )
 
 
 def main(out="out/cantilever"):

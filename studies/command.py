@@ -14,8 +14,9 @@ from whirlmb.cli_support import UsageError
 def cmd_study(args):
     """Run study ``args.name`` into ``args.out`` (default ``out/NAME``); no JSON payload."""
     if args.name not in STUDIES:
-        raise UsageError("study", "", f"unknown study '{args.name}'; choose one of "
-                                      + ", ".join(sorted(STUDIES)))
+        raise UsageError(
+            "study", "", f"unknown study '{args.name}'; choose one of " + ", ".join(sorted(STUDIES))
+        )
     out = args.out or f"out/{args.name}"
     if not args.quiet:
         print(f"study {args.name}: running, results into {out}/", flush=True)

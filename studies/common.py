@@ -25,8 +25,10 @@ def write_text_atomic(path: Path, text: str):
 
 def pyplot():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 

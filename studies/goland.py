@@ -21,21 +21,21 @@ from whirlmb.flutter import FlutterResult, run_flutter
 from whirlmb.model import parse_model
 
 REFERENCE_HZ = (7.66, 15.23, 38.79)
-FLUTTER_SPEED, FLUTTER_FREQUENCY = 137.2, 70.7       # m/s, rad/s (Patil et al. 2001)
+FLUTTER_SPEED, FLUTTER_FREQUENCY = 137.2, 70.7  # m/s, rad/s (Patil et al. 2001)
 MESHES = (5, 10, 20, 40)
 MODE_COUNTS = (6, 10, 16)
-SWEEP = np.linspace(20.0, 200.0, 37)                 # m/s
-BRACKET = (130.0, 145.0)                             # m/s, for the convergence runs
+SWEEP = np.linspace(20.0, 200.0, 37)  # m/s
+BRACKET = (130.0, 145.0)  # m/s, for the convergence runs
 
 
 @dataclass(frozen=True)
 class GolandResult:
-    modes_hz: np.ndarray                 # first three coupled modes, 20 elements
-    sweep: FlutterResult                 # p-k over SWEEP, 20 elements
-    k_sweep: FlutterResult               # k method over SWEEP, 20 elements
-    meshes: dict                         # elements -> {"pk": (V, ω), "k": (V, ω)}
-    mode_counts: dict                    # modes -> V (m/s), 20 elements, p-k
-    elliptic: tuple                      # (V, ω) with the elliptic lift slope, or (None, None)
+    modes_hz: np.ndarray  # first three coupled modes, 20 elements
+    sweep: FlutterResult  # p-k over SWEEP, 20 elements
+    k_sweep: FlutterResult  # k method over SWEEP, 20 elements
+    meshes: dict  # elements -> {"pk": (V, ω), "k": (V, ω)}
+    mode_counts: dict  # modes -> V (m/s), 20 elements, p-k
+    elliptic: tuple  # (V, ω) with the elliptic lift slope, or (None, None)
 
 
 def goland_model(elements: int = 20, lift_slope=None):
@@ -57,8 +57,14 @@ def compute() -> GolandResult:
     meshes = {n: {m: _flutter(goland_model(n), m) for m in ("pk", "k")} for n in MESHES}
     counts = {n: _flutter(model, modes=n)[0] for n in MODE_COUNTS}
     elliptic = _flutter(goland_model(lift_slope="elliptic"), velocities=SWEEP)
-    return GolandResult(run_modes(model, 3).frequency_hz, run_flutter(model, SWEEP),
-                        run_flutter(model, SWEEP, method="k"), meshes, counts, elliptic)
+    return GolandResult(
+        run_modes(model, 3).frequency_hz,
+        run_flutter(model, SWEEP),
+        run_flutter(model, SWEEP, method="k"),
+        meshes,
+        counts,
+        elliptic,
+    )
 
 
 def extrapolated(result: GolandResult, method: str = "pk") -> float:
@@ -68,8 +74,11 @@ def extrapolated(result: GolandResult, method: str = "pk") -> float:
 
 
 def figures(result: GolandResult, out):
-    result.sweep.plot(out / "goland-vg.png", frequency_max=300.0,
-                      title="Goland wing: p-k, V-g and V-f (shaded: unstable)")
+    result.sweep.plot(
+        out / "goland-vg.png",
+        frequency_max=300.0,
+        title="Goland wing: p-k, V-g and V-f (shaded: unstable)",
+    )
     plt = pyplot()
     figure, ax = plt.subplots(figsize=(6, 4.5))
     meshes = np.array(MESHES[:-1])
@@ -77,8 +86,13 @@ def figures(result: GolandResult, out):
     for method, marker in (("pk", "o-"), ("k", "s--")):
         errors = [abs(result.meshes[n][method][0] - limit) for n in MESHES[:-1]]
         ax.loglog(meshes, errors, marker, label=f"{method} method")
-    ax.loglog(meshes, abs(result.meshes[5]["pk"][0] - limit) * (meshes / 5.0) ** -2.0, "k:",
-              lw=0.8, label="slope −2")
+    ax.loglog(
+        meshes,
+        abs(result.meshes[5]["pk"][0] - limit) * (meshes / 5.0) ** -2.0,
+        "k:",
+        lw=0.8,
+        label="slope −2",
+    )
     ax.set_xlabel("elements")
     ax.set_ylabel("|V_F − V_F(extrapolated)| (m/s)")
     ax.set_title("Goland wing: flutter speed against the mesh")
@@ -92,50 +106,68 @@ def _percent(value, reference):
 
 
 def report(result: GolandResult, figures) -> str:
-    modes = [(f"{i + 1}", f"{r:.2f}", f"{f:.3f}", _percent(f, r))
-             for i, (r, f) in enumerate(zip(REFERENCE_HZ, result.modes_hz))]
+    modes = [
+        (f"{i + 1}", f"{r:.2f}", f"{f:.3f}", _percent(f, r))
+        for i, (r, f) in enumerate(zip(REFERENCE_HZ, result.modes_hz))
+    ]
     pk, k = result.meshes[20]["pk"], result.meshes[20]["k"]
-    flutter = [(name, f"{v:.2f}", _percent(v, FLUTTER_SPEED), f"{w:.2f}", _percent(w, FLUTTER_FREQUENCY))
-               for name, (v, w) in (("p-k, 20 elements", pk), ("k (V-g), 20 elements", k))]
-    mesh_rows = [(n, f"{result.meshes[n]['pk'][0]:.4f}", f"{result.meshes[n]['k'][0]:.4f}",
-                  f"{result.meshes[n]['pk'][1]:.4f}") for n in MESHES]
+    flutter = [
+        (name, f"{v:.2f}", _percent(v, FLUTTER_SPEED), f"{w:.2f}", _percent(w, FLUTTER_FREQUENCY))
+        for name, (v, w) in (("p-k, 20 elements", pk), ("k (V-g), 20 elements", k))
+    ]
+    mesh_rows = [
+        (
+            n,
+            f"{result.meshes[n]['pk'][0]:.4f}",
+            f"{result.meshes[n]['k'][0]:.4f}",
+            f"{result.meshes[n]['pk'][1]:.4f}",
+        )
+        for n in MESHES
+    ]
     count_rows = [(n, f"{v:.5f}") for n, v in result.mode_counts.items()]
     v_e, w_e = result.elliptic
     if v_e is None:
         elliptic = "no flutter below 200 m/s."
     else:
         change = "above" if v_e > pk[0] else "below"
-        elliptic = (f"{v_e:.1f} m/s at {w_e:.1f} rad/s, {change} the 2D strip value "
-                    f"({_percent(v_e, pk[0])} %): the elliptic slope takes lift off the outer "
-                    "span, where the torsion deflects most.")
-    return "\n\n".join([
-        "# Goland wing: modes and flutter (thesis §4.1)",
-        "Clamped uniform wing, semi-span 6.096 m, chord 1.8288 m, elastic axis 33 % chord, "
-        "mass centre 43 %, EI = 9.77e6 N m², GJ = 0.987e6 N m² (`studies/models/goland.toml`). "
-        "Strip theory: Theodorsen's C(k), lift slope 2π, aerodynamic centre at the quarter "
-        "chord, sea level ρ = 1.225 kg/m³.",
-        "## Coupled modes (Hz), 20 elements",
-        table(["mode", "reference", "whirlmb", "error %"], modes),
-        "## Flutter",
-        "Reference 137.2 m/s and 70.7 rad/s (Patil, Hodges & Cesnik 2001, Table 2). The "
-        "p-k and the k method are both exact where the damping vanishes, so they agree to "
-        "round-off at the flutter point; away from it only p-k gives meaningful damping.",
-        table(["method", "V_F m/s", "error %", "ω_F rad/s", "error %"], flutter),
-        f"![V-g and V-f]({figures['vg']})",
-        "## Convergence",
-        "Flutter speed (m/s) and frequency (rad/s) against the number of elements "
-        "(10 retained modes). The change falls by "
-        "≈ 4 per halving (second order: the torsion angle is interpolated linearly). "
-        f"Richardson extrapolation from 20 and 40 elements: {extrapolated(result):.3f} m/s "
-        f"({_percent(extrapolated(result), FLUTTER_SPEED)} % from the reference).",
-        table(["elements", "p-k V_F", "k V_F", "p-k ω_F"], mesh_rows),
-        f"![convergence]({figures['convergence']})",
-        "Retained structural modes (p-k, 20 elements):",
-        table(["modes", "V_F m/s"], count_rows),
-        "## Elliptic lift slope (thesis eq. 4.12)",
-        "With c_lα = 2π √(1 − y²/ℓ²) along the span (Yates's modified strip theory; "
-        f"aerodynamic centre kept at the quarter chord): flutter {elliptic}",
-    ]) + "\n"
+        elliptic = (
+            f"{v_e:.1f} m/s at {w_e:.1f} rad/s, {change} the 2D strip value "
+            f"({_percent(v_e, pk[0])} %): the elliptic slope takes lift off the outer "
+            "span, where the torsion deflects most."
+        )
+    return (
+        "\n\n".join(
+            [
+                "# Goland wing: modes and flutter (thesis §4.1)",
+                "Clamped uniform wing, semi-span 6.096 m, chord 1.8288 m, elastic axis 33 % chord, "
+                "mass centre 43 %, EI = 9.77e6 N m², GJ = 0.987e6 N m² (`studies/models/goland.toml`). "
+                "Strip theory: Theodorsen's C(k), lift slope 2π, aerodynamic centre at the quarter "
+                "chord, sea level ρ = 1.225 kg/m³.",
+                "## Coupled modes (Hz), 20 elements",
+                table(["mode", "reference", "whirlmb", "error %"], modes),
+                "## Flutter",
+                "Reference 137.2 m/s and 70.7 rad/s (Patil, Hodges & Cesnik 2001, Table 2). The "
+                "p-k and the k method are both exact where the damping vanishes, so they agree to "
+                "round-off at the flutter point; away from it only p-k gives meaningful damping.",
+                table(["method", "V_F m/s", "error %", "ω_F rad/s", "error %"], flutter),
+                f"![V-g and V-f]({figures['vg']})",
+                "## Convergence",
+                "Flutter speed (m/s) and frequency (rad/s) against the number of elements "
+                "(10 retained modes). The change falls by "
+                "≈ 4 per halving (second order: the torsion angle is interpolated linearly). "
+                f"Richardson extrapolation from 20 and 40 elements: {extrapolated(result):.3f} m/s "
+                f"({_percent(extrapolated(result), FLUTTER_SPEED)} % from the reference).",
+                table(["elements", "p-k V_F", "k V_F", "p-k ω_F"], mesh_rows),
+                f"![convergence]({figures['convergence']})",
+                "Retained structural modes (p-k, 20 elements):",
+                table(["modes", "V_F m/s"], count_rows),
+                "## Elliptic lift slope (thesis eq. 4.12)",
+                "With c_lα = 2π √(1 − y²/ℓ²) along the span (Yates's modified strip theory; "
+                f"aerodynamic centre kept at the quarter chord): flutter {elliptic}",
+            ]
+        )
+        + "\n"
+    )
 
 
 def main(out="out/goland"):

@@ -33,26 +33,32 @@ from whirlmb.stability.floquet import floquet
 
 RIGID = MODELS / "hammond-rigid.toml"
 FLEXIBLE = MODELS / "ground-resonance-fe.toml"
-INTEGRATOR_STEPS = {"dop853": None, "rk45": None, "newmark": 400, "newmark-premultiplied": 400,
-                    "generalized-alpha": 400, "magnus": 100}
-HUB_DAMPERS = (51078.7, 25539.3)           # N s/m, REFERENCE_VALUES.md (public implementations)
-LAG_DAMPER = 4067.5                        # N m s/rad, thesis Table 3.1
+INTEGRATOR_STEPS = {
+    "dop853": None,
+    "rk45": None,
+    "newmark": 400,
+    "newmark-premultiplied": 400,
+    "generalized-alpha": 400,
+    "magnus": 100,
+}
+HUB_DAMPERS = (51078.7, 25539.3)  # N s/m, REFERENCE_VALUES.md (public implementations)
+LAG_DAMPER = 4067.5  # N m s/rad, thesis Table 3.1
 
 
 @dataclass
 class GroundResonanceResult:
     speeds: np.ndarray
-    rigid: dict                  # integrator -> max growth per speed (1/s)
-    equations: np.ndarray        # equations-level max growth per speed
+    rigid: dict  # integrator -> max growth per speed (1/s)
+    equations: np.ndarray  # equations-level max growth per speed
     hammond_speeds: np.ndarray
     hammond_floquet: np.ndarray
     hammond_coleman: np.ndarray
-    responses: dict              # speed -> (t, hub x, blade-1 lag, growth, amplitude)
+    responses: dict  # speed -> (t, hub x, blade-1 lag, growth, amplitude)
     flexible_speeds: np.ndarray
-    flexible: dict               # (case, integrator, steps) -> max growth per speed
-    flexible_reference: dict     # (case, speed) -> DOP853 max growth
-    tolerance_study: list        # (rtol, max growth, nfev, seconds)
-    crosscheck: list             # CrosscheckResult.to_dict() items
+    flexible: dict  # (case, integrator, steps) -> max growth per speed
+    flexible_reference: dict  # (case, speed) -> DOP853 max growth
+    tolerance_study: list  # (rtol, max growth, nfev, seconds)
+    crosscheck: list  # CrosscheckResult.to_dict() items
     seconds: dict = field(default_factory=dict)
 
 
@@ -60,15 +66,20 @@ def _sweeps(model, speeds, schemes):
     """Largest growth rate per speed for every (integrator, steps) of ``schemes``; the
     periodic system of each speed is built once and shared by all schemes."""
     systems = [system.periodic_system(model, s) for s in speeds]
-    return {(name, steps): np.array([floquet(ps, integrator=name, steps=steps,
-                                             check=False).max_growth for ps in systems])
-            for name, steps in schemes}
+    return {
+        (name, steps): np.array(
+            [floquet(ps, integrator=name, steps=steps, check=False).max_growth for ps in systems]
+        )
+        for name, steps in schemes
+    }
 
 
 def rigid_sweeps(speeds):
     growth = _sweeps(load_model(RIGID), speeds, INTEGRATOR_STEPS.items())
-    return ({name: g for (name, _), g in growth.items()},
-            np.array([floquet(hammond_equations(s), check=False).max_growth for s in speeds]))
+    return (
+        {name: g for (name, _), g in growth.items()},
+        np.array([floquet(hammond_equations(s), check=False).max_growth for s in speeds]),
+    )
 
 
 def hammond_case(speeds):
@@ -78,13 +89,15 @@ def hammond_case(speeds):
     rotor = data["rotors"][0]
     offset = 289.1 / 94.9
     rotor["nodes"]["cg"] = [0.3048 + offset, 0.0, 0.0]
-    rotor["masses"][0]["inertia"] = [0.0, 0.0, 1084.7 - 94.9 * offset ** 2]
+    rotor["masses"][0]["inertia"] = [0.0, 0.0, 1084.7 - 94.9 * offset**2]
     rotor["roots"][0]["c"] = [[LAG_DAMPER]] * 3 + [[0.0]]
     data["springs"][0]["c"] = [*HUB_DAMPERS, 0.0, 0.0, 0.0, 0.0]
     model = parse_model(data, "hammond-one-damper-inoperative")
     systems = [system.periodic_system(model, s) for s in speeds]
-    return (np.array([floquet(ps, check=False).max_growth for ps in systems]),
-            np.array([coleman(ps).max_growth for ps in systems]))
+    return (
+        np.array([floquet(ps, check=False).max_growth for ps in systems]),
+        np.array([coleman(ps).max_growth for ps in systems]),
+    )
 
 
 def time_response(speed, revolutions=6):
@@ -94,12 +107,22 @@ def time_response(speed, revolutions=6):
     x0 = np.zeros(2 * n)
     x0[ps.labels.index("hub.x")] = 0.01
     t_end = revolutions * ps.period
-    solution = solve_ivp(lambda t, x: ps.state_matrix(t) @ x, (0.0, t_end), x0, method="DOP853",
-                         rtol=1e-9, atol=1e-12, dense_output=True)
+    solution = solve_ivp(
+        lambda t, x: ps.state_matrix(t) @ x,
+        (0.0, t_end),
+        x0,
+        method="DOP853",
+        rtol=1e-9,
+        atol=1e-12,
+        dense_output=True,
+    )
     t = np.linspace(0.0, t_end, 1200)
     states = solution.sol(t)
-    lag = next(i for i, label in enumerate(ps.labels) if label.endswith("hinge_rz") or
-               label.endswith("hinge.rz"))
+    lag = next(
+        i
+        for i, label in enumerate(ps.labels)
+        if label.endswith("hinge_rz") or label.endswith("hinge.rz")
+    )
     growth = floquet(ps, check=False).max_growth
     return t, states[ps.labels.index("hub.x")], states[lag], growth
 
@@ -113,7 +136,7 @@ def flexible_model(damped: bool, elements: int | None = None):
             beam["elements"] = elements
     if damped:
         data["springs"][0]["c"] = [*HUB_DAMPERS, 0.0, 0.0, 0.0, 0.0]
-        data["damping"] = {"ratio": 1e-4, "modes": 6}     # thesis §2.1: 0.01 %
+        data["damping"] = {"ratio": 1e-4, "modes": 6}  # thesis §2.1: 0.01 %
     return parse_model(data, f"ground-resonance-fe-{'damped' if damped else 'undamped'}")
 
 
@@ -129,12 +152,13 @@ def flexible_sweeps(speeds, reference_speeds):
         for (name, steps), growth in _sweeps(model, speeds, FLEXIBLE_SCHEMES).items():
             out[(case, name, steps)] = growth
         for s in reference_speeds:
-            reference[(case, s)] = floquet(system.periodic_system(model, s), integrator="magnus",
-                                           steps=400, check=False).max_growth
+            reference[(case, s)] = floquet(
+                system.periodic_system(model, s), integrator="magnus", steps=400, check=False
+            ).max_growth
     return out, reference
 
 
-TOLERANCE_ELEMENTS = 2     # per blade: keeps the explicit integration to seconds
+TOLERANCE_ELEMENTS = 2  # per blade: keeps the explicit integration to seconds
 
 
 def tolerance_study(speed=27.0, tolerances=(1e-2, 1e-4, 1e-6, 1e-8)):
@@ -151,7 +175,7 @@ def tolerance_study(speed=27.0, tolerances=(1e-2, 1e-4, 1e-6, 1e-8)):
 def exudyn_crosscheck(speeds=(10.0, 17.0, 26.0, 38.0)):
     try:
         from crosscheck import run_crosscheck
-    except ImportError:       # the cross-check package has not got its entry point yet
+    except ImportError:  # the cross-check package has not got its entry point yet
         return []
     model = load_model(RIGID)
     return [run_crosscheck(model, s).to_dict() for s in speeds]
@@ -174,9 +198,21 @@ def compute(quick: bool = False) -> GroundResonanceResult:
     clock["tolerance"] = time.perf_counter() - start - sum(clock.values())
     checks = [] if quick else exudyn_crosscheck()
     clock["exudyn"] = time.perf_counter() - start - sum(clock.values())
-    return GroundResonanceResult(speeds, rigid, equations, hammond_speeds, h_floquet, h_coleman,
-                                 responses, flex_speeds, flexible, reference, tolerances,
-                                 checks, clock)
+    return GroundResonanceResult(
+        speeds,
+        rigid,
+        equations,
+        hammond_speeds,
+        h_floquet,
+        h_coleman,
+        responses,
+        flex_speeds,
+        flexible,
+        reference,
+        tolerances,
+        checks,
+        clock,
+    )
 
 
 # --- figures ------------------------------------------------------------------------------
@@ -189,8 +225,11 @@ def figures(result: GroundResonanceResult, out) -> dict:
     ax.plot(result.speeds, result.equations, "k--", lw=1, label="equations model (DOP853)")
     ax.axhline(0, color="0.4", lw=0.8)
     _shade(ax, result.speeds, result.equations)
-    ax.set(xlabel="rotor speed Ω (rad/s)", ylabel="largest growth rate Re γ (1/s)",
-           title="Rigid blades, thesis parameters: every integrator (shaded: unstable)")
+    ax.set(
+        xlabel="rotor speed Ω (rad/s)",
+        ylabel="largest growth rate Re γ (1/s)",
+        title="Rigid blades, thesis parameters: every integrator (shaded: unstable)",
+    )
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     names["rigid"] = save(figure, out / "rigid-integrators.png")
@@ -201,8 +240,11 @@ def figures(result: GroundResonanceResult, out) -> dict:
     ax.axhline(0, color="0.4", lw=0.8)
     ax.axvline(31.42, color="0.5", ls=":", label="Ω₀ = 31.42 rad/s")
     _shade(ax, result.hammond_speeds, result.hammond_floquet)
-    ax.set(xlabel="rotor speed Ω (rad/s)", ylabel="largest growth rate Re γ (1/s)",
-           title="Hammond: one lag damper inoperative, hub dampers")
+    ax.set(
+        xlabel="rotor speed Ω (rad/s)",
+        ylabel="largest growth rate Re γ (1/s)",
+        title="Hammond: one lag damper inoperative, hub dampers",
+    )
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     names["hammond"] = save(figure, out / "hammond-one-damper.png")
@@ -211,7 +253,9 @@ def figures(result: GroundResonanceResult, out) -> dict:
     for column, (speed, (t, hub, lag, growth)) in enumerate(result.responses.items()):
         axes[0, column].plot(t, hub * 1e3, lw=0.8, label="hub x")
         envelope = np.max(np.abs(hub[: len(t) // 6])) * np.exp(growth * t)
-        axes[0, column].plot(t, 1e3 * envelope, "r--", lw=0.8, label=f"Floquet e^(γt), γ = {growth:.3f} 1/s")
+        axes[0, column].plot(
+            t, 1e3 * envelope, "r--", lw=0.8, label=f"Floquet e^(γt), γ = {growth:.3f} 1/s"
+        )
         axes[1, column].plot(t, np.degrees(lag), lw=0.8, color="C2")
         axes[0, column].set(title=f"Ω = {speed:g} rad/s", ylabel="hub x (mm)")
         axes[1, column].set(xlabel="time (s)", ylabel="blade 1 lag (deg)")
@@ -224,13 +268,23 @@ def figures(result: GroundResonanceResult, out) -> dict:
     for ax, case in zip(axes, ("undamped", "damped")):
         for (c, name, steps), growth in result.flexible.items():
             if c == case:
-                ax.plot(result.flexible_speeds, growth, "o-", ms=3, lw=1, label=f"{name}, {steps} steps/rev")
+                ax.plot(
+                    result.flexible_speeds,
+                    growth,
+                    "o-",
+                    ms=3,
+                    lw=1,
+                    label=f"{name}, {steps} steps/rev",
+                )
         for (c, s), g in result.flexible_reference.items():
             if c == case:
                 ax.plot([s], [g], "k*", ms=10, label="Magnus, 400 steps/rev")
         ax.axhline(0, color="0.4", lw=0.8)
-        ax.set(xlabel="rotor speed Ω (rad/s)", ylabel="largest growth rate Re γ (1/s)",
-               title=f"Flexible steel blades, {case}")
+        ax.set(
+            xlabel="rotor speed Ω (rad/s)",
+            ylabel="largest growth rate Re γ (1/s)",
+            title=f"Flexible steel blades, {case}",
+        )
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)
     names["flexible"] = save(figure, out / "flexible-blades.png")
@@ -240,8 +294,11 @@ def figures(result: GroundResonanceResult, out) -> dict:
     ax.semilogx(rows[:, 0], rows[:, 1], "o-")
     ax.axhline(0, color="0.4", lw=0.8)
     ax.invert_xaxis()
-    ax.set(xlabel="DOP853 relative tolerance (–)", ylabel="largest growth rate (1/s)",
-           title="Flexible blades (2 elements/blade), 27 rad/s: tolerance study")
+    ax.set(
+        xlabel="DOP853 relative tolerance (–)",
+        ylabel="largest growth rate (1/s)",
+        title="Flexible blades (2 elements/blade), 27 rad/s: tolerance study",
+    )
     ax.grid(True, which="both", alpha=0.3)
     names["tolerance"] = save(figure, out / "tolerance-study.png")
     return names
@@ -250,8 +307,13 @@ def figures(result: GroundResonanceResult, out) -> dict:
 def _shade(ax, speeds, growth, tolerance=1e-6):
     for s, g in zip(speeds, growth):
         if g > tolerance:
-            ax.axvspan(s - 0.5 * (speeds[1] - speeds[0]), s + 0.5 * (speeds[1] - speeds[0]),
-                       color="#d62728", alpha=0.08, lw=0)
+            ax.axvspan(
+                s - 0.5 * (speeds[1] - speeds[0]),
+                s + 0.5 * (speeds[1] - speeds[0]),
+                color="#d62728",
+                alpha=0.08,
+                lw=0,
+            )
 
 
 # --- report -------------------------------------------------------------------------------
@@ -260,29 +322,56 @@ def _at(speeds, values, speed):
 
 
 def report(result: GroundResonanceResult, figures) -> str:
-    probe = [s for s in (15.0, 17.0, 25.0, 26.0, 30.0, 38.0) if np.min(np.abs(result.speeds - s)) < 1e-9]
-    rows = [(name, *(f"{_at(result.speeds, g, s):.5f}" for s in probe),
-             f"{np.max(np.abs(g - result.equations)):.1e}") for name, g in result.rigid.items()]
-    rows.append(("equations model", *(f"{_at(result.speeds, result.equations, s):.5f}" for s in probe), "—"))
+    probe = [
+        s for s in (15.0, 17.0, 25.0, 26.0, 30.0, 38.0) if np.min(np.abs(result.speeds - s)) < 1e-9
+    ]
+    rows = [
+        (
+            name,
+            *(f"{_at(result.speeds, g, s):.5f}" for s in probe),
+            f"{np.max(np.abs(g - result.equations)):.1e}",
+        )
+        for name, g in result.rigid.items()
+    ]
+    rows.append(
+        ("equations model", *(f"{_at(result.speeds, result.equations, s):.5f}" for s in probe), "—")
+    )
     band = result.hammond_speeds[result.hammond_floquet > 1e-6]
     flex_rows = []
     for (case, name, steps), growth in result.flexible.items():
-        flex_rows.append((case, f"{name}, {steps}", f"{np.max(growth):.2e}",
-                          f"{result.flexible_speeds[int(np.argmax(growth))]:g}"))
+        flex_rows.append(
+            (
+                case,
+                f"{name}, {steps}",
+                f"{np.max(growth):.2e}",
+                f"{result.flexible_speeds[int(np.argmax(growth))]:g}",
+            )
+        )
     for (case, s), g in result.flexible_reference.items():
         flex_rows.append((case, "magnus, 400", f"{g:.2e}", f"{s:g}"))
-    stable_flexible = all(np.max(g) < 1e-3 for g in result.flexible.values())
-    tol_rows = [(f"{r:.0e}", f"{g:.4f}", n, f"{sec:.1f}") for r, g, n, sec in result.tolerance_study]
-    cross = [(f"{c['speed']:g}", f"{c['floquet_max_growth']:.4f}", f"{c['simulated_growth']:.4f}",
-              f"{c.get('uncertainty', float('nan')):.1e}") for c in result.crosscheck]
+    tol_rows = [
+        (f"{r:.0e}", f"{g:.4f}", n, f"{sec:.1f}") for r, g, n, sec in result.tolerance_study
+    ]
+    cross = [
+        (
+            f"{c['speed']:g}",
+            f"{c['floquet_max_growth']:.4f}",
+            f"{c['simulated_growth']:.4f}",
+            f"{c.get('uncertainty', float('nan')):.1e}",
+        )
+        for c in result.crosscheck
+    ]
     parts = [
         "# Ground resonance (thesis §3.4.1)",
         "Hub masses 8026.6 / 3283.6 kg, springs 1.24 MN/m, 4 blades (thesis Table 3.1), "
         "partial coupling. All growth rates are Floquet exponents Re γ (1/s) — positive is "
-        "unstable. Computed in " + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items()) + ".",
+        "unstable. Computed in "
+        + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items())
+        + ".",
         "## 1. Rigid blades with every integrator (thesis Figs. 3.5–3.8)",
-        "Fixed-step schemes at " + ", ".join(f"{k} {v} steps/rev" for k, v in INTEGRATOR_STEPS.items()
-                                              if v) + "; adaptive at rtol 1e-10.",
+        "Fixed-step schemes at "
+        + ", ".join(f"{k} {v} steps/rev" for k, v in INTEGRATOR_STEPS.items() if v)
+        + "; adaptive at rtol 1e-10.",
         table(["integrator", *(f"Ω = {s:g}" for s in probe), "max |Δ| vs equations"], rows),
         "All integrators, Newmark included, agree with each other and with the equations-level "
         "model: the unstable bands are those of Hammond's equations (about 14–19 and 21–32 rad/s). "
@@ -295,7 +384,8 @@ def report(result: GroundResonanceResult, figures) -> str:
         f"blades, stays stable everywhere (largest {np.max(result.hammond_coleman):.3f} 1/s): "
         "only Floquet (or Hill) is exact here. (With identical blades Coleman coordinates are "
         "exact even on this anisotropic hub; it is the rotor's asymmetry that they cannot remove.)"
-        if band.size else "No unstable band found.",
+        if band.size
+        else "No unstable band found.",
         f"![hammond]({figures['hammond']})",
         "## 3. Time responses (thesis Figs. 3.9–3.12)",
         "A 1 cm hub displacement at a stable (10 rad/s) and an unstable (26 rad/s) speed, "
@@ -314,7 +404,8 @@ def report(result: GroundResonanceResult, figures) -> str:
         f"![tolerance]({figures['tolerance']})",
         "## 6. Exudyn cross-check",
         table(["Ω (rad/s)", "Floquet (1/s)", "Exudyn simulated (1/s)", "uncertainty"], cross)
-        if cross else "Not run in this configuration.",
+        if cross
+        else "Not run in this configuration.",
     ]
     return "\n\n".join(parts) + "\n"
 
@@ -332,10 +423,13 @@ def _flexible_verdict(result: GroundResonanceResult) -> str:
                 f"{case.capitalize()}: unstable at {', '.join(f'{s:g}' for s in band)} rad/s, "
                 f"up to {worst.max():.3f} 1/s at {result.flexible_speeds[int(np.argmax(worst))]:g} "
                 f"rad/s; Newmark at 100 and 200 steps and generalized-α agree to "
-                f"{spread:.1e} 1/s (converged).")
+                f"{spread:.1e} 1/s (converged)."
+            )
         else:
-            sentences.append(f"{case.capitalize()}: stable or neutral everywhere (largest "
-                             f"{worst.max():.1e} 1/s; schemes agree to {spread:.1e} 1/s).")
+            sentences.append(
+                f"{case.capitalize()}: stable or neutral everywhere (largest "
+                f"{worst.max():.1e} 1/s; schemes agree to {spread:.1e} 1/s)."
+            )
     for (case, speed), growth in result.flexible_reference.items():
         sentences.append(f"Magnus (4th order) at {speed:g} rad/s, {case}: {growth:.4f} 1/s.")
     sentences.append(
@@ -350,27 +444,34 @@ def _flexible_verdict(result: GroundResonanceResult) -> str:
         "the thesis's verdicts holds as stated: its Newmark monodromy put the time-varying mass "
         "in the kinematic update and converges to wrong multipliers (docs/integrators.md); a "
         "correct Newmark converges at second order to what generalized-α, Magnus, DOP853 and "
-        "Hill give, and that answer is 'unstable in a band', not 'stable everywhere'.")
+        "Hill give, and that answer is 'unstable in a band', not 'stable everywhere'."
+    )
     return " ".join(sentences)
 
 
 def _tolerance_verdict(rows) -> str:
     loose, tight = rows[0][1], rows[-1][1]
     if abs(loose - tight) > 1e-3:
-        return (f"At rtol {rows[0][0]:.0e} DOP853 reports {loose:.4f} 1/s, at {rows[-1][0]:.0e} "
-                f"{tight:.2e} 1/s: a loose tolerance manufactures a growth rate, as the thesis saw.")
-    return (f"Here every tolerance gives the same verdict (largest growth {loose:.1e} to "
-            f"{tight:.1e} 1/s): DOP853's step is set by stability on the stiff axial modes, not "
-            "by the tolerance, so the thesis's tolerance-dependent instability does not appear "
-            "with a correct monodromy; only the cost grows (RHS evaluations).")
+        return (
+            f"At rtol {rows[0][0]:.0e} DOP853 reports {loose:.4f} 1/s, at {rows[-1][0]:.0e} "
+            f"{tight:.2e} 1/s: a loose tolerance manufactures a growth rate, as the thesis saw."
+        )
+    return (
+        f"Here every tolerance gives the same verdict (largest growth {loose:.1e} to "
+        f"{tight:.1e} 1/s): DOP853's step is set by stability on the stiff axial modes, not "
+        "by the tolerance, so the thesis's tolerance-dependent instability does not appear "
+        "with a correct monodromy; only the cost grows (RHS evaluations)."
+    )
 
 
 def main(out="out/ground-resonance", quick=False):
     module = __import__(__name__, fromlist=["compute"])
     if quick:
+
         class Quick:
             compute = staticmethod(lambda: module.compute(quick=True))
             figures = staticmethod(module.figures)
             report = staticmethod(module.report)
+
         return run(Quick, out)
     return run(module, out)

@@ -16,20 +16,27 @@ from studies.common import run, save, table
 from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model
 
-REFERENCE = {0: (3.5160, 3.5160), 1: (3.6816, 3.5432), 2: (4.1373, 3.6218), 3: (4.7973, 3.7435),
-             4: (5.5850, 3.8977), 5: (6.4495, 4.0739), 6: (7.3604, 4.2632)}   # (flap 1, lag 1)
+REFERENCE = {
+    0: (3.5160, 3.5160),
+    1: (3.6816, 3.5432),
+    2: (4.1373, 3.6218),
+    3: (4.7973, 3.7435),
+    4: (5.5850, 3.8977),
+    5: (6.4495, 4.0739),
+    6: (7.3604, 4.2632),
+}  # (flap 1, lag 1)
 
 
 @dataclass(frozen=True)
 class RotatingBladeResult:
-    scale: float                 # √(EI/(m L⁴)), rad/s
-    campbell: object             # whirlmb.campbell.CampbellResult
+    scale: float  # √(EI/(m L⁴)), rad/s
+    campbell: object  # whirlmb.campbell.CampbellResult
 
 
 def compute() -> RotatingBladeResult:
     model = load_model(MODELS / "rotating-blade.toml")
     section, length = model.sections["rod"], model.rotors[0].nodes["tip"][0]
-    scale = float(np.sqrt(section.material.E * section.Iy / (section.mass_per_length * length ** 4)))
+    scale = float(np.sqrt(section.material.E * section.Iy / (section.mass_per_length * length**4)))
     speeds = scale * np.linspace(0.0, 6.0, 61)
     return RotatingBladeResult(scale, run_campbell(model, speeds, "lti", count=6))
 
@@ -50,18 +57,34 @@ def report(result: RotatingBladeResult, figures) -> str:
     rows = []
     for lam, (flap, lag) in REFERENCE.items():
         f, g = nondimensional(result, lam)
-        rows.append((lam, f"{f:.4f}", f"{flap:.4f}", f"{(f / flap - 1) * 100:+.3f}",
-                     f"{g:.4f}", f"{lag:.4f}", f"{(g / lag - 1) * 100:+.3f}"))
-    return "\n\n".join([
-        "# Rotating blade (thesis §2.1.2)",
-        f"Clamped steel rod d = 0.026 m, L = 1.5525 m, 16 elements, on a fixed hub; "
-        f"√(EI/mL⁴) = {result.scale:.3f} rad/s. Modes tracked by MAC (thesis eq. 2.16) over 61 speeds.",
-        table(["λ", "flap ω̄", "reference", "error %", "lag ω̄", "reference", "error %"], rows),
-        "Reference: REFERENCE_VALUES.md (Hamza-Cherif & Houmat 2004 for flap 1; converged "
-        "120-element model otherwise). The lag frequency drops below the flap frequency as "
-        "the speed grows (centrifugal softening in the plane of rotation).",
-        f"![campbell]({figures['campbell']})",
-    ]) + "\n"
+        rows.append(
+            (
+                lam,
+                f"{f:.4f}",
+                f"{flap:.4f}",
+                f"{(f / flap - 1) * 100:+.3f}",
+                f"{g:.4f}",
+                f"{lag:.4f}",
+                f"{(g / lag - 1) * 100:+.3f}",
+            )
+        )
+    return (
+        "\n\n".join(
+            [
+                "# Rotating blade (thesis §2.1.2)",
+                f"Clamped steel rod d = 0.026 m, L = 1.5525 m, 16 elements, on a fixed hub; "
+                f"√(EI/mL⁴) = {result.scale:.3f} rad/s. Modes tracked by MAC (thesis eq. 2.16) over 61 speeds.",
+                table(
+                    ["λ", "flap ω̄", "reference", "error %", "lag ω̄", "reference", "error %"], rows
+                ),
+                "Reference: REFERENCE_VALUES.md (Hamza-Cherif & Houmat 2004 for flap 1; converged "
+                "120-element model otherwise). The lag frequency drops below the flap frequency as "
+                "the speed grows (centrifugal softening in the plane of rotation).",
+                f"![campbell]({figures['campbell']})",
+            ]
+        )
+        + "\n"
+    )
 
 
 def main(out="out/rotating-blade"):

@@ -32,21 +32,21 @@ from whirlmb.stability.coleman import coleman, floquet_residual
 from whirlmb.stability.floquet import floquet
 
 MODEL = MODELS / "rotating-shaft.toml"
-SPEEDS = np.linspace(0.0, 500.0, 51)          # rad/s: 10 rad/s grid from rest
-STEPS = 200                                   # Newmark steps per period T
+SPEEDS = np.linspace(0.0, 500.0, 51)  # rad/s: 10 rad/s grid from rest
+STEPS = 200  # Newmark steps per period T
 CONVERGENCE_SPEEDS = (50.0, 150.0, 250.0, 350.0, 450.0)
 CROSSCHECK_SPEEDS = (50.0, 100.0, 200.0)
 CROSSCHECK_BLADE_ELEMENTS = 8
-MATCHED_MODES = 16                            # lowest Coleman modes compared with Floquet
+MATCHED_MODES = 16  # lowest Coleman modes compared with Floquet
 
 
 @dataclass
 class RotatingShaftResult:
-    campbell: object                     # CampbellResult (Coleman, MAC-tracked)
-    floquet: object                      # StabilityResult (Newmark)
-    convergence: list                    # (speed, steps, max growth, max |Δγ| vs 2×steps)
-    rest_hz: np.ndarray                  # lowest frequencies at rest (Hz)
-    crosscheck: list                     # CrosscheckResult dicts or {"speed", "unsupported"}
+    campbell: object  # CampbellResult (Coleman, MAC-tracked)
+    floquet: object  # StabilityResult (Newmark)
+    convergence: list  # (speed, steps, max growth, max |Δγ| vs 2×steps)
+    rest_hz: np.ndarray  # lowest frequencies at rest (Hz)
+    crosscheck: list  # CrosscheckResult dicts or {"speed", "unsupported"}
     seconds: dict = field(default_factory=dict)
 
 
@@ -58,9 +58,16 @@ def convergence(model, speeds=CONVERGENCE_SPEEDS, steps=STEPS):
         transformed = coleman(ps)
         a = floquet(ps, integrator="newmark", steps=steps, check=False)
         b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
-        rows.append((speed, steps, a.max_growth, b.max_growth,
-                     floquet_residual(ps, a, MATCHED_MODES, transformed),
-                     floquet_residual(ps, b, MATCHED_MODES, transformed)))
+        rows.append(
+            (
+                speed,
+                steps,
+                a.max_growth,
+                b.max_growth,
+                floquet_residual(ps, a, MATCHED_MODES, transformed),
+                floquet_residual(ps, b, MATCHED_MODES, transformed),
+            )
+        )
     return rows
 
 
@@ -70,6 +77,7 @@ def crosscheck(model, speeds=CROSSCHECK_SPEEDS, blade_elements=CROSSCHECK_BLADE_
     Coleman equals Floquet here, see :func:`convergence`). ``blade_elements`` per blade on
     both sides (the linear geometrically exact beam needs more than the file's 4)."""
     from crosscheck.whirl import multiblade_modes
+
     with open(MODEL, "rb") as handle:
         data = tomllib.load(handle)
     data["rotors"][0]["beams"][0]["elements"] = blade_elements
@@ -78,9 +86,13 @@ def crosscheck(model, speeds=CROSSCHECK_SPEEDS, blade_elements=CROSSCHECK_BLADE_
     for speed in speeds:
         modes = multiblade_modes(fine, speed, step=5e-4, duration=0.5, max_frequency=500.0)
         keep = [i for i, a in enumerate(modes.amplitudes) if a > 0.3]
-        out.append({"speed": float(speed), "exudyn_version": modes.to_dict()["exudyn_version"],
-                    "modes": [(complex(modes.simulated[i]), complex(modes.reference[i]))
-                              for i in keep]})
+        out.append(
+            {
+                "speed": float(speed),
+                "exudyn_version": modes.to_dict()["exudyn_version"],
+                "modes": [(complex(modes.simulated[i]), complex(modes.reference[i])) for i in keep],
+            }
+        )
     return out
 
 
@@ -106,17 +118,26 @@ def compute(speeds=SPEEDS, crosscheck_speeds=CROSSCHECK_SPEEDS) -> RotatingShaft
 
 def figures(result: RotatingShaftResult, out):
     from whirlmb.plots import periodic_campbell_plot
+
     return {
-        "campbell": save(result.campbell.plot(
-            title="Rotating shaft, full coupling: Campbell diagram (Coleman, fixed frame)"),
-            out / "rotating-shaft-campbell.png"),
-        "stability": save(result.floquet.plot(
-            title="Rotating shaft, full coupling: Floquet (Newmark)"),
-            out / "rotating-shaft-stability.png"),
-        "periodic": save(periodic_campbell_plot(
-            result.floquet, max_frequency_hz=250.0,
-            title="Rotating shaft: periodic Campbell diagram (Floquet)"),
-            out / "rotating-shaft-periodic-campbell.png"),
+        "campbell": save(
+            result.campbell.plot(
+                title="Rotating shaft, full coupling: Campbell diagram (Coleman, fixed frame)"
+            ),
+            out / "rotating-shaft-campbell.png",
+        ),
+        "stability": save(
+            result.floquet.plot(title="Rotating shaft, full coupling: Floquet (Newmark)"),
+            out / "rotating-shaft-stability.png",
+        ),
+        "periodic": save(
+            periodic_campbell_plot(
+                result.floquet,
+                max_frequency_hz=250.0,
+                title="Rotating shaft: periodic Campbell diagram (Floquet)",
+            ),
+            out / "rotating-shaft-periodic-campbell.png",
+        ),
     }
 
 
@@ -125,9 +146,15 @@ def _crosscheck_rows(items):
     for item in items:
         for simulated, reference in sorted(item["modes"], key=lambda m: m[1].imag):
             scale = max(reference.imag, item["speed"])
-            rows.append((f"{item['speed']:g}", f"{reference.imag:.2f}", f"{simulated.imag:.2f}",
-                         f"{abs(simulated.imag - reference.imag) / scale:.1e}",
-                         f"{simulated.real:.1e}"))
+            rows.append(
+                (
+                    f"{item['speed']:g}",
+                    f"{reference.imag:.2f}",
+                    f"{simulated.imag:.2f}",
+                    f"{abs(simulated.imag - reference.imag) / scale:.1e}",
+                    f"{simulated.real:.1e}",
+                )
+            )
     return rows
 
 
@@ -136,57 +163,79 @@ def report(result: RotatingShaftResult, figures) -> str:
     coleman_growth = result.campbell.growth.max(axis=1)
     speeds = result.campbell.speeds
     sample = [i for i, s in enumerate(speeds) if s in (0.0, 100.0, 200.0, 300.0, 400.0, 500.0)]
-    campbell_rows = [(f"{speeds[i]:g}",) + tuple(
-        f"{f:.2f} {w}".strip() for f, w in zip(result.campbell.frequency_hz[i, :8],
-                                               result.campbell.whirl[i][:8])) for i in sample]
-    convergence_rows = [(f"{s:g}", n, f"{a:.2e}", f"{b:.2e}", f"{ea:.1e}", f"{eb:.1e}")
-                        for s, n, a, b, ea, eb in result.convergence]
-    return "\n\n".join([
-        "# Rotating shaft with four blades (thesis §3.4.2), full coupling",
-        "Steel shaft d = 0.2 m, 1 m, clamped at both ends, 10 elements; four gold blades "
-        "0.05 × 0.05 m, 1 m long (the thesis's length is garbled: assumption, see "
-        "`docs/models.md`), 4 elements each, clamped at the hub on the axis. Full coupling: "
-        "the blades feel the hub's translations and rotations. Undamped.",
-        f"Lowest frequencies at rest (Hz): {', '.join(f'{f:.2f}' for f in result.rest_hz)}.",
-        "## Campbell diagram (Coleman, 0–500 rad/s, 51 speeds)",
-        f"![Campbell]({figures['campbell']})",
-        table(["Ω (rad/s)"] + [f"mode {i + 1} (Hz)" for i in range(8)], campbell_rows),
-        "Coleman coordinates make this system exactly time-invariant (identical blades, inertial "
-        "hub DOFs), so its eigenvalues are exact at every speed, from rest. Whirl labels from "
-        "the hub's orbit: FW turns with the rotor, BW against it.",
-        "## Floquet, the second method",
-        f"![Stability]({figures['stability']})",
-        f"![Periodic Campbell]({figures['periodic']})",
-        f"Newmark, {STEPS} steps per period, {len(result.floquet.points)} speeds from "
-        f"{result.floquet.speeds[0]:g} rad/s. Largest Floquet growth rate over the sweep: "
-        f"{growth.max():.2e} 1/s (Coleman: {coleman_growth.max():.2e} 1/s): the undamped "
-        "structure is neutrally stable at every speed, as energy conservation requires. "
-        f"Below, each of the {MATCHED_MODES} lowest Coleman eigenpairs (λ, u) is mapped to the "
-        "original coordinates at t = 0 and pushed through Floquet's monodromy: the relative "
-        "residual |Φ(T)x − e^{λT}x|/|x| falls with the step as Newmark's second order predicts, "
-        "so both methods describe the same modes.",
-        table(["Ω (rad/s)", "steps per period", "max Re γ", "max Re γ (2× steps)",
-               "residual", "residual (2× steps)"], convergence_rows),
-        "**On the thesis's result:** its Fig. 3.28 shows one strongly negative (\"over-damped\") "
-        "mode. The model has no damping, and a conservative gyroscopic system cannot have a "
-        "decaying mode without a growing partner; both methods here find every exponent on the "
-        "imaginary axis. The thesis's damped mode is the signature of its Newmark monodromy "
-        "error (eq. 1.32, see `docs/integrators.md`). Its ANSYS table (3.4) is for a different "
-        "(unknown) blade length, so its frequencies are not compared.",
-        "## Exudyn",
-        "The same structure in Exudyn (geometrically exact beams for the shaft and the blades, "
-        f"{CROSSCHECK_BLADE_ELEMENTS} elements per blade on both sides, the hub frame tilting "
-        "with the shaft, spin prescribed relative to it; generalized-α ρ∞ = 0.9, step 5e-4 s, "
-        "0.5 s), its response turned into multi-blade coordinates and identified by DMD, "
-        "against the FE's Coleman eigenvalues (rad/s; error relative to max(ω, Ω)):",
-        table(["Ω (rad/s)", "FE Coleman Im γ", "Exudyn Im γ", "error", "Exudyn Re γ (1/s)"],
-              _crosscheck_rows(result.crosscheck)),
-        "Exudyn " + (result.crosscheck[0]["exudyn_version"] if result.crosscheck else "") +
-        "; convergence of both beams with the mesh in `docs/crosscheck.md`.",
-        "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
-    ])
+    campbell_rows = [
+        (f"{speeds[i]:g}",)
+        + tuple(
+            f"{f:.2f} {w}".strip()
+            for f, w in zip(result.campbell.frequency_hz[i, :8], result.campbell.whirl[i][:8])
+        )
+        for i in sample
+    ]
+    convergence_rows = [
+        (f"{s:g}", n, f"{a:.2e}", f"{b:.2e}", f"{ea:.1e}", f"{eb:.1e}")
+        for s, n, a, b, ea, eb in result.convergence
+    ]
+    return "\n\n".join(
+        [
+            "# Rotating shaft with four blades (thesis §3.4.2), full coupling",
+            "Steel shaft d = 0.2 m, 1 m, clamped at both ends, 10 elements; four gold blades "
+            "0.05 × 0.05 m, 1 m long (the thesis's length is garbled: assumption, see "
+            "`docs/models.md`), 4 elements each, clamped at the hub on the axis. Full coupling: "
+            "the blades feel the hub's translations and rotations. Undamped.",
+            f"Lowest frequencies at rest (Hz): {', '.join(f'{f:.2f}' for f in result.rest_hz)}.",
+            "## Campbell diagram (Coleman, 0–500 rad/s, 51 speeds)",
+            f"![Campbell]({figures['campbell']})",
+            table(["Ω (rad/s)"] + [f"mode {i + 1} (Hz)" for i in range(8)], campbell_rows),
+            "Coleman coordinates make this system exactly time-invariant (identical blades, inertial "
+            "hub DOFs), so its eigenvalues are exact at every speed, from rest. Whirl labels from "
+            "the hub's orbit: FW turns with the rotor, BW against it.",
+            "## Floquet, the second method",
+            f"![Stability]({figures['stability']})",
+            f"![Periodic Campbell]({figures['periodic']})",
+            f"Newmark, {STEPS} steps per period, {len(result.floquet.points)} speeds from "
+            f"{result.floquet.speeds[0]:g} rad/s. Largest Floquet growth rate over the sweep: "
+            f"{growth.max():.2e} 1/s (Coleman: {coleman_growth.max():.2e} 1/s): the undamped "
+            "structure is neutrally stable at every speed, as energy conservation requires. "
+            f"Below, each of the {MATCHED_MODES} lowest Coleman eigenpairs (λ, u) is mapped to the "
+            "original coordinates at t = 0 and pushed through Floquet's monodromy: the relative "
+            "residual |Φ(T)x − e^{λT}x|/|x| falls with the step as Newmark's second order predicts, "
+            "so both methods describe the same modes.",
+            table(
+                [
+                    "Ω (rad/s)",
+                    "steps per period",
+                    "max Re γ",
+                    "max Re γ (2× steps)",
+                    "residual",
+                    "residual (2× steps)",
+                ],
+                convergence_rows,
+            ),
+            '**On the thesis\'s result:** its Fig. 3.28 shows one strongly negative ("over-damped") '
+            "mode. The model has no damping, and a conservative gyroscopic system cannot have a "
+            "decaying mode without a growing partner; both methods here find every exponent on the "
+            "imaginary axis. The thesis's damped mode is the signature of its Newmark monodromy "
+            "error (eq. 1.32, see `docs/integrators.md`). Its ANSYS table (3.4) is for a different "
+            "(unknown) blade length, so its frequencies are not compared.",
+            "## Exudyn",
+            "The same structure in Exudyn (geometrically exact beams for the shaft and the blades, "
+            f"{CROSSCHECK_BLADE_ELEMENTS} elements per blade on both sides, the hub frame tilting "
+            "with the shaft, spin prescribed relative to it; generalized-α ρ∞ = 0.9, step 5e-4 s, "
+            "0.5 s), its response turned into multi-blade coordinates and identified by DMD, "
+            "against the FE's Coleman eigenvalues (rad/s; error relative to max(ω, Ω)):",
+            table(
+                ["Ω (rad/s)", "FE Coleman Im γ", "Exudyn Im γ", "error", "Exudyn Re γ (1/s)"],
+                _crosscheck_rows(result.crosscheck),
+            ),
+            "Exudyn "
+            + (result.crosscheck[0]["exudyn_version"] if result.crosscheck else "")
+            + "; convergence of both beams with the mesh in `docs/crosscheck.md`.",
+            "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
+        ]
+    )
 
 
 def main(out="out/rotating-shaft"):
     import studies.rotating_shaft as module
+
     return run(module, out)

@@ -14,32 +14,45 @@ from fem import system
 from studies.common import pyplot, run, save, table
 from whirlmb.model import parse_model
 
-MASS, RADIUS, SPEED = 94.9, 3.2668, 31.42     # the Hammond blade as a point mass (kg, m, rad/s)
+MASS, RADIUS, SPEED = 94.9, 3.2668, 31.42  # the Hammond blade as a point mass (kg, m, rad/s)
 
 
 def unbalanced_rotor():
-    return parse_model({
-        "model": {"name": "unbalance"}, "nodes": {"hub": [0.0, 0.0, 0.0]},
-        "masses": [{"node": "hub", "m": [8026.6, 3283.6, 0.0]}],
-        "springs": [{"node": "hub", "k": [1240481.08, 1240481.08, 0, 0, 0, 0]}],
-        "supports": [{"node": "hub", "fix": ["z", "rx", "ry", "rz"]}],
-        "rotors": [{"name": "single", "hub": "hub", "axis": [0.0, 0.0, 1.0], "blades": 1,
-                    "coupling": "partial", "speed": SPEED,
+    return parse_model(
+        {
+            "model": {"name": "unbalance"},
+            "nodes": {"hub": [0.0, 0.0, 0.0]},
+            "masses": [{"node": "hub", "m": [8026.6, 3283.6, 0.0]}],
+            "springs": [{"node": "hub", "k": [1240481.08, 1240481.08, 0, 0, 0, 0]}],
+            "supports": [{"node": "hub", "fix": ["z", "rx", "ry", "rz"]}],
+            "rotors": [
+                {
+                    "name": "single",
+                    "hub": "hub",
+                    "axis": [0.0, 0.0, 1.0],
+                    "blades": 1,
+                    "coupling": "partial",
+                    "speed": SPEED,
                     "nodes": {"root": [0.0, 0.0, 0.0], "mass": [RADIUS, 0.0, 0.0]},
                     "rigid": [{"from": "root", "to": "mass"}],
-                    "masses": [{"node": "mass", "m": MASS}], "roots": [{"node": "root"}]}]},
-        "unbalance")
+                    "masses": [{"node": "mass", "m": MASS}],
+                    "roots": [{"node": "root"}],
+                }
+            ],
+        },
+        "unbalance",
+    )
 
 
 @dataclass(frozen=True)
 class UnbalanceResult:
     time: np.ndarray
-    force: np.ndarray            # (2, nt): hub x, y forcing (N)
+    force: np.ndarray  # (2, nt): hub x, y forcing (N)
 
     @property
     def analytic(self) -> np.ndarray:
         phase = SPEED * self.time
-        return MASS * RADIUS * SPEED ** 2 * np.array([np.cos(phase), np.sin(phase)])
+        return MASS * RADIUS * SPEED**2 * np.array([np.cos(phase), np.sin(phase)])
 
 
 def compute() -> UnbalanceResult:
@@ -55,21 +68,33 @@ def figures(result: UnbalanceResult, out):
     for i, name in enumerate("xy"):
         ax.plot(result.time, result.analytic[i] / 1e3, "k-", lw=0.8)
         ax.plot(result.time[::6], result.force[i, ::6] / 1e3, "o", ms=4, label=f"whirlmb F_{name}")
-    ax.set(xlabel="time (s)", ylabel="hub force (kN)", title="Unbalance force (lines: m e Ω² cos, sin)")
+    ax.set(
+        xlabel="time (s)", ylabel="hub force (kN)", title="Unbalance force (lines: m e Ω² cos, sin)"
+    )
     ax.legend()
     ax.grid(True, alpha=0.3)
     return {"force": save(figure, out / "unbalance-force.png")}
 
 
 def report(result: UnbalanceResult, figures) -> str:
-    error = np.max(np.abs(result.force - result.analytic)) / (MASS * RADIUS * SPEED ** 2)
-    return "\n\n".join([
-        "# Unbalance force (thesis §3.4.3)",
-        f"One blade: a {MASS} kg point mass at {RADIUS} m, {SPEED} rad/s, on the Hammond hub.",
-        table(["quantity", "value"], [("amplitude m e Ω² (N)", f"{MASS * RADIUS * SPEED ** 2:.1f}"),
-                                       ("max deviation / amplitude", f"{error:.1e}")]),
-        f"![force]({figures['force']})",
-    ]) + "\n"
+    error = np.max(np.abs(result.force - result.analytic)) / (MASS * RADIUS * SPEED**2)
+    return (
+        "\n\n".join(
+            [
+                "# Unbalance force (thesis §3.4.3)",
+                f"One blade: a {MASS} kg point mass at {RADIUS} m, {SPEED} rad/s, on the Hammond hub.",
+                table(
+                    ["quantity", "value"],
+                    [
+                        ("amplitude m e Ω² (N)", f"{MASS * RADIUS * SPEED**2:.1f}"),
+                        ("max deviation / amplitude", f"{error:.1e}"),
+                    ],
+                ),
+                f"![force]({figures['force']})",
+            ]
+        )
+        + "\n"
+    )
 
 
 def main(out="out/unbalance"):

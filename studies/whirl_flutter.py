@@ -16,8 +16,6 @@
 
 from __future__ import annotations
 
-import fem  # noqa: F401  (first: one BLAS thread)
-
 import math
 import time
 from dataclasses import dataclass, field
@@ -26,35 +24,53 @@ from types import SimpleNamespace
 import numpy as np
 from scipy.optimize import brentq
 
+import fem  # noqa: F401  (first: one BLAS thread)
 from fem import modal, system
 from studies import MODELS
 from studies.common import pyplot, run, save, table
 from whirlmb.aero import aero_terms
 from whirlmb.aero.propeller import BladeGeometry, propeller_matrices, windmilling_advance_ratio
-from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, WHIRL_NAMES,
-                                RigidPropeller, flutter_speed, match_poles,
-                                plot_stability_map, required_damping, rigid_map,
-                                rigid_propeller_model, stability_map)
-from whirlmb.flutter.rotor import (TransformedSystem, add_stationary, run_flutter_map,
-                                   tilt_whirl, transformed_system)
+from whirlmb.aero.whirl import (
+    REED_BLAND,
+    REED_BLAND_DERIVATIVES,
+    WHIRL_NAMES,
+    RigidPropeller,
+    flutter_speed,
+    match_poles,
+    plot_stability_map,
+    required_damping,
+    rigid_map,
+    rigid_propeller_model,
+    stability_map,
+)
+from whirlmb.flutter.rotor import (
+    TransformedSystem,
+    add_stationary,
+    run_flutter_map,
+    tilt_whirl,
+    transformed_system,
+)
 from whirlmb.model import load_model
 from whirlmb.stability.floquet import floquet
 
-FREQUENCY = 2 * math.pi * 4.0            # rad/s, Reed case: wind-off pitch/yaw frequency
-RATIOS = np.geomspace(0.25, 4.0, 9)      # k_ψ/k_θ
-DAMPING = (0.0, 0.005, 0.01, 0.02)       # viscous damping ratios ζ
-VELOCITY_MAX = 2000.0                    # m/s, scan limit for the flutter search
-PHYSICAL_BAND = 3000.0                   # rad/s: above it only 1e9 penalty-spring modes
-LOW_BAND = 300.0                         # rad/s: whirl and first wing modes (strips map)
-NEUTRAL_BAND = 1e-4                      # 1/s: the wing–propeller maps' neutral band
+FREQUENCY = 2 * math.pi * 4.0  # rad/s, Reed case: wind-off pitch/yaw frequency
+RATIOS = np.geomspace(0.25, 4.0, 9)  # k_ψ/k_θ
+DAMPING = (0.0, 0.005, 0.01, 0.02)  # viscous damping ratios ζ
+VELOCITY_MAX = 2000.0  # m/s, scan limit for the flutter search
+PHYSICAL_BAND = 3000.0  # rad/s: above it only 1e9 penalty-spring modes
+LOW_BAND = 300.0  # rad/s: whirl and first wing modes (strips map)
+NEUTRAL_BAND = 1e-4  # 1/s: the wing–propeller maps' neutral band
 #   (StabilityMap.tolerance, absolute): growth below it is not an onset. The undamped blade
 #   modes sit at |Re| ~ 1e-7 1/s (round-off) and the mount is damped with ζ = 5e-5 only.
 
 
 def reed(angle=34, ratio=1.0, zeta=0.0, aero=None) -> RigidPropeller:
-    k = REED_BLAND["pitch_inertia"] * FREQUENCY ** 2
-    return RigidPropeller(**REED_BLAND, stiffness=(k / math.sqrt(ratio), k * math.sqrt(ratio)),
-                          aero=aero or REED_BLAND_DERIVATIVES[angle]).with_damping_ratio(zeta)
+    k = REED_BLAND["pitch_inertia"] * FREQUENCY**2
+    return RigidPropeller(
+        **REED_BLAND,
+        stiffness=(k / math.sqrt(ratio), k * math.sqrt(ratio)),
+        aero=aero or REED_BLAND_DERIVATIVES[angle],
+    ).with_damping_ratio(zeta)
 
 
 def advance_ratio(angle) -> float:
@@ -70,20 +86,20 @@ def reed_blade(angle=34, blades=4) -> BladeGeometry:
 
 @dataclass(frozen=True)
 class WhirlFlutterResult:
-    boundary: dict            # (angle, ζ) → flutter airspeed per RATIOS (m/s)
-    whirl: dict               # (angle, ζ) → whirl direction per ratio
-    needed: dict              # (angle, V) → required ζ per RATIOS
-    fe_check: dict            # (angle, ζ, ratio) → max |Δλ|/|λ| FE twin vs equations
-    floquet_check: tuple      # (V, Ω, Floquet max growth, LTI max growth)
-    reed_map: object          # StabilityMap, geometry derivatives
-    wing_maps: dict           # "propeller" / "strips+propeller" → StabilityMap
+    boundary: dict  # (angle, ζ) → flutter airspeed per RATIOS (m/s)
+    whirl: dict  # (angle, ζ) → whirl direction per ratio
+    needed: dict  # (angle, V) → required ζ per RATIOS
+    fe_check: dict  # (angle, ζ, ratio) → max |Δλ|/|λ| FE twin vs equations
+    floquet_check: tuple  # (V, Ω, Floquet max growth, LTI max growth)
+    reed_map: object  # StabilityMap, geometry derivatives
+    wing_maps: dict  # "propeller" / "strips+propeller" → StabilityMap
     coleman_periodicity: float
     fast_route_error: float
     penalty_growth: float
-    excluded: tuple           # (Ω, [(V, growth, frequency)]) of strips+propeller above LOW_BAND
-    wing_flutter: dict        # (map name, Ω) → (flutter airspeed, frequency, whirl) or None
-    geometry_check: tuple     # windmilling V_f (m/s) at 34°, ζ = 0.01: strip theory, Fig. 5 table
-    theodorsen_map: object = None   # whirlmb.flutter.rotor.FlutterMap (p-k, Theodorsen strips)
+    excluded: tuple  # (Ω, [(V, growth, frequency)]) of strips+propeller above LOW_BAND
+    wing_flutter: dict  # (map name, Ω) → (flutter airspeed, frequency, whirl) or None
+    geometry_check: tuple  # windmilling V_f (m/s) at 34°, ζ = 0.01: strip theory, Fig. 5 table
+    theodorsen_map: object = None  # whirlmb.flutter.rotor.FlutterMap (p-k, Theodorsen strips)
     seconds: dict = field(default_factory=dict)
 
 
@@ -93,7 +109,9 @@ def reed_boundaries(angles=(34, 58), ratios=RATIOS, damping=DAMPING):
     for angle in angles:
         J = advance_ratio(angle)
         for zeta in damping:
-            points = [flutter_speed(reed(angle, r, zeta), J, VELOCITY_MAX, points=100) for r in ratios]
+            points = [
+                flutter_speed(reed(angle, r, zeta), J, VELOCITY_MAX, points=100) for r in ratios
+            ]
             boundary[(angle, zeta)] = np.array([p.velocity if p else np.nan for p in points])
             whirl[(angle, zeta)] = np.array([p.whirl if p else 0 for p in points])
     return boundary, whirl
@@ -101,8 +119,12 @@ def reed_boundaries(angles=(34, 58), ratios=RATIOS, damping=DAMPING):
 
 def reed_needed_damping(angle=34, velocities=(120.0, 200.0), ratios=RATIOS):
     J = advance_ratio(angle)
-    return {(angle, v): np.array([required_damping(reed(angle, r), v, v / (J * REED_BLAND["radius"]))
-                                  for r in ratios]) for v in velocities}
+    return {
+        (angle, v): np.array(
+            [required_damping(reed(angle, r), v, v / (J * REED_BLAND["radius"])) for r in ratios]
+        )
+        for v in velocities
+    }
 
 
 def fe_twin_error(propeller: RigidPropeller, velocity: float, speed: float) -> float:
@@ -119,8 +141,9 @@ def fe_checks(boundary, ratios=RATIOS):
         J = advance_ratio(angle)
         for r, v in zip(ratios[::4], speeds[::4]):
             if np.isfinite(v):
-                out[(angle, zeta, float(r))] = fe_twin_error(reed(angle, r, zeta), v,
-                                                             v / (J * REED_BLAND["radius"]))
+                out[(angle, zeta, float(r))] = fe_twin_error(
+                    reed(angle, r, zeta), v, v / (J * REED_BLAND["radius"])
+                )
     return out
 
 
@@ -141,8 +164,9 @@ def critical(model, route: TransformedSystem, added, band_limit=PHYSICAL_BAND):
     """(growth 1/s, frequency rad/s, nacelle whirl +1/−1/0) of the least stable pole below
     ``band_limit`` rad/s of the Coleman system ``route`` (one rotor speed) with the constant
     stationary terms ``added`` (e.g. ``aero_terms``) added in the transformed coordinates."""
-    return _critical(model, route, add_stationary(route.matrices, route.stationary, added),
-                     band_limit)
+    return _critical(
+        model, route, add_stationary(route.matrices, route.stationary, added), band_limit
+    )
 
 
 def _critical(model, route: TransformedSystem, matrices, band_limit=PHYSICAL_BAND):
@@ -151,8 +175,13 @@ def _critical(model, route: TransformedSystem, matrices, band_limit=PHYSICAL_BAN
     poles = modal.poles(*matrices)
     band = (poles.values.imag > 0) & (poles.values.imag < band_limit)
     i = np.flatnonzero(band)[int(np.argmax(poles.values.real[band]))]
-    whirl = tilt_whirl(model, route.stationary @ poles.shapes[:, [i]], route.periodic.speed,
-                       poles.values[[i]], node="pivot")[0]
+    whirl = tilt_whirl(
+        model,
+        route.stationary @ poles.shapes[:, [i]],
+        route.periodic.speed,
+        poles.values[[i]],
+        node="pivot",
+    )[0]
     return float(poles.values.real[i]), float(poles.values.imag[i]), int(whirl)
 
 
@@ -181,7 +210,7 @@ def refine_flutter(route, model, terms, band, grid_map, row, xtol=1e-3):
     if not j.size:
         return None
     speed = route.periodic.speed
-    crit = lambda v: critical(model, route, terms(model, v, speed), band)       # noqa: E731
+    crit = lambda v: critical(model, route, terms(model, v, speed), band)  # noqa: E731
     v0, v1 = grid_map.velocities[j[0]], grid_map.velocities[j[0] + 1]
     velocity = brentq(lambda v: crit(v)[0] - grid_map.tolerance, v0, v1, xtol=xtol)
     _, frequency, whirl = crit(velocity + 10 * xtol)
@@ -191,18 +220,31 @@ def refine_flutter(route, model, terms, band, grid_map, row, xtol=1e-3):
 def wing_maps(velocities, speeds):
     model = wing_model()
     routes = {s: transformed_system(model, s) for s in speeds}
-    terms = {"propeller": (propeller_matrices, PHYSICAL_BAND),
-             "strips+propeller": (aero_terms, LOW_BAND)}
-    maps = {name: stability_map(lambda v, s, f=f, b=b: critical(model, routes[s], f(model, v, s), b),
-                                velocities, speeds, model.aero.propellers[0].radius, "coleman-lti",
-                                NEUTRAL_BAND)
-            for name, (f, b) in terms.items()}
-    refined = {(name, float(s)): refine_flutter(routes[s], model, f, b, maps[name], i)
-               for name, (f, b) in terms.items() for i, s in enumerate(speeds)}
+    terms = {
+        "propeller": (propeller_matrices, PHYSICAL_BAND),
+        "strips+propeller": (aero_terms, LOW_BAND),
+    }
+    maps = {
+        name: stability_map(
+            lambda v, s, f=f, b=b: critical(model, routes[s], f(model, v, s), b),
+            velocities,
+            speeds,
+            model.aero.propellers[0].radius,
+            "coleman-lti",
+            NEUTRAL_BAND,
+        )
+        for name, (f, b) in terms.items()
+    }
+    refined = {
+        (name, float(s)): refine_flutter(routes[s], model, f, b, maps[name], i)
+        for name, (f, b) in terms.items()
+        for i, s in enumerate(speeds)
+    }
     route = routes[speeds[len(speeds) // 2]]
     speed = route.periodic.speed
-    excluded = [(float(v), *excluded_mode(route, aero_terms(model, v, speed)))
-                for v in velocities if v > 0]
+    excluded = [
+        (float(v), *excluded_mode(route, aero_terms(model, v, speed))) for v in velocities if v > 0
+    ]
     v_check = velocities[len(velocities) // 2]
     fast = critical(model, route, aero_terms(model, v_check, speed))
     full = full_route_critical(model, v_check, speed, aero_terms)
@@ -210,8 +252,14 @@ def wing_maps(velocities, speeds):
     exps = route.coleman.exponents
     high = np.abs(exps.imag) >= PHYSICAL_BAND
     penalty = float(np.max(np.abs(exps.real[high]) / np.abs(exps[high]), initial=0.0))
-    return (maps, periodicity, float(abs(fast[0] - full[0]) / max(abs(full[0]), 1e-12)), penalty,
-            (speed, excluded), refined)
+    return (
+        maps,
+        periodicity,
+        float(abs(fast[0] - full[0]) / max(abs(full[0]), 1e-12)),
+        penalty,
+        (speed, excluded),
+        refined,
+    )
 
 
 def compute(quick: bool = False) -> WhirlFlutterResult:
@@ -224,24 +272,46 @@ def compute(quick: bool = False) -> WhirlFlutterResult:
     fq = floquet_check()
     blade = reed_blade(34)
     reed_geometry = reed(aero=blade, zeta=0.01)
-    reed_map = rigid_map(reed_geometry, np.linspace(5.0, 300.0, 15 if quick else 40),
-                         np.linspace(20.0, 300.0, 8 if quick else 29))
+    reed_map = rigid_map(
+        reed_geometry,
+        np.linspace(5.0, 300.0, 15 if quick else 40),
+        np.linspace(20.0, 300.0, 8 if quick else 29),
+    )
     J = advance_ratio(34)
-    geometry_check = (flutter_speed(reed_geometry, J, 600.0).velocity,
-                      flutter_speed(reed(zeta=0.01), J, 600.0).velocity)
+    geometry_check = (
+        flutter_speed(reed_geometry, J, 600.0).velocity,
+        flutter_speed(reed(zeta=0.01), J, 600.0).velocity,
+    )
     clock["rigid propeller"] = time.perf_counter() - start
     velocities = np.linspace(0.0, 200.0, 5 if quick else 11)
     speeds = np.array([500.0]) if quick else np.array([400.0, 500.0, 600.0])
     maps, periodicity, fast_error, penalty, excluded, refined = wing_maps(velocities, speeds)
     clock["wing-propeller"] = time.perf_counter() - start - clock["rigid propeller"]
-    pk_map = run_flutter_map(wing_model(),
-                             np.linspace(5.0, 150.0, 8 if quick else 30),
-                             np.array([500.0]) if quick else np.linspace(400.0, 600.0, 9))
-    clock["wing-propeller p-k"] = (time.perf_counter() - start - clock["rigid propeller"]
-                                   - clock["wing-propeller"])
-    return WhirlFlutterResult(boundary, whirl, needed, fe, fq, reed_map, maps, periodicity,
-                              fast_error, penalty, excluded, refined, geometry_check, pk_map,
-                              clock)
+    pk_map = run_flutter_map(
+        wing_model(),
+        np.linspace(5.0, 150.0, 8 if quick else 30),
+        np.array([500.0]) if quick else np.linspace(400.0, 600.0, 9),
+    )
+    clock["wing-propeller p-k"] = (
+        time.perf_counter() - start - clock["rigid propeller"] - clock["wing-propeller"]
+    )
+    return WhirlFlutterResult(
+        boundary,
+        whirl,
+        needed,
+        fe,
+        fq,
+        reed_map,
+        maps,
+        periodicity,
+        fast_error,
+        penalty,
+        excluded,
+        refined,
+        geometry_check,
+        pk_map,
+        clock,
+    )
 
 
 # --- figures ------------------------------------------------------------------------------
@@ -256,10 +326,14 @@ def figures(result: WhirlFlutterResult, out) -> dict:
             ax.semilogx(ratios, v, "o-", ms=3, label=f"ζ = {zeta:g}")
         top = np.nanmax(list(curves.values())) * 1.1
         lowest = curves[min(curves)]
-        ax.fill_between(ratios, lowest, top, color="tab:red", alpha=0.12,
-                        label="unstable for ζ = 0 (above)")
-        ax.set(xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)", ylabel="flutter airspeed V_f (m/s)",
-               title=f"Reed & Bland rigid propeller, β₀.₇₅ = {angle}°, windmilling")
+        ax.fill_between(
+            ratios, lowest, top, color="tab:red", alpha=0.12, label="unstable for ζ = 0 (above)"
+        )
+        ax.set(
+            xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)",
+            ylabel="flutter airspeed V_f (m/s)",
+            title=f"Reed & Bland rigid propeller, β₀.₇₅ = {angle}°, windmilling",
+        )
         ax.set_ylim(0, top)
         _ratio_ticks(ax, ratios)
         ax.legend(fontsize=8)
@@ -267,37 +341,50 @@ def figures(result: WhirlFlutterResult, out) -> dict:
     names["boundary"] = save(figure, out / "whirl-boundary.png")
 
     figure, ax = plt.subplots(figsize=(6.5, 4.5))
-    for (angle, v), zeta in result.needed.items():
+    for (_, v), zeta in result.needed.items():
         ax.semilogx(ratios, zeta, "o-", ms=3, label=f"V = {v:g} m/s")
         ax.fill_between(ratios, 0, zeta, alpha=0.1)
     _ratio_ticks(ax, ratios)
-    ax.set(xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)",
-           ylabel="damping ratio ζ needed for stability",
-           title="Equal stiffness needs the most damping (shaded: unstable)")
+    ax.set(
+        xlabel="stiffness ratio k_ψ/k_θ (sqrt(k_θ k_ψ) fixed)",
+        ylabel="damping ratio ζ needed for stability",
+        title="Equal stiffness needs the most damping (shaded: unstable)",
+    )
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     names["damping"] = save(figure, out / "whirl-required-damping.png")
 
     J = advance_ratio(34)
-    path = plot_stability_map(result.reed_map, out / "whirl-reed-map.png",
-                              "Reed propeller, strip-theory derivatives, ζ = 0.01 (LTI)", (J,))
+    path = plot_stability_map(
+        result.reed_map,
+        out / "whirl-reed-map.png",
+        "Reed propeller, strip-theory derivatives, ζ = 0.01 (LTI)",
+        (J,),
+    )
     names["reed_map"] = path.name
     for key, m in result.wing_maps.items():
         slug = key.replace("+", "-")
         onsets = [(p[0], s) for (k, s), p in result.wing_flutter.items() if k == key and p]
-        path = plot_stability_map(m, out / f"whirl-wing-{slug}.png",
-                                  f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)",
-                                  points=onsets)
+        path = plot_stability_map(
+            m,
+            out / f"whirl-wing-{slug}.png",
+            f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)",
+            points=onsets,
+        )
         names[key] = path.name
     if result.theodorsen_map is not None:
-        names["theodorsen_map"] = save(result.theodorsen_map.plot(
-            title="wing–propeller, Theodorsen strips + propeller (p-k on the Coleman system)"),
-            out / "whirl-wing-theodorsen-pk.png")
+        names["theodorsen_map"] = save(
+            result.theodorsen_map.plot(
+                title="wing–propeller, Theodorsen strips + propeller (p-k on the Coleman system)"
+            ),
+            out / "whirl-wing-theodorsen-pk.png",
+        )
     return names
 
 
 def _ratio_ticks(ax, ratios):
     from matplotlib.ticker import NullFormatter
+
     ax.set_xticks(ratios[::2], [f"{r:.2g}" for r in ratios[::2]])
     ax.xaxis.set_minor_formatter(NullFormatter())
 
@@ -308,9 +395,15 @@ def _fmt(v):
 
 def report(result: WhirlFlutterResult, figures) -> str:
     ratios = RATIOS if len(next(iter(result.boundary.values()))) == len(RATIOS) else RATIOS[::2]
-    rows = [(f"{a}°", f"{z:g}", *(_fmt(v) for v in vs),
-             "backward" if np.all(result.whirl[(a, z)][np.isfinite(vs)] == -1) else "mixed")
-            for (a, z), vs in result.boundary.items()]
+    rows = [
+        (
+            f"{a}°",
+            f"{z:g}",
+            *(_fmt(v) for v in vs),
+            "backward" if np.all(result.whirl[(a, z)][np.isfinite(vs)] == -1) else "mixed",
+        )
+        for (a, z), vs in result.boundary.items()
+    ]
     need = [(f"{v:g}", *(f"{z:.4f}" for z in zs)) for (_, v), zs in result.needed.items()]
     fe_max = max(result.fe_check.values())
     V, W, g_f, g_l = result.floquet_check
@@ -319,77 +412,105 @@ def report(result: WhirlFlutterResult, figures) -> str:
         for s, row in zip(m.speeds, m.growth):
             j = int(np.argmax(row))
             point = result.wing_flutter[(key, float(s))]
-            onset = ("—", "—", "—") if point is None else (
-                f"{point[0]:.1f}", f"{point[1]:.1f}", WHIRL_NAMES[point[2]])
+            onset = (
+                ("—", "—", "—")
+                if point is None
+                else (f"{point[0]:.1f}", f"{point[1]:.1f}", WHIRL_NAMES[point[2]])
+            )
             wing_rows.append((key, f"{s:g}", *onset, f"{row[j]:.3f} at {m.velocities[j]:g} m/s"))
-    return "\n\n".join([
-        "# Propeller whirl flutter",
-        "Computed in " + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items()) + ".",
-        "## 1. Reed & Bland's rigid propeller (NASA TN D-659)",
-        "I_x = 175, I_y = 1375 slug ft², R = 6.75 ft, a/R = 0.3778, Fig. 5 derivatives "
-        "(moments on ρV²πR³, see docs/aerodynamics.md), windmilling Ω = V/(J R) with "
-        "J = 0.75 tan β₀.₇₅, sea-level air, wind-off pitch/yaw frequency 4 Hz at "
-        "sqrt(k_θ k_ψ). Flutter airspeed (m/s) per stiffness ratio k_ψ/k_θ:",
-        table(["β₀.₇₅", "ζ", *(f"{r:.2f}" for r in ratios), "whirl"], rows),
-        "More structural damping raises the flutter speed at every ratio; the instability is "
-        "backward whirl throughout. Damping ratio needed for stability at 34°:",
-        table(["V (m/s)", *(f"{r:.2f}" for r in ratios)], need),
-        "The need peaks at k_ψ/k_θ = 1 (Reed's finding: equal stiffness is the worst case).",
-        f"![boundary]({figures['boundary']})", f"![damping]({figures['damping']})",
-        f"FE twin (pivot node, rigid link, 4 point masses giving I_x, full coupling, the "
-        f"derivative table at the hub through `propeller_matrices`): eigenvalues equal the "
-        f"equations' to {fe_max:.1e} (relative) at {len(result.fe_check)} flutter points. "
-        f"Floquet on the FE system at V = {V:g} m/s, Ω = {W:.1f} rad/s: max growth "
-        f"{g_f:.6f} 1/s vs LTI {g_l:.6f} 1/s.",
-        "V–Ω map with derivatives from Reed's blade geometry (strip theory, 4 blades assumed, "
-        "so they vary with V/(ΩR)); dashed: the windmilling line of the 34° table. On that "
-        f"line the strip-theory derivatives give V_f = {result.geometry_check[0]:.1f} m/s against "
-        f"{result.geometry_check[1]:.1f} m/s with the Fig. 5 table (ζ = 0.01).",
-        f"![reed map]({figures['reed_map']})",
-        "## 2. Wing–propeller model (`studies/models/wing-propeller.toml`)",
-        "Clamped 5.7 m wing, gimbal-mounted 3-blade propeller (flexible blades), full coupling; "
-        "propeller derivatives from its blade geometry (R 0.76 m, chord 0.08 m, β₀.₇₅ 0.6 rad), "
-        "wing strips quasi-steady (`whirlmb.aero.aero_terms`). LTI in Coleman coordinates: "
-        f"residual periodicity {result.coleman_periodicity:.1e}, i.e. exact — the eigenvalues "
-        "are the Floquet exponents. The aerodynamic terms are added in the transformed "
-        f"coordinates; the full route (periodic_system with `added`, then Coleman) agrees to "
-        f"{result.fast_route_error:.1e} relative at one point. Modes above {PHYSICAL_BAND:g} rad/s "
-        f"are the 1e9 penalty springs of the gimbal (|Re|/|λ| ≤ {result.penalty_growth:.1e}, "
-        f"round-off) and are left out; 'unstable' means growth > {NEUTRAL_BAND:g} 1/s. Direct Floquet was tried at 100 m/s, 500 rad/s: Magnus "
-        "with 60 and 120 steps per sector gives 1973 and 10.6 1/s (not converged, ≈ 90–150 s "
-        "each) because of those stiff modes; it is not used.",
-        "Onset of instability per rotor speed (brentq on the growth, 1e-3 m/s), the frequency "
-        "and nacelle whirl direction of the mode that goes unstable there, and the largest "
-        "growth on the grid:",
-        table(["aerodynamics", "Ω (rad/s)", "onset V (m/s)", "frequency (rad/s)",
-               "nacelle whirl", "max growth (1/s)"], wing_rows),
-        "Propeller aerodynamics alone: backward whirl of the nacelle from a low airspeed that "
-        "falls as the rotor speeds up (more gyroscopic coupling, lower advance ratio); the mount "
-        "has only ζ = 5e-5. With the wing strips the whirl is stabilised (wing aerodynamic "
-        "damping, as Bennett & Bland and Koch found) and the first instability below "
-        f"{LOW_BAND:g} rad/s is a forward-whirling wing mode near 100 rad/s at about the same "
-        "airspeed for every rotor speed: wing bending–torsion flutter of the quasi-steady strips.",
-        *(f"![{k}]({v})" for k, v in figures.items() if k in result.wing_maps),
-        _excluded_text(result),
-        *_theodorsen_text(result, figures),
-    ])
+    return "\n\n".join(
+        [
+            "# Propeller whirl flutter",
+            "Computed in " + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items()) + ".",
+            "## 1. Reed & Bland's rigid propeller (NASA TN D-659)",
+            "I_x = 175, I_y = 1375 slug ft², R = 6.75 ft, a/R = 0.3778, Fig. 5 derivatives "
+            "(moments on ρV²πR³, see docs/aerodynamics.md), windmilling Ω = V/(J R) with "
+            "J = 0.75 tan β₀.₇₅, sea-level air, wind-off pitch/yaw frequency 4 Hz at "
+            "sqrt(k_θ k_ψ). Flutter airspeed (m/s) per stiffness ratio k_ψ/k_θ:",
+            table(["β₀.₇₅", "ζ", *(f"{r:.2f}" for r in ratios), "whirl"], rows),
+            "More structural damping raises the flutter speed at every ratio; the instability is "
+            "backward whirl throughout. Damping ratio needed for stability at 34°:",
+            table(["V (m/s)", *(f"{r:.2f}" for r in ratios)], need),
+            "The need peaks at k_ψ/k_θ = 1 (Reed's finding: equal stiffness is the worst case).",
+            f"![boundary]({figures['boundary']})",
+            f"![damping]({figures['damping']})",
+            f"FE twin (pivot node, rigid link, 4 point masses giving I_x, full coupling, the "
+            f"derivative table at the hub through `propeller_matrices`): eigenvalues equal the "
+            f"equations' to {fe_max:.1e} (relative) at {len(result.fe_check)} flutter points. "
+            f"Floquet on the FE system at V = {V:g} m/s, Ω = {W:.1f} rad/s: max growth "
+            f"{g_f:.6f} 1/s vs LTI {g_l:.6f} 1/s.",
+            "V–Ω map with derivatives from Reed's blade geometry (strip theory, 4 blades assumed, "
+            "so they vary with V/(ΩR)); dashed: the windmilling line of the 34° table. On that "
+            f"line the strip-theory derivatives give V_f = {result.geometry_check[0]:.1f} m/s against "
+            f"{result.geometry_check[1]:.1f} m/s with the Fig. 5 table (ζ = 0.01).",
+            f"![reed map]({figures['reed_map']})",
+            "## 2. Wing–propeller model (`studies/models/wing-propeller.toml`)",
+            "Clamped 5.7 m wing, gimbal-mounted 3-blade propeller (flexible blades), full coupling; "
+            "propeller derivatives from its blade geometry (R 0.76 m, chord 0.08 m, β₀.₇₅ 0.6 rad), "
+            "wing strips quasi-steady (`whirlmb.aero.aero_terms`). LTI in Coleman coordinates: "
+            f"residual periodicity {result.coleman_periodicity:.1e}, i.e. exact — the eigenvalues "
+            "are the Floquet exponents. The aerodynamic terms are added in the transformed "
+            f"coordinates; the full route (periodic_system with `added`, then Coleman) agrees to "
+            f"{result.fast_route_error:.1e} relative at one point. Modes above {PHYSICAL_BAND:g} rad/s "
+            f"are the 1e9 penalty springs of the gimbal (|Re|/|λ| ≤ {result.penalty_growth:.1e}, "
+            f"round-off) and are left out; 'unstable' means growth > {NEUTRAL_BAND:g} 1/s. Direct Floquet was tried at 100 m/s, 500 rad/s: Magnus "
+            "with 60 and 120 steps per sector gives 1973 and 10.6 1/s (not converged, ≈ 90–150 s "
+            "each) because of those stiff modes; it is not used.",
+            "Onset of instability per rotor speed (brentq on the growth, 1e-3 m/s), the frequency "
+            "and nacelle whirl direction of the mode that goes unstable there, and the largest "
+            "growth on the grid:",
+            table(
+                [
+                    "aerodynamics",
+                    "Ω (rad/s)",
+                    "onset V (m/s)",
+                    "frequency (rad/s)",
+                    "nacelle whirl",
+                    "max growth (1/s)",
+                ],
+                wing_rows,
+            ),
+            "Propeller aerodynamics alone: backward whirl of the nacelle from a low airspeed that "
+            "falls as the rotor speeds up (more gyroscopic coupling, lower advance ratio); the mount "
+            "has only ζ = 5e-5. With the wing strips the whirl is stabilised (wing aerodynamic "
+            "damping, as Bennett & Bland and Koch found) and the first instability below "
+            f"{LOW_BAND:g} rad/s is a forward-whirling wing mode near 100 rad/s at about the same "
+            "airspeed for every rotor speed: wing bending–torsion flutter of the quasi-steady strips.",
+            *(f"![{k}]({v})" for k, v in figures.items() if k in result.wing_maps),
+            _excluded_text(result),
+            *_theodorsen_text(result, figures),
+        ]
+    )
 
 
 def _theodorsen_text(result: WhirlFlutterResult, figures) -> list[str]:
     m = result.theodorsen_map
     if m is None:
         return []
-    rows = [(f"{s:g}", _fmt(v), "—" if not np.isfinite(f) else f"{f:.1f}",
-             f"{np.max(g):.3g} at {m.velocities[int(np.argmax(g))]:g} m/s")
-            for s, v, f, g in zip(m.speeds, m.flutter_speed, m.flutter_frequency, m.growth)]
+    rows = [
+        (
+            f"{s:g}",
+            _fmt(v),
+            "—" if not np.isfinite(f) else f"{f:.1f}",
+            f"{np.max(g):.3g} at {m.velocities[int(np.argmax(g))]:g} m/s",
+        )
+        for s, v, f, g in zip(m.speeds, m.flutter_speed, m.flutter_frequency, m.growth)
+    ]
     return [
         "## 3. Wing–propeller with unsteady (Theodorsen) strips: p-k on the Coleman system",
         "The quasi-steady strips above are not to be trusted on this wing (elastic axis at mid "
         "chord: no quasi-steady pitch damping). The p-k method with Theodorsen's C(k) on the "
         "exact Coleman system (`whirlmb.flutter.rotor.run_flutter_map`, "
         "`docs/aerodynamics.md`), propeller derivatives from its blade geometry:",
-        table(["Ω (rad/s)", "first instability V (m/s)", "its frequency (rad/s)",
-               "largest growth on the grid (1/s)"], rows),
+        table(
+            [
+                "Ω (rad/s)",
+                "first instability V (m/s)",
+                "its frequency (rad/s)",
+                "largest growth on the grid (1/s)",
+            ],
+            rows,
+        ),
         f"![p-k map]({figures['theodorsen_map']})",
         "No whirl flutter (oscillating, forward or backward) in 5–150 m/s. The first "
         "instability is a divergence (frequency 0) of the lowest, backward-whirling nacelle "
@@ -404,14 +525,19 @@ def _theodorsen_text(result: WhirlFlutterResult, figures) -> list[str]:
 def _excluded_text(result: WhirlFlutterResult) -> str:
     speed, rows = result.excluded
     chord = 1.025
-    cells = ", ".join(f"{g:.3g} 1/s at {f:.0f} rad/s (k = ωb/V = {f * chord / 2 / v:.1f}) for {v:g} m/s"
-                      for v, g, f in rows)
-    return ("The strips+propeller map counts modes below " f"{LOW_BAND:g} rad/s only (whirl, first "
-            "wing bending and torsion). Above that band the quasi-steady strips (C(k) = 1) "
-            f"destabilise a higher wing torsion mode already at low airspeed — at Ω = {speed:g} "
-            f"rad/s: {cells}. Those reduced frequencies are far outside the validity of "
-            "quasi-steady strips (k ≪ 1), so this is read as an artefact of that aerodynamic "
-            "model, not as flutter; an unsteady (Theodorsen, p-k) analysis is needed there.")
+    cells = ", ".join(
+        f"{g:.3g} 1/s at {f:.0f} rad/s (k = ωb/V = {f * chord / 2 / v:.1f}) for {v:g} m/s"
+        for v, g, f in rows
+    )
+    return (
+        "The strips+propeller map counts modes below "
+        f"{LOW_BAND:g} rad/s only (whirl, first "
+        "wing bending and torsion). Above that band the quasi-steady strips (C(k) = 1) "
+        f"destabilise a higher wing torsion mode already at low airspeed — at Ω = {speed:g} "
+        f"rad/s: {cells}. Those reduced frequencies are far outside the validity of "
+        "quasi-steady strips (k ≪ 1), so this is read as an artefact of that aerodynamic "
+        "model, not as flutter; an unsteady (Theodorsen, p-k) analysis is needed there."
+    )
 
 
 def main(out="out/whirl-flutter", quick=False):

@@ -35,23 +35,23 @@ from whirlmb.stability.coleman import coleman, floquet_residual
 from whirlmb.stability.floquet import floquet
 
 MODEL = MODELS / "wing-propeller.toml"
-SPEEDS = np.linspace(400.0, 600.0, 41)       # rad/s (the thesis had 6)
-STEPS = 100                                  # Newmark steps per period
+SPEEDS = np.linspace(400.0, 600.0, 41)  # rad/s (the thesis had 6)
+STEPS = 100  # Newmark steps per period
 CHECK_SPEEDS = (400.0, 600.0)
-MODES = 10                                   # tracked in the Campbell diagrams
-MOUNT_STIFFNESS = 70.0e3                     # N m/rad, pitch and yaw (Table 4.4)
-MOUNT_INERTIA = 36.65                        # kg m² about the pivot (Table 4.5: point masses)
-POLAR_INERTIA = 1.55                         # kg m², I_Q (Table 4.5)
+MODES = 10  # tracked in the Campbell diagrams
+MOUNT_STIFFNESS = 70.0e3  # N m/rad, pitch and yaw (Table 4.4)
+MOUNT_INERTIA = 36.65  # kg m² about the pivot (Table 4.5: point masses)
+POLAR_INERTIA = 1.55  # kg m², I_Q (Table 4.5)
 
 
 @dataclass
 class WingPropellerResult:
-    full: object                 # CampbellResult (Coleman, full coupling)
-    partial: object              # CampbellResult (Coleman, partial coupling)
-    stiff: object                # CampbellResult (Coleman, full coupling, stiff wing and blades)
-    floquet: object              # StabilityResult (Newmark, full coupling)
-    residuals: list              # (speed, steps, residual, residual at 2× steps)
-    model_inertia: tuple         # (diametral about the pivot, polar) of the model, kg m²
+    full: object  # CampbellResult (Coleman, full coupling)
+    partial: object  # CampbellResult (Coleman, partial coupling)
+    stiff: object  # CampbellResult (Coleman, full coupling, stiff wing and blades)
+    floquet: object  # StabilityResult (Newmark, full coupling)
+    residuals: list  # (speed, steps, residual, residual at 2× steps)
+    model_inertia: tuple  # (diametral about the pivot, polar) of the model, kg m²
     crosscheck: list
     seconds: dict = field(default_factory=dict)
 
@@ -76,7 +76,7 @@ def rigid_mount_whirl(speed, diametral=MOUNT_INERTIA, polar=POLAR_INERTIA, k=MOU
     """(backward, forward) whirl frequencies (rad/s) of a rigid rotor on a pivot:
     ``I_d ω² ∓ I_p Ω ω − k = 0``."""
     gyro = polar * np.asarray(speed, dtype=float)
-    root = np.sqrt(gyro ** 2 + 4.0 * diametral * k)
+    root = np.sqrt(gyro**2 + 4.0 * diametral * k)
     return (root - gyro) / (2.0 * diametral), (root + gyro) / (2.0 * diametral)
 
 
@@ -93,14 +93,15 @@ def model_inertia(model):
     radial beams (polar ``N μ R³/3``, diametral about the hub half of it for N ≥ 3)."""
     pivot = np.asarray(model.nodes["pivot"])
     rotor = model.rotors[0]
-    diametral = sum(max(m.mass) * np.sum((np.asarray(model.nodes[m.node]) - pivot) ** 2)
-                    for m in model.masses)
+    diametral = sum(
+        max(m.mass) * np.sum((np.asarray(model.nodes[m.node]) - pivot) ** 2) for m in model.masses
+    )
     blade_mass = polar = 0.0
     for beam in rotor.beams:
         mu = model.sections[beam.section].mass_per_length
         a, b = (np.linalg.norm(rotor.nodes[n]) for n in (beam.start, beam.end))
         blade_mass += rotor.blades * mu * abs(b - a)
-        polar += rotor.blades * mu * abs(b ** 3 - a ** 3) / 3.0
+        polar += rotor.blades * mu * abs(b**3 - a**3) / 3.0
     hub = np.asarray(model.nodes[rotor.hub])
     diametral += blade_mass * np.sum((hub - pivot) ** 2) + polar / 2.0
     return float(diametral), float(polar)
@@ -113,15 +114,31 @@ def residual_check(model, speeds=CHECK_SPEEDS, steps=STEPS):
         a = floquet(ps, integrator="newmark", steps=steps, check=False)
         b = floquet(ps, integrator="newmark", steps=2 * steps, check=False)
         transformed = coleman(ps)
-        rows.append((speed, steps, floquet_residual(ps, a, MODES, transformed),
-                     floquet_residual(ps, b, MODES, transformed)))
+        rows.append(
+            (
+                speed,
+                steps,
+                floquet_residual(ps, a, MODES, transformed),
+                floquet_residual(ps, b, MODES, transformed),
+            )
+        )
     return rows
 
 
-CROSSCHECK_OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman",
-                          max_frequency=3000.0, blade_dofs=(),
-                          stationary_nodes=("wing_tip", "wing_mid"), max_rank=24)
-CROSSCHECK_POINTS = ((400.0, None), (500.0, None), (500.0, 130.0))   # (Ω rad/s, V m/s; None: still air)
+CROSSCHECK_OPTIONS = dict(
+    step=0.25e-3,
+    revolutions=30,
+    reference="coleman",
+    max_frequency=3000.0,
+    blade_dofs=(),
+    stationary_nodes=("wing_tip", "wing_mid"),
+    max_rank=24,
+)
+CROSSCHECK_POINTS = (
+    (400.0, None),
+    (500.0, None),
+    (500.0, 130.0),
+)  # (Ω rad/s, V m/s; None: still air)
 
 
 def crosscheck(points=CROSSCHECK_POINTS):
@@ -129,9 +146,12 @@ def crosscheck(points=CROSSCHECK_POINTS):
     in the simulation and in the reference alike (the exact Coleman system): still air, and
     an unstable airspeed (``docs/crosscheck.md``, "Aerodynamic loads")."""
     from crosscheck import run_crosscheck
+
     model = load_model(MODEL)
-    return [run_crosscheck(model, speed, velocity=velocity, **CROSSCHECK_OPTIONS).to_dict()
-            for speed, velocity in points]
+    return [
+        run_crosscheck(model, speed, velocity=velocity, **CROSSCHECK_OPTIONS).to_dict()
+        for speed, velocity in points
+    ]
 
 
 def compute(speeds=SPEEDS, crosscheck_points=CROSSCHECK_POINTS, check_speeds=CHECK_SPEEDS):
@@ -151,34 +171,61 @@ def compute(speeds=SPEEDS, crosscheck_points=CROSSCHECK_POINTS, check_speeds=CHE
     start = time.perf_counter()
     checks = crosscheck(crosscheck_points)
     seconds["exudyn"] = time.perf_counter() - start
-    return WingPropellerResult(campbell_full, campbell_partial, campbell_stiff, sweep, residuals,
-                               model_inertia(full), checks, seconds)
+    return WingPropellerResult(
+        campbell_full,
+        campbell_partial,
+        campbell_stiff,
+        sweep,
+        residuals,
+        model_inertia(full),
+        checks,
+        seconds,
+    )
 
 
 def figures(result: WingPropellerResult, out):
     from whirlmb.plots import periodic_campbell_plot
+
     return {
-        "campbell": save(result.full.plot(
-            title="Wing–propeller, full coupling: Campbell diagram (Coleman)"),
-            out / "wing-propeller-campbell.png"),
-        "partial": save(result.partial.plot(
-            title="Wing–propeller, partial coupling (thesis): Campbell diagram (Coleman)"),
-            out / "wing-propeller-campbell-partial.png"),
-        "stability": save(result.floquet.plot(
-            title="Wing–propeller, full coupling: Floquet (Newmark), no aerodynamics"),
-            out / "wing-propeller-stability.png"),
-        "periodic": save(periodic_campbell_plot(
-            result.floquet, max_frequency_hz=60.0,
-            title="Wing–propeller: periodic Campbell diagram (Floquet)"),
-            out / "wing-propeller-periodic-campbell.png"),
+        "campbell": save(
+            result.full.plot(title="Wing–propeller, full coupling: Campbell diagram (Coleman)"),
+            out / "wing-propeller-campbell.png",
+        ),
+        "partial": save(
+            result.partial.plot(
+                title="Wing–propeller, partial coupling (thesis): Campbell diagram (Coleman)"
+            ),
+            out / "wing-propeller-campbell-partial.png",
+        ),
+        "stability": save(
+            result.floquet.plot(
+                title="Wing–propeller, full coupling: Floquet (Newmark), no aerodynamics"
+            ),
+            out / "wing-propeller-stability.png",
+        ),
+        "periodic": save(
+            periodic_campbell_plot(
+                result.floquet,
+                max_frequency_hz=60.0,
+                title="Wing–propeller: periodic Campbell diagram (Floquet)",
+            ),
+            out / "wing-propeller-periodic-campbell.png",
+        ),
     }
 
 
 def _crosscheck_rows(items):
-    return [(f"{item['speed']:g}", f"{item.get('velocity') or 0.0:g}",
-             f"{item['floquet_max_growth']:.3f}", f"{item['simulated_growth']:.3f}",
-             f"{item['uncertainty']:.2g}" if item.get("uncertainty") is not None else "—",
-             item.get("exudyn_version", "")) for item in items]
+    return [
+        (
+            f"{item['speed']:g}",
+            f"{item.get('velocity') or 0.0:g}",
+            f"{item['floquet_max_growth']:.3f}",
+            f"{item['simulated_growth']:.3f}",
+            f"{item['uncertainty']:.2g}" if item.get("uncertainty") is not None else "—",
+            item.get("exudyn_version", ""),
+        )
+        for item in items
+    ]
 
 
 def report(result: WingPropellerResult, figures) -> str:
@@ -192,69 +239,101 @@ def report(result: WingPropellerResult, figures) -> str:
         tbw, tfw = rigid_mount_whirl(speeds[i])
         pb, pf = mount_modes(result.partial, i)
         stiff = np.sort(2 * np.pi * result.stiff.frequency_hz[i])[:2]
-        rows.append((f"{speeds[i]:g}", f"{bw:.2f}", f"{fw:.2f}", f"{fw - bw:.2f}",
-                     f"{stiff[0]:.3f} / {stiff[1]:.3f}", f"{pbw:.3f} / {pfw:.3f}",
-                     f"{tbw:.2f} / {tfw:.2f}", f"{pb:.2f} / {pf:.2f}"))
+        rows.append(
+            (
+                f"{speeds[i]:g}",
+                f"{bw:.2f}",
+                f"{fw:.2f}",
+                f"{fw - bw:.2f}",
+                f"{stiff[0]:.3f} / {stiff[1]:.3f}",
+                f"{pbw:.3f} / {pfw:.3f}",
+                f"{tbw:.2f} / {tfw:.2f}",
+                f"{pb:.2f} / {pf:.2f}",
+            )
+        )
     growth = result.floquet.max_growth
     damping = np.array([np.min(p.damping_ratio) for p in result.floquet.points])
-    return "\n\n".join([
-        "# Wing with a gimbal-mounted propeller (thesis §4.3), full coupling, no aerodynamics",
-        "Clamped 5.7 m semi-span wing (EI = 7e5, GJ = 2e5 N m², 25 kg/m, 20 elements), a "
-        "nacelle on pitch/yaw springs k = 70 kN m/rad at mid semi-span, rotor 1.16 m forward "
-        "of the pivot: three flexible blades of R = 0.76 m (I_Q = 1.54 kg m²). Every "
-        "assumption is listed in `docs/models.md`. 41 speeds over 400–600 rad/s (the thesis: 6).",
-        "## Campbell diagrams (Coleman)",
-        f"![Campbell, full]({figures['campbell']})",
-        f"![Campbell, partial]({figures['partial']})",
-        "Nacelle (mount) modes, rad/s. The model's own diametral inertia about the pivot is "
-        f"{diametral:.2f} kg m² and polar {polar:.3f} kg m² (Table 4.5 treats the rotor as a "
-        "point mass: 36.65 and 1.55).",
-        table(["Ω (rad/s)", "BW", "FW", "FW − BW", "stiff wing and blades (BW / FW)",
-               "rigid mount, model inertia (BW / FW)", "rigid mount, Table 4.5 (BW / FW)",
-               "partial coupling (pair)"], rows),
-        "The stiff variant (wing and blades 100–10⁴ times stiffer, same masses) is the rigid "
-        "rotor on a pivot: its FE whirl frequencies agree with the analytic formula, with the "
-        "model's inertia, to a few 1e-4 — the full coupling carries the gyroscopic moment "
-        "exactly.",
-        "With full coupling the nacelle's pitch and yaw modes split into a backward whirl "
-        "falling and a forward whirl rising with the speed, as the rigid-mount formula "
-        "predicts; the wing's bending and torsion flexibility under the pivot lowers both. "
-        "With partial (translation-only) coupling, the thesis's choice, the hub's rotations "
-        "do not reach the blades: the gyroscopic moment is lost and the mount modes barely "
-        "move with speed — the physics of whirl flutter is missing from that model.",
-        "## Floquet (Newmark)",
-        f"![Stability]({figures['stability']})",
-        f"![Periodic Campbell]({figures['periodic']})",
-        f"{STEPS} steps per period, 41 speeds: largest growth rate {growth.max():.2e} 1/s, "
-        f"smallest damping ratio {damping.min():.2e}. Without aerodynamics the structure is "
-        "stable over the whole range, with the structural damping of the gimbal "
-        "(ζ = 5e-5) as its only dissipation — the near-zero exponents the thesis saw are "
-        "this tiny damping, not an incipient instability.",
-        table(["Ω (rad/s)", "steps per period", "Coleman eigenpair residual",
-               "same, 2× steps"],
-              [(f"{s:g}", n, f"{a:.1e}", f"{b:.1e}") for s, n, a, b in result.residuals]),
-        f"Each of the {MODES} lowest Coleman eigenpairs is mapped to the original coordinates "
-        "and pushed through Floquet's monodromy; the residual |Φ(T)x − e^{λT}x|/|x| falls "
-        "about fourfold when the step is halved (Newmark is second order): the two methods "
-        "describe the same modes.",
-        "## Exudyn",
-        "The same model in Exudyn (geometrically exact beams for wing and blades, the nacelle's "
-        "rigid links, the hub frame tilting with the gimbal), in still air (400 and 500 "
-        "rad/s) and at 130 m/s with the quasi-steady aerodynamic loads of `whirlmb.aero.aero_terms` applied in the "
-        "simulation and in the reference (the exact Coleman system with the same terms) alike; "
-        "step 0.25 ms, 30 revolutions, growth identified by DMD:",
-        table(["Ω (rad/s)", "V (m/s)", "reference max Re γ (1/s)", "Exudyn (1/s)",
-               "uncertainty", "Exudyn"], _crosscheck_rows(result.crosscheck)),
-        "At 130 m/s both see the same unstable root (≈ 12.5 1/s at 83 rad/s). It belongs to "
-        "the quasi-steady strips: with Theodorsen's C(k) (p-k, `whirl-flutter` study) the only "
-        "instability at this point is the divergence (4.66 1/s, onset 109.4 m/s at 500 rad/s), "
-        "which the simulation also contains (`docs/crosscheck.md`). The check is of the "
-        "simulated structure and loads, like for like. In still air the identified growth is "
-        "zero within its (large) uncertainty: nothing grows.",
-        "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
-    ])
+    return "\n\n".join(
+        [
+            "# Wing with a gimbal-mounted propeller (thesis §4.3), full coupling, no aerodynamics",
+            "Clamped 5.7 m semi-span wing (EI = 7e5, GJ = 2e5 N m², 25 kg/m, 20 elements), a "
+            "nacelle on pitch/yaw springs k = 70 kN m/rad at mid semi-span, rotor 1.16 m forward "
+            "of the pivot: three flexible blades of R = 0.76 m (I_Q = 1.54 kg m²). Every "
+            "assumption is listed in `docs/models.md`. 41 speeds over 400–600 rad/s (the thesis: 6).",
+            "## Campbell diagrams (Coleman)",
+            f"![Campbell, full]({figures['campbell']})",
+            f"![Campbell, partial]({figures['partial']})",
+            "Nacelle (mount) modes, rad/s. The model's own diametral inertia about the pivot is "
+            f"{diametral:.2f} kg m² and polar {polar:.3f} kg m² (Table 4.5 treats the rotor as a "
+            "point mass: 36.65 and 1.55).",
+            table(
+                [
+                    "Ω (rad/s)",
+                    "BW",
+                    "FW",
+                    "FW − BW",
+                    "stiff wing and blades (BW / FW)",
+                    "rigid mount, model inertia (BW / FW)",
+                    "rigid mount, Table 4.5 (BW / FW)",
+                    "partial coupling (pair)",
+                ],
+                rows,
+            ),
+            "The stiff variant (wing and blades 100–10⁴ times stiffer, same masses) is the rigid "
+            "rotor on a pivot: its FE whirl frequencies agree with the analytic formula, with the "
+            "model's inertia, to a few 1e-4 — the full coupling carries the gyroscopic moment "
+            "exactly.",
+            "With full coupling the nacelle's pitch and yaw modes split into a backward whirl "
+            "falling and a forward whirl rising with the speed, as the rigid-mount formula "
+            "predicts; the wing's bending and torsion flexibility under the pivot lowers both. "
+            "With partial (translation-only) coupling, the thesis's choice, the hub's rotations "
+            "do not reach the blades: the gyroscopic moment is lost and the mount modes barely "
+            "move with speed — the physics of whirl flutter is missing from that model.",
+            "## Floquet (Newmark)",
+            f"![Stability]({figures['stability']})",
+            f"![Periodic Campbell]({figures['periodic']})",
+            f"{STEPS} steps per period, 41 speeds: largest growth rate {growth.max():.2e} 1/s, "
+            f"smallest damping ratio {damping.min():.2e}. Without aerodynamics the structure is "
+            "stable over the whole range, with the structural damping of the gimbal "
+            "(ζ = 5e-5) as its only dissipation — the near-zero exponents the thesis saw are "
+            "this tiny damping, not an incipient instability.",
+            table(
+                ["Ω (rad/s)", "steps per period", "Coleman eigenpair residual", "same, 2× steps"],
+                [(f"{s:g}", n, f"{a:.1e}", f"{b:.1e}") for s, n, a, b in result.residuals],
+            ),
+            f"Each of the {MODES} lowest Coleman eigenpairs is mapped to the original coordinates "
+            "and pushed through Floquet's monodromy; the residual |Φ(T)x − e^{λT}x|/|x| falls "
+            "about fourfold when the step is halved (Newmark is second order): the two methods "
+            "describe the same modes.",
+            "## Exudyn",
+            "The same model in Exudyn (geometrically exact beams for wing and blades, the nacelle's "
+            "rigid links, the hub frame tilting with the gimbal), in still air (400 and 500 "
+            "rad/s) and at 130 m/s with the quasi-steady aerodynamic loads of `whirlmb.aero.aero_terms` applied in the "
+            "simulation and in the reference (the exact Coleman system with the same terms) alike; "
+            "step 0.25 ms, 30 revolutions, growth identified by DMD:",
+            table(
+                [
+                    "Ω (rad/s)",
+                    "V (m/s)",
+                    "reference max Re γ (1/s)",
+                    "Exudyn (1/s)",
+                    "uncertainty",
+                    "Exudyn",
+                ],
+                _crosscheck_rows(result.crosscheck),
+            ),
+            "At 130 m/s both see the same unstable root (≈ 12.5 1/s at 83 rad/s). It belongs to "
+            "the quasi-steady strips: with Theodorsen's C(k) (p-k, `whirl-flutter` study) the only "
+            "instability at this point is the divergence (4.66 1/s, onset 109.4 m/s at 500 rad/s), "
+            "which the simulation also contains (`docs/crosscheck.md`). The check is of the "
+            "simulated structure and loads, like for like. In still air the identified growth is "
+            "zero within its (large) uncertainty: nothing grows.",
+            "Run times (s): " + ", ".join(f"{k} {v:.1f}" for k, v in result.seconds.items()) + ".",
+        ]
+    )
 
 
 def main(out="out/wing-propeller"):
     import studies.wing_propeller as module
+
     return run(module, out)

@@ -47,9 +47,16 @@ def fixed_hub_rotors():
     return {"flexible": model_from(flexible), "rigid": model_from(rigid)}
 
 
-@pytest.mark.parametrize("method,kind", [("lti", "flexible"), ("coleman", "flexible"),
-                                         ("lti", "rigid"), ("coleman", "rigid"),
-                                         ("floquet", "rigid")])
+@pytest.mark.parametrize(
+    "method,kind",
+    [
+        ("lti", "flexible"),
+        ("coleman", "flexible"),
+        ("lti", "rigid"),
+        ("coleman", "rigid"),
+        ("floquet", "rigid"),
+    ],
+)
 def test_fixed_hub_methods_agree(method, kind):
     """A rotor on a fully supported hub is time-invariant in its rotating frame: LTI (one
     blade), Coleman and Floquet (the coupled system of all blades) give the same largest
@@ -64,7 +71,7 @@ def test_fixed_hub_methods_agree(method, kind):
     scale = np.max(np.abs(reference))
     np.testing.assert_allclose(result.points[0].max_growth, reference.real.max(), atol=1e-9 * scale)
     low = np.sort(np.abs(reference.imag))[:8]
-    if method == "floquet":      # principal harmonic: compare modulo Ω
+    if method == "floquet":  # principal harmonic: compare modulo Ω
         low = np.mod(low + speed / 2, speed) - speed / 2
         values = np.mod(values.imag + speed / 2, speed) - speed / 2
     found = np.abs(np.asarray(values.imag if method != "floquet" else values))
@@ -77,7 +84,7 @@ def test_campbell_tracks_flap_and_lag():
     first two modes (flap and lag, equal at rest for a round rod) end at ω̄ = 7.3604 (flap)
     and 4.2632 (lag) within 0.3 % / 1 %; a fixed hub gets no whirl label."""
     model = load_model(MODELS / "rotating-blade.toml")
-    scale = 13.993      # sqrt(EI/(m L⁴)) of the shipped rod, rad/s (see the file's header)
+    scale = 13.993  # sqrt(EI/(m L⁴)) of the shipped rod, rad/s (see the file's header)
     result = run_campbell(model, scale * np.linspace(0.0, 6.0, 25), "lti", count=4)
     end = np.sort(2 * np.pi * result.frequency_hz[-1, :2] / scale)
     np.testing.assert_allclose(end[0], 4.2632, rtol=1e-2, err_msg="lag 1 at λ = 6")
@@ -98,8 +105,21 @@ def test_cli_floquet_json_and_plot(tmp_path, capsys):
     """`whirlmb stability --method floquet --json --plot` writes both; the figure has
     labelled axes with units."""
     out, figure = tmp_path / "out.json", tmp_path / "growth.png"
-    status = main(["stability", HAMMOND, "--speeds", "20:30:3", "--method", "floquet",
-                   "--json", str(out), "--plot", str(figure), "--quiet"])
+    status = main(
+        [
+            "stability",
+            HAMMOND,
+            "--speeds",
+            "20:30:3",
+            "--method",
+            "floquet",
+            "--json",
+            str(out),
+            "--plot",
+            str(figure),
+            "--quiet",
+        ]
+    )
     assert status == 0 and capsys.readouterr().out == ""
     payload = json.loads(out.read_text())
     assert payload["method"] == "floquet" and len(payload["points"]) == 3
@@ -112,8 +132,19 @@ def test_cli_floquet_json_and_plot(tmp_path, capsys):
 
 def test_cli_campbell(tmp_path, capsys):
     out, figure = tmp_path / "campbell.json", tmp_path / "campbell.png"
-    status = main(["campbell", str(MODELS / "rotating-blade.toml"), "--speeds", "0:60:7",
-                   "--json", str(out), "--plot", str(figure), "--quiet"])
+    status = main(
+        [
+            "campbell",
+            str(MODELS / "rotating-blade.toml"),
+            "--speeds",
+            "0:60:7",
+            "--json",
+            str(out),
+            "--plot",
+            str(figure),
+            "--quiet",
+        ]
+    )
     assert status == 0
     payload = json.loads(out.read_text())
     assert payload["command"] == "campbell" and len(payload["modes"]) == 8
@@ -125,11 +156,15 @@ def test_periodic_campbell_and_multiplier_figures(tmp_path):
     Floquet point's participation sum to 1: a property of the Fourier energy split), and
     the multiplier figure draws the unit circle; both write PNGs."""
     from whirlmb.plots import multipliers_plot, periodic_campbell_plot
+
     result = run_stability(load_model(HAMMOND), [15.0, 26.0, 35.0], "floquet")
     for point in result.points:
         np.testing.assert_allclose(point.participation.sum(axis=1), 1.0, rtol=1e-12)
-        np.testing.assert_allclose(np.log(np.abs(point.multipliers)) * point.speed / (2 * np.pi),
-                                   point.exponents.real, atol=1e-12)
+        np.testing.assert_allclose(
+            np.log(np.abs(point.multipliers)) * point.speed / (2 * np.pi),
+            point.exponents.real,
+            atol=1e-12,
+        )
     periodic_campbell_plot(result, tmp_path / "pc.png")
     multipliers_plot(result, tmp_path / "mu.png")
     assert (tmp_path / "pc.png").stat().st_size > 10_000 and (tmp_path / "mu.png").exists()
@@ -153,13 +188,15 @@ def test_rayleigh_frequency_of_floquet_modes_is_the_undamped_frequency():
     """A structure without rotors is time-invariant: each Floquet mode is an undamped mode,
     whose Rayleigh quotient sqrt(qᴴKq/qᴴMq) is its frequency exactly (the estimate the
     periodic Campbell diagram uses to pick a frequency band)."""
+    from studies import MODELS
     from whirlmb.analysis import run_stability
     from whirlmb.model import load_model
-    from studies import MODELS
+
     model = load_model(MODELS / "cantilever.toml")
     # a short period (Ω = 500 rad/s) and fine Newmark steps: (ωh)²/12 < 1e-6 below 2000 rad/s
-    point = run_stability(model, [500.0], "floquet", integrator="newmark", steps=4000,
-                          check=False).points[0]
+    point = run_stability(
+        model, [500.0], "floquet", integrator="newmark", steps=4000, check=False
+    ).points[0]
     low = np.flatnonzero(point.rayleigh < 2000.0)
     assert low.size >= 4
     np.testing.assert_allclose(point.rayleigh[low], np.abs(point.exponents.imag[low]), rtol=1e-5)
@@ -171,14 +208,21 @@ def test_plots_read_unstable_from_the_results():
     one definition), consistent with StabilityPoint.unstable and StabilityResult.unstable."""
     import subprocess
     import sys
+
     from fem.modal import growth_threshold
+
     code = "import sys, whirlmb.plots; print('whirlmb.analysis' in sys.modules)"
-    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          check=True).stdout.strip() == "False"
+    assert (
+        subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        == "False"
+    )
     result = run_stability(load_model(HAMMOND), [10.0, 26.0], "floquet")
     for point in result.points:
-        np.testing.assert_array_equal(point.unstable_mask,
-                                      point.exponents.real > growth_threshold(point.exponents))
+        np.testing.assert_array_equal(
+            point.unstable_mask, point.exponents.real > growth_threshold(point.exponents)
+        )
         assert point.unstable == bool(point.unstable_mask.any())
     assert list(result.unstable) == [False, True]
 
@@ -188,10 +232,11 @@ def test_campbell_whirl_labels_from_hub_orbits():
     circling with the rotor (axis z) is forward, against it backward; a blade-only mode, or
     one whose hub motion is round-off (Σ|u|² below ORBIT_PRESENCE of the largest), has none."""
     from whirlmb.campbell import ORBIT_PRESENCE, _whirl
+
     labels = ["hub.x", "hub.y", ""]
-    shapes = np.array([[1.0, 1.0, 0.0, 1e-8],
-                       [-1j, 1j, 0.0, -1e-8j],
-                       [0.0, 0.0, 1.0, 1.0]], dtype=complex)
+    shapes = np.array(
+        [[1.0, 1.0, 0.0, 1e-8], [-1j, 1j, 0.0, -1e-8j], [0.0, 0.0, 1.0, 1.0]], dtype=complex
+    )
     assert _whirl(shapes, labels, (0.0, 0.0, 1.0)) == ["FW", "BW", "", ""]
     assert (1e-8) ** 2 * 2 / 2 < ORBIT_PRESENCE
     assert _whirl(shapes, labels, (0.0, 0.0, -1.0)) == ["BW", "FW", "", ""]

@@ -4,6 +4,7 @@ Reference: ``shared/design/MODEL_FORMAT.md`` ("Command line", "JSON results") an
 docstring of ``whirlmb/cli.py``: bad input prints ONE line ``whirlmb: error: FILE: KEY: REASON``
 on standard error, exits with status 2, prints no traceback and writes no ``--json`` file.
 """
+
 import json
 import math
 import os
@@ -21,7 +22,7 @@ MODELS = REPO / "studies" / "models"
 CANTILEVER = MODELS / "cantilever.toml"
 ROTATING_BLADE = MODELS / "rotating-blade.toml"
 HAMMOND = MODELS / "hammond-rigid.toml"
-BETA_1 = 1.87510407          # REFERENCE_VALUES.md, Euler–Bernoulli cantilever, β₁L
+BETA_1 = 1.87510407  # REFERENCE_VALUES.md, Euler–Bernoulli cantilever, β₁L
 
 
 def run(argv, capsys):
@@ -57,7 +58,7 @@ def cantilever_first_frequency_hz(path) -> float:
     nodes = data["nodes"]
     length = math.dist(nodes["root"], nodes["tip"])
     area, inertia = b * h, max(b, h) * min(b, h) ** 3 / 12.0
-    omega = BETA_1 ** 2 * math.sqrt(material["E"] * inertia / (material["rho"] * area * length ** 4))
+    omega = BETA_1**2 * math.sqrt(material["E"] * inertia / (material["rho"] * area * length**4))
     return omega / (2.0 * math.pi)
 
 
@@ -86,7 +87,8 @@ def test_modes_cantilever_json(tmp_path, capsys):
     expected = cantilever_first_frequency_hz(CANTILEVER)
     assert f[0] == pytest.approx(expected, rel=1e-3), (
         f"first mode {f[0]:.5f} Hz vs {expected:.5f} Hz "
-        "(REFERENCE_VALUES.md, Euler–Bernoulli cantilever)")
+        "(REFERENCE_VALUES.md, Euler–Bernoulli cantilever)"
+    )
     assert "cantilever" in stdout
 
 
@@ -95,8 +97,10 @@ def test_stability_rotating_blade_json(tmp_path, capsys):
     definitions frequency_hz = |Im γ|/2π and max_growth = max Re γ; at Ω = 0 the lowest
     frequency is the Euler–Bernoulli cantilever's (REFERENCE_VALUES.md) for the file's rod."""
     out = tmp_path / "stability.json"
-    status, _, err = run(["stability", ROTATING_BLADE, "--speeds", "0:40:3", "--method", "lti",
-                          "--json", out], capsys)
+    status, _, err = run(
+        ["stability", ROTATING_BLADE, "--speeds", "0:40:3", "--method", "lti", "--json", out],
+        capsys,
+    )
     assert status == 0, err
     data = json.loads(out.read_text())
     assert {"model", "command", "method", "speeds", "points"} <= set(data)
@@ -111,7 +115,9 @@ def test_stability_rotating_blade_json(tmp_path, capsys):
         exponents = point["exponents"]
         assert exponents and all(len(pair) == 2 for pair in exponents)
         assert len(point["frequency_hz"]) == len(exponents) == len(point["damping_ratio"])
-        assert point["frequency_hz"] == pytest.approx([abs(im) / (2 * math.pi) for _, im in exponents])
+        assert point["frequency_hz"] == pytest.approx(
+            [abs(im) / (2 * math.pi) for _, im in exponents]
+        )
         assert point["max_growth"] == pytest.approx(max(re for re, _ in exponents))
         assert all(math.isfinite(z) for z in point["damping_ratio"])
 
@@ -120,11 +126,12 @@ def test_stability_rotating_blade_json(tmp_path, capsys):
     d = model["sections"]["rod"]["d"]
     steel = model["materials"]["steel"]
     length = math.dist(*model["rotors"][0]["nodes"].values())
-    EI, rhoA = steel["E"] * math.pi * d ** 4 / 64.0, steel["rho"] * math.pi * d ** 2 / 4.0
-    expected = BETA_1 ** 2 * math.sqrt(EI / (rhoA * length ** 4)) / (2 * math.pi)
+    EI, rhoA = steel["E"] * math.pi * d**4 / 64.0, steel["rho"] * math.pi * d**2 / 4.0
+    expected = BETA_1**2 * math.sqrt(EI / (rhoA * length**4)) / (2 * math.pi)
     lowest = min(data["points"][0]["frequency_hz"])
     assert lowest == pytest.approx(expected, rel=1e-3), (
-        f"{lowest:.5f} Hz vs {expected:.5f} Hz (REFERENCE_VALUES.md, Euler–Bernoulli cantilever)")
+        f"{lowest:.5f} Hz vs {expected:.5f} Hz (REFERENCE_VALUES.md, Euler–Bernoulli cantilever)"
+    )
 
 
 def test_json_replaces_existing_file(tmp_path, capsys):
@@ -138,7 +145,17 @@ def test_json_replaces_existing_file(tmp_path, capsys):
 
 
 # --- bad options ---------------------------------------------------------------------------
-BAD_SPEEDS = ["2:40", "a:b:3", "2:40:0", "40:2:3", "-1:2:3", "nan:2:3", "2:40:1.5", "2:inf:3", "1:2:1"]
+BAD_SPEEDS = [
+    "2:40",
+    "a:b:3",
+    "2:40:0",
+    "40:2:3",
+    "-1:2:3",
+    "nan:2:3",
+    "2:40:1.5",
+    "2:inf:3",
+    "1:2:1",
+]
 
 
 @pytest.mark.parametrize("speeds", BAD_SPEEDS)
@@ -147,15 +164,19 @@ def test_bad_speeds(tmp_path, capsys, speeds):
     A bad value: one line naming --speeds, status 2, no JSON. (Given as --speeds=VALUE, the form argparse needs
     for a value starting with '-'; the separate form is tested below.)"""
     out = tmp_path / "out.json"
-    status, _, err = run(["stability", ROTATING_BLADE, f"--speeds={speeds}", "--method", "lti",
-                          "--json", out], capsys)
+    status, _, err = run(
+        ["stability", ROTATING_BLADE, f"--speeds={speeds}", "--method", "lti", "--json", out],
+        capsys,
+    )
     assert_one_error_line(status, err, "--speeds")
     assert not out.exists()
 
 
 def test_negative_speeds_as_separate_argument(tmp_path, capsys):
     """``--speeds -1:2:3`` (value as a separate argument) should get the same one-line error."""
-    status, _, err = run(["stability", ROTATING_BLADE, "--speeds", "-1:2:3", "--method", "lti"], capsys)
+    status, _, err = run(
+        ["stability", ROTATING_BLADE, "--speeds", "-1:2:3", "--method", "lti"], capsys
+    )
     assert_one_error_line(status, err, "--speeds")
 
 
@@ -163,8 +184,21 @@ def test_unknown_integrator(tmp_path, capsys):
     """--integrator with a name the registry does not know: one line naming it, status 2,
     no JSON."""
     out = tmp_path / "out.json"
-    status, _, err = run(["stability", HAMMOND, "--speeds", "20:30:2", "--method", "floquet",
-                          "--integrator", "eulerish", "--json", out], capsys)
+    status, _, err = run(
+        [
+            "stability",
+            HAMMOND,
+            "--speeds",
+            "20:30:2",
+            "--method",
+            "floquet",
+            "--integrator",
+            "eulerish",
+            "--json",
+            out,
+        ],
+        capsys,
+    )
     assert_one_error_line(status, err, "eulerish")
     assert not out.exists()
 
@@ -190,17 +224,23 @@ def test_json_onto_a_directory(tmp_path, capsys):
 
 
 # --- bad models ----------------------------------------------------------------------------
-@pytest.mark.parametrize("command", [["modes"], ["stability", "--speeds", "0:40:3", "--method", "lti"]],
-                         ids=["modes", "stability"])
+@pytest.mark.parametrize(
+    "command",
+    [["modes"], ["stability", "--speeds", "0:40:3", "--method", "lti"]],
+    ids=["modes", "stability"],
+)
 def test_bad_model_one_line(tmp_path, capsys, command):
     """A typo key in a copy of cantilever.toml: one stderr line naming the file and the key path,
     status 2, no traceback, nothing on stdout, no JSON."""
     path = bad_copy(tmp_path)
     out = tmp_path / "out.json"
     status, stdout, err = run([command[0], path, *command[1:], "--json", out], capsys)
-    line = assert_one_error_line(status, err, str(path), "materials.steel.rhoo", "did you mean 'rho'")
-    assert line == (f"whirlmb: error: {path}: materials.steel.rhoo: "
-                    "unknown key 'rhoo'; did you mean 'rho'?")
+    line = assert_one_error_line(
+        status, err, str(path), "materials.steel.rhoo", "did you mean 'rho'"
+    )
+    assert line == (
+        f"whirlmb: error: {path}: materials.steel.rhoo: unknown key 'rhoo'; did you mean 'rho'?"
+    )
     assert stdout == ""
     assert not out.exists()
 
@@ -237,10 +277,12 @@ def test_structure_not_restrained(tmp_path, capsys):
     """A node whose z has neither mass nor stiffness is caught at analysis time
     (MODEL_FORMAT.md: "a structure that is not restrained"): one line naming the node."""
     path = tmp_path / "free-z.toml"
-    path.write_text('[model]\nname = "free-z"\n[nodes]\na = [0.0, 0.0, 0.0]\n'
-                    '[[masses]]\nnode = "a"\nm = [1.0, 1.0, 0.0]\n'
-                    '[[springs]]\nnode = "a"\nk = [100.0, 100.0, 0.0, 0.0, 0.0, 0.0]\n'
-                    '[[supports]]\nnode = "a"\nfix = ["rx", "ry", "rz"]\n')
+    path.write_text(
+        '[model]\nname = "free-z"\n[nodes]\na = [0.0, 0.0, 0.0]\n'
+        '[[masses]]\nnode = "a"\nm = [1.0, 1.0, 0.0]\n'
+        '[[springs]]\nnode = "a"\nk = [100.0, 100.0, 0.0, 0.0, 0.0, 0.0]\n'
+        '[[supports]]\nnode = "a"\nfix = ["rx", "ry", "rz"]\n'
+    )
     out = tmp_path / "out.json"
     status, _, err = run(["modes", path, "--json", out], capsys)
     assert_one_error_line(status, err, f"{path}: nodes.a: ", "not restrained")
@@ -258,8 +300,10 @@ def test_model_without_nodes(tmp_path, capsys):
 def test_stability_without_free_dofs(tmp_path, capsys):
     """A structure with no free DOF: stability should give a one-line error (or an empty result)."""
     path = tmp_path / "fixed.toml"
-    path.write_text('[model]\nname = "fixed"\n[nodes]\na = [0.0, 0.0, 0.0]\n'
-                    '[[supports]]\nnode = "a"\nfix = "all"\n')
+    path.write_text(
+        '[model]\nname = "fixed"\n[nodes]\na = [0.0, 0.0, 0.0]\n'
+        '[[supports]]\nnode = "a"\nfix = "all"\n'
+    )
     status, _, err = run(["stability", path, "--speeds", "0:1:2", "--method", "lti"], capsys)
     assert status in (0, 2) and "Traceback" not in err
     if status == 2:
@@ -268,9 +312,14 @@ def test_stability_without_free_dofs(tmp_path, capsys):
 
 # --- as a program --------------------------------------------------------------------------
 def run_program(*args):
-    return subprocess.run([sys.executable, "-m", "whirlmb.cli", *args], cwd=REPO,
-                          capture_output=True, text=True, timeout=300,
-                          env={**os.environ, "PYTHONWARNINGS": "ignore"})
+    return subprocess.run(
+        [sys.executable, "-m", "whirlmb.cli", *args],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    )
 
 
 def test_program_modes_hammond():
@@ -294,14 +343,22 @@ def test_springs_to_ground_and_between_nodes_together():
     two unit masses in series on unit springs, ω² = (3 ∓ √5)/2 per direction."""
     from whirlmb.analysis import run_modes
     from whirlmb.model import parse_model
-    model = parse_model({"model": {"name": "chain"}, "nodes": {"a": [0, 0, 0], "b": [1, 0, 0]},
-                         "masses": [{"node": n, "m": 1.0, "inertia": [1.0] * 3} for n in "ab"],
-                         "springs": [{"node": "a", "k": [1.0] * 6},
-                                     {"nodes": ["a", "b"], "k": [1.0] * 6}]}, "chain")
+
+    model = parse_model(
+        {
+            "model": {"name": "chain"},
+            "nodes": {"a": [0, 0, 0], "b": [1, 0, 0]},
+            "masses": [{"node": n, "m": 1.0, "inertia": [1.0] * 3} for n in "ab"],
+            "springs": [{"node": "a", "k": [1.0] * 6}, {"nodes": ["a", "b"], "k": [1.0] * 6}],
+        },
+        "chain",
+    )
     f = run_modes(model, 12).frequency_hz * 2 * 3.141592653589793
     import numpy as np
-    np.testing.assert_allclose(f, np.repeat(np.sqrt([(3 - 5 ** 0.5) / 2, (3 + 5 ** 0.5) / 2]), 6),
-                               rtol=1e-10)
+
+    np.testing.assert_allclose(
+        f, np.repeat(np.sqrt([(3 - 5**0.5) / 2, (3 + 5**0.5) / 2]), 6), rtol=1e-10
+    )
 
 
 # --- flutter -------------------------------------------------------------------------------
@@ -313,8 +370,21 @@ def test_flutter_goland_json_and_plot(tmp_path, capsys, method):
     """`whirlmb flutter goland.toml`: flutter within 2 % of 137.2 m/s, 70.7 rad/s (Patil,
     Hodges & Cesnik 2001, Table 2), the MODEL_FORMAT.md flutter JSON, and a figure."""
     out, figure = tmp_path / "flutter.json", tmp_path / "flutter.png"
-    status, stdout, err = run(["flutter", GOLAND, "--velocities", "100:160:7", "--method", method,
-                               "--json", out, "--plot", figure], capsys)
+    status, stdout, err = run(
+        [
+            "flutter",
+            GOLAND,
+            "--velocities",
+            "100:160:7",
+            "--method",
+            method,
+            "--json",
+            out,
+            "--plot",
+            figure,
+        ],
+        capsys,
+    )
     assert status == 0, err
     payload = json.loads(out.read_text())
     assert payload["command"] == "flutter" and payload["method"] == method
@@ -343,8 +413,9 @@ def test_flutter_above_the_range_says_so(capsys):
 
 def test_flutter_without_aero_is_one_line(tmp_path, capsys):
     out = tmp_path / "flutter.json"
-    status, stdout, err = run(["flutter", CANTILEVER, "--velocities", "10:20:2", "--json", out],
-                              capsys)
+    status, stdout, err = run(
+        ["flutter", CANTILEVER, "--velocities", "10:20:2", "--json", out], capsys
+    )
     assert_one_error_line(status, err, str(CANTILEVER), ": aero: ")
     assert stdout == "" and not out.exists()
 
@@ -354,8 +425,19 @@ def test_flutter_rotor_model_uses_coleman_pk(tmp_path, capsys):
     MODEL_FORMAT.md flutter JSON; the low-speed points are stable (the quasi-steady Floquet
     path is not, see tests/test_rotor_flutter.py)."""
     out = tmp_path / "flutter.json"
-    status, stdout, err = run(["flutter", MODELS / "wing-propeller.toml", "--velocities",
-                               "10:50:2", "--speed", "500", "--json", out], capsys)
+    status, stdout, err = run(
+        [
+            "flutter",
+            MODELS / "wing-propeller.toml",
+            "--velocities",
+            "10:50:2",
+            "--speed",
+            "500",
+            "--json",
+            out,
+        ],
+        capsys,
+    )
     assert status == 0, err
     payload = json.loads(out.read_text())
     assert payload["method"] == "pk" and payload["transform"] == "coleman"
@@ -365,25 +447,36 @@ def test_flutter_rotor_model_uses_coleman_pk(tmp_path, capsys):
 
 
 def test_flutter_floquet_without_rotors_is_one_line(capsys):
-    status, _, err = run(["flutter", GOLAND, "--velocities", "10:20:2", "--method", "floquet"],
-                         capsys)
+    status, _, err = run(
+        ["flutter", GOLAND, "--velocities", "10:20:2", "--method", "floquet"], capsys
+    )
     assert_one_error_line(status, err, str(GOLAND), "floquet")
 
 
-@pytest.mark.parametrize("argv", [["--velocities", "10:20"], ["--velocities", "20:10:3"],
-                                  ["--velocities", "10:20:3", "--method", "vg"],
-                                  ["--velocities", "10:20:3", "--speed=-1"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--velocities", "10:20"],
+        ["--velocities", "20:10:3"],
+        ["--velocities", "10:20:3", "--method", "vg"],
+        ["--velocities", "10:20:3", "--speed=-1"],
+    ],
+)
 def test_flutter_bad_options(capsys, argv):
     status, _, err = run(["flutter", GOLAND, *argv], capsys)
     assert_one_error_line(status, err)
 
 
-@pytest.mark.parametrize("argv, mentions", [
-    (["--velocity", "50"], ("aero", "--velocity")),
-    (["--velocity", "-5"], ("--velocity",)),
-])
+@pytest.mark.parametrize(
+    "argv, mentions",
+    [
+        (["--velocity", "50"], ("aero", "--velocity")),
+        (["--velocity", "-5"], ("--velocity",)),
+    ],
+)
 def test_crosscheck_velocity_errors(capsys, argv, mentions):
     """--velocity needs an [aero] table and a non-negative airspeed: one line, exit 2."""
-    status, _, err = run(["crosscheck", str(MODELS / "hammond-rigid.toml"), "--speed", "26",
-                          *argv], capsys)
+    status, _, err = run(
+        ["crosscheck", str(MODELS / "hammond-rigid.toml"), "--speed", "26", *argv], capsys
+    )
     assert_one_error_line(status, err, *mentions)

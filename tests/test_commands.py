@@ -80,14 +80,17 @@ def register_hello(sub):
 def test_help_imports_no_upper_layer_numerics(module):
     """`import whirlmb.cli` imports neither studies nor crosscheck; `whirlmb --help` loads
     only the small command modules (not Exudyn or the cross-check builder)."""
-    code = ("import sys, whirlmb.cli as c; first = sys.modules.copy(); "
-            "import contextlib, io\n"
-            "with contextlib.redirect_stdout(io.StringIO()):\n"
-            "    try: c.main(['--help'])\n"
-            "    except SystemExit: pass\n"
-            f"print({module!r} in first, {module!r} in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
+    code = (
+        "import sys, whirlmb.cli as c; first = sys.modules.copy(); "
+        "import contextlib, io\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try: c.main(['--help'])\n"
+        "    except SystemExit: pass\n"
+        f"print({module!r} in first, {module!r} in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out[0] == "False"
     if module in ("exudyn", "crosscheck.builder"):
         assert out[1] == "False"

@@ -15,20 +15,29 @@ from tests.helpers import model_data, model_from
 from whirlmb.model import parse_model
 
 
-def pivot_rotor(coupling_kind="full", blades=4, m=2.0, radius=0.5, height=0.3, k=5000.0,
-                hub_inertia=0.0):
+def pivot_rotor(
+    coupling_kind="full", blades=4, m=2.0, radius=0.5, height=0.3, k=5000.0, hub_inertia=0.0
+):
     """A rigid rotor of point masses (a ring) on a pivot with tilt springs k (rx, ry)."""
     data = {
         "model": {"name": "pivot-rotor"},
         "nodes": {"pivot": [0.0, 0.0, 0.0]},
         "supports": [{"node": "pivot", "fix": ["x", "y", "z", "rz"]}],
         "springs": [{"node": "pivot", "k": [0, 0, 0, k, k, 0]}],
-        "rotors": [{"name": "disk", "hub": "pivot", "axis": [0.0, 0.0, 1.0], "blades": blades,
-                    "coupling": coupling_kind, "speed": 0.0,
-                    "nodes": {"root": [0.0, 0.0, 0.0], "mass": [radius, 0.0, height]},
-                    "rigid": [{"from": "root", "to": "mass"}],
-                    "masses": [{"node": "mass", "m": m}],
-                    "roots": [{"node": "root"}]}],
+        "rotors": [
+            {
+                "name": "disk",
+                "hub": "pivot",
+                "axis": [0.0, 0.0, 1.0],
+                "blades": blades,
+                "coupling": coupling_kind,
+                "speed": 0.0,
+                "nodes": {"root": [0.0, 0.0, 0.0], "mass": [radius, 0.0, height]},
+                "rigid": [{"from": "root", "to": "mass"}],
+                "masses": [{"node": "mass", "m": m}],
+                "roots": [{"node": "root"}],
+            }
+        ],
     }
     if hub_inertia:
         data["masses"] = [{"node": "pivot", "m": 0.0, "inertia": [hub_inertia] * 3}]
@@ -40,15 +49,18 @@ def test_gyroscopic_pivot_full_coupling(speed):
     """REFERENCE_VALUES.md: I_d ω² ∓ I_p Ω ω − k = 0 within 0.1 % (we get ~1e-12), undamped
     (|Re| tiny) and no spurious Ω² tilt stiffness: the tilt stiffness stays k."""
     blades, m, radius, height, k = 4, 2.0, 0.5, 0.3, 5000.0
-    I_p = blades * m * radius ** 2
-    I_d = blades * m * radius ** 2 / 2 + blades * m * height ** 2
+    I_p = blades * m * radius**2
+    I_d = blades * m * radius**2 / 2 + blades * m * height**2
     ps = system.periodic_system(pivot_rotor(), speed)
     assert ps.is_time_invariant(1e-12), "a ring of N ≥ 3 equal masses is isotropic"
     M, C, K = ps.averaged()
     np.testing.assert_allclose(K, k * np.eye(2), rtol=1e-12, atol=1e-9 * k)
     p = modal.poles(M, C, K)
-    analytic = np.sort(np.concatenate([np.abs(np.roots([I_d, -I_p * speed, -k])),
-                                       np.abs(np.roots([I_d, I_p * speed, -k]))]))
+    analytic = np.sort(
+        np.concatenate(
+            [np.abs(np.roots([I_d, -I_p * speed, -k])), np.abs(np.roots([I_d, I_p * speed, -k]))]
+        )
+    )
     np.testing.assert_allclose(np.sort(np.abs(p.values.imag)), analytic, rtol=1e-3)
     assert np.max(np.abs(p.values.real)) < 1e-9 * np.max(np.abs(p.values))
 
@@ -70,16 +82,28 @@ def test_free_symmetric_top_in_the_rotating_frame():
     frame) and |I_p − I_d| Ω / I_d (nutation I_p Ω / I_d shifted by −Ω) — Goldstein §5.7.
     Checks the second-order body-rate terms of rotational inertia."""
     I_d, I_p, speed = 0.3, 0.5, 40.0
-    data = {"model": {"name": "top"}, "nodes": {"hub": [0.0, 0.0, 0.0]},
-            "supports": [{"node": "hub", "fix": "all"}],
-            "rotors": [{"name": "top", "hub": "hub", "axis": [0.0, 0.0, 1.0], "blades": 1,
-                        "coupling": "full", "nodes": {"root": [0.0, 0.0, 0.0]},
-                        "masses": [{"node": "root", "m": 1.0, "inertia": [I_d, I_d, I_p]}],
-                        "roots": [{"node": "root", "hinge": ["rx", "ry"]}]}]}
+    data = {
+        "model": {"name": "top"},
+        "nodes": {"hub": [0.0, 0.0, 0.0]},
+        "supports": [{"node": "hub", "fix": "all"}],
+        "rotors": [
+            {
+                "name": "top",
+                "hub": "hub",
+                "axis": [0.0, 0.0, 1.0],
+                "blades": 1,
+                "coupling": "full",
+                "nodes": {"root": [0.0, 0.0, 0.0]},
+                "masses": [{"node": "root", "m": 1.0, "inertia": [I_d, I_d, I_p]}],
+                "roots": [{"node": "root", "hinge": ["rx", "ry"]}],
+            }
+        ],
+    }
     rs = system.fixed_hub_system(parse_model(data, "top"))
     frequencies = np.sort(np.abs(rs.poles(speed).values.imag))
-    np.testing.assert_allclose(frequencies[::2], sorted([speed, abs(I_p - I_d) * speed / I_d]),
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        frequencies[::2], sorted([speed, abs(I_p - I_d) * speed / I_d]), rtol=1e-10
+    )
 
 
 def test_rotating_terms_match_the_beam_kernel():
@@ -90,18 +114,30 @@ def test_rotating_terms_match_the_beam_kernel():
     data["sections"]["rod"]["mass_radius_of_gyration"] = 0.0
     rotor = data["rotors"][0]
     rotor["axis"] = [0.3, -0.2, 1.0]
-    rotor["nodes"]["root"] = [0.1, 0.2, -0.05]            # off the axis, like a hinge offset
+    rotor["nodes"]["root"] = [0.1, 0.2, -0.05]  # off the axis, like a hinge offset
     model = model_from(data)
     comp = system.blade_component(model, 0)
     M, G1, K1, f1 = coupling.rotating_frame_terms(comp)
     e = comp.elements
-    g, k1, f = beam.rotating_matrices(comp.positions[e.node1], comp.positions[e.node2], e.frames,
-                                      e.length, e.mass_per_length, e.cg_y, e.cg_z, comp.axis)
+    g, k1, f = beam.rotating_matrices(
+        comp.positions[e.node1],
+        comp.positions[e.node2],
+        e.frames,
+        e.length,
+        e.mass_per_length,
+        e.cg_y,
+        e.cg_z,
+        comp.axis,
+    )
     dofs = e.dofs()
     scale = np.max(np.abs(M))
     np.testing.assert_allclose(M, comp.mass.toarray(), atol=1e-12 * scale)
-    np.testing.assert_allclose(G1, assembly.scatter(g, dofs, comp.size).toarray(), atol=1e-12 * scale)
-    np.testing.assert_allclose(K1, assembly.scatter(k1, dofs, comp.size).toarray(), atol=1e-12 * scale)
+    np.testing.assert_allclose(
+        G1, assembly.scatter(g, dofs, comp.size).toarray(), atol=1e-12 * scale
+    )
+    np.testing.assert_allclose(
+        K1, assembly.scatter(k1, dofs, comp.size).toarray(), atol=1e-12 * scale
+    )
     np.testing.assert_allclose(f1, assembly.scatter_vector(f, dofs, comp.size), atol=1e-12 * scale)
 
 
@@ -109,20 +145,35 @@ def test_unbalance_force():
     """Thesis §3.4.3: a single point mass m at radius e spinning at Ω pushes its hub with the
     rotating force m e Ω² (cos Ωt, sin Ωt) — the forcing harmonics of the coupled system."""
     m, e, speed = 3.0, 0.4, 25.0
-    data = {"model": {"name": "unbalance"}, "nodes": {"hub": [0.0, 0.0, 0.0]},
-            "masses": [{"node": "hub", "m": [100.0, 100.0, 0.0]}],
-            "springs": [{"node": "hub", "k": [1e5, 1e5, 0, 0, 0, 0]}],
-            "supports": [{"node": "hub", "fix": ["z", "rx", "ry", "rz"]}],
-            "rotors": [{"name": "r", "hub": "hub", "axis": [0.0, 0.0, 1.0], "blades": 1,
-                        "coupling": "partial", "nodes": {"root": [0.0, 0.0, 0.0], "m": [e, 0.0, 0.0]},
-                        "rigid": [{"from": "root", "to": "m"}], "masses": [{"node": "m", "m": m}],
-                        "roots": [{"node": "root"}]}]}
+    data = {
+        "model": {"name": "unbalance"},
+        "nodes": {"hub": [0.0, 0.0, 0.0]},
+        "masses": [{"node": "hub", "m": [100.0, 100.0, 0.0]}],
+        "springs": [{"node": "hub", "k": [1e5, 1e5, 0, 0, 0, 0]}],
+        "supports": [{"node": "hub", "fix": ["z", "rx", "ry", "rz"]}],
+        "rotors": [
+            {
+                "name": "r",
+                "hub": "hub",
+                "axis": [0.0, 0.0, 1.0],
+                "blades": 1,
+                "coupling": "partial",
+                "nodes": {"root": [0.0, 0.0, 0.0], "m": [e, 0.0, 0.0]},
+                "rigid": [{"from": "root", "to": "m"}],
+                "masses": [{"node": "m", "m": m}],
+                "roots": [{"node": "root"}],
+            }
+        ],
+    }
     ps = system.periodic_system(parse_model(data, "unbalance"), speed)
     x, y = ps.labels.index("hub.x"), ps.labels.index("hub.y")
     for t in np.random.default_rng(1).uniform(0, 1, 5):
         force = ps.force(t)
-        np.testing.assert_allclose(force[[x, y]], m * e * speed ** 2 * np.array(
-            [np.cos(speed * t), np.sin(speed * t)]), rtol=1e-12)
+        np.testing.assert_allclose(
+            force[[x, y]],
+            m * e * speed**2 * np.array([np.cos(speed * t), np.sin(speed * t)]),
+            rtol=1e-12,
+        )
 
 
 def brute_force_terms(form, axis, azimuth, full, t):
@@ -133,8 +184,12 @@ def brute_force_terms(form, axis, azimuth, full, t):
     L_v, L_p = coupling.hub_maps(form, H, full)
     rate = speed * skew(np.asarray(axis)) @ H
     # hub_maps is linear in Hᵀ in its hub blocks: at Ḣ, less its constant blocks, it is L̇
-    dL_v, dL_p = (a - b for a, b in zip(coupling.hub_maps(form, rate, full),
-                                         coupling.hub_maps(form, np.zeros((3, 3)), full)))
+    dL_v, dL_p = (
+        a - b
+        for a, b in zip(
+            coupling.hub_maps(form, rate, full), coupling.hub_maps(form, np.zeros((3, 3)), full)
+        )
+    )
     Q, ell = form.quadratic, form.linear
     M = L_v.T @ Q @ L_v
     B = L_v.T @ Q @ L_p
@@ -159,15 +214,20 @@ def test_harmonics_against_brute_force_at_random_times():
     for t in np.random.default_rng(4).uniform(0, 10, 4):
         w = harmonic_weights(30.0 * t)
         direct = brute_force_terms(form, axis, 0.7, True, t)
-        for name, coefficients, value in zip(("M", "C", "K", "f"), (terms.mass, terms.damping,
-                                             terms.stiffness, terms.forcing), direct):
+        for name, coefficients, value in zip(
+            ("M", "C", "K", "f"),
+            (terms.mass, terms.damping, terms.stiffness, terms.forcing),
+            direct,
+        ):
             scale = np.max(np.abs(value))
-            np.testing.assert_allclose(np.tensordot(w, coefficients, 1), value,
-                                       atol=1e-10 * scale, err_msg=name)
+            np.testing.assert_allclose(
+                np.tensordot(w, coefficients, 1), value, atol=1e-10 * scale, err_msg=name
+            )
 
 
-@pytest.mark.parametrize("name", ["hammond-rigid.toml", "wing-propeller.toml",
-                                  "rotating-shaft.toml"])
+@pytest.mark.parametrize(
+    "name", ["hammond-rigid.toml", "wing-propeller.toml", "rotating-shaft.toml"]
+)
 def test_zero_speed_is_the_structure_at_rest(name):
     """Ω = 0: the coupled system is time-invariant and has the frequencies of the structure
     at rest (a separate assembly with blades attached as constraints), to 1e-6: the two use
@@ -187,6 +247,7 @@ def test_mass_matrix_by_brute_force_quadrature():
     every mass point's velocity Jacobian ∂ẋ/∂[ṡ, β̇, q̇] = [I, −(H r)~, H N] at time t
     (and [0, I, H N_r] for rotational inertia), summed as Jᵀ (H W Hᵀ) J — 1e-10 relative."""
     from fem import inertia
+
     data = model_data("rotating-blade.toml")
     rotor = data["rotors"][0]
     rotor["nodes"]["root"] = [0.2, 0.0, 0.0]

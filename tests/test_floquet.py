@@ -25,7 +25,7 @@ import scipy.linalg as la
 from fem.periodic import HARMONICS, PeriodicSystem
 from whirlmb.stability.floquet import floquet, monodromy
 
-LIOUVILLE_TOL = 1e-8       # 1/s, |log det Φ − ∫tr A| / T at rtol 1e-10
+LIOUVILLE_TOL = 1e-8  # 1/s, |log det Φ − ∫tr A| / T at rtol 1e-10
 
 
 def constant_system(speed: float, seed: int = 3) -> PeriodicSystem:
@@ -38,9 +38,14 @@ def constant_system(speed: float, seed: int = 3) -> PeriodicSystem:
         c = np.zeros((HARMONICS, n, n))
         c[0] = scale * (a @ a.T) + shift * np.eye(n)
         coefficients.append(c)
-    return PeriodicSystem(speed=speed, mass=coefficients[0], damping=coefficients[1],
-                          stiffness=coefficients[2], forcing=np.zeros((HARMONICS, n)),
-                          labels=("a", "b", "c"))
+    return PeriodicSystem(
+        speed=speed,
+        mass=coefficients[0],
+        damping=coefficients[1],
+        stiffness=coefficients[2],
+        forcing=np.zeros((HARMONICS, n)),
+        labels=("a", "b", "c"),
+    )
 
 
 def mathieu(delta: float, epsilon: float, zeta: float = 0.0) -> PeriodicSystem:
@@ -48,9 +53,15 @@ def mathieu(delta: float, epsilon: float, zeta: float = 0.0) -> PeriodicSystem:
     mass, damping, stiffness = (np.zeros((HARMONICS, 1, 1)) for _ in range(3))
     mass[0] = 1.0
     damping[0] = 2 * zeta
-    stiffness[0], stiffness[1] = delta, epsilon       # slot 1 = cos Ωt
-    return PeriodicSystem(speed=1.0, mass=mass, damping=damping, stiffness=stiffness,
-                          forcing=np.zeros((HARMONICS, 1)), labels=("q",))
+    stiffness[0], stiffness[1] = delta, epsilon  # slot 1 = cos Ωt
+    return PeriodicSystem(
+        speed=1.0,
+        mass=mass,
+        damping=damping,
+        stiffness=stiffness,
+        forcing=np.zeros((HARMONICS, 1)),
+        labels=("q",),
+    )
 
 
 def sorted_complex(values: np.ndarray) -> np.ndarray:
@@ -58,6 +69,7 @@ def sorted_complex(values: np.ndarray) -> np.ndarray:
 
 
 # ---------------------------------------------------------------- constant coefficients
+
 
 def test_constant_system_monodromy_is_matrix_exponential():
     """Φ(T) = expm(A T) to 1e-10 relative (2-norm)."""
@@ -73,11 +85,12 @@ def test_constant_system_exponents_recover_lti_eigenvalues():
     """With the principal harmonic chosen, γ = eig A even where |Im λ| > Ω/2 (1e-8 rel)."""
     system = constant_system(speed=5.0)
     eigenvalues = la.eigvals(system.state_matrix(0.0))
-    assert np.max(np.abs(eigenvalues.imag)) > system.speed / 2    # the shift is exercised
+    assert np.max(np.abs(eigenvalues.imag)) > system.speed / 2  # the shift is exercised
     result = floquet(system)
     assert result.method == "floquet"
-    np.testing.assert_allclose(sorted_complex(result.exponents), sorted_complex(eigenvalues),
-                               rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(
+        sorted_complex(result.exponents), sorted_complex(eigenvalues), rtol=1e-8, atol=1e-10
+    )
     # constant periodic parts: all participation in harmonic 0
     assert np.all(result.participation[:, result.harmonics == 0] > 1 - 1e-8)
     assert result.liouville_error < LIOUVILLE_TOL
@@ -92,23 +105,29 @@ def test_speed_zero_falls_back_to_lti():
     assert result.method == "lti-fallback"
     assert result.multipliers is None and result.monodromy is None
     eigenvalues = la.eigvals(system.state_matrix(0.0))
-    np.testing.assert_allclose(sorted_complex(result.exponents), sorted_complex(eigenvalues),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        sorted_complex(result.exponents), sorted_complex(eigenvalues), rtol=1e-12
+    )
     magnitude = np.abs(eigenvalues)
-    np.testing.assert_allclose(sorted(result.damping_ratio),
-                               sorted(-eigenvalues.real / magnitude), rtol=1e-12)
+    np.testing.assert_allclose(
+        sorted(result.damping_ratio), sorted(-eigenvalues.real / magnitude), rtol=1e-12
+    )
 
 
 # ---------------------------------------------------------------- Mathieu
 
-@pytest.mark.parametrize("delta, epsilon, unstable", [
-    (0.25, 0.1, True),     # inside the first tongue 1/4 ± ε/2
-    (0.15, 0.1, False),
-    (0.35, 0.1, False),
-    (1.0, 0.5, True),      # inside the second tongue [1 − ε²/12, 1 + 5ε²/12]
-    (0.9, 0.5, False),
-    (1.2, 0.5, False),
-])
+
+@pytest.mark.parametrize(
+    "delta, epsilon, unstable",
+    [
+        (0.25, 0.1, True),  # inside the first tongue 1/4 ± ε/2
+        (0.15, 0.1, False),
+        (0.35, 0.1, False),
+        (1.0, 0.5, True),  # inside the second tongue [1 − ε²/12, 1 + 5ε²/12]
+        (0.9, 0.5, False),
+        (1.2, 0.5, False),
+    ],
+)
 def test_mathieu_classification(delta, epsilon, unstable):
     result = floquet(mathieu(delta, epsilon))
     assert result.liouville_error < LIOUVILLE_TOL
@@ -124,7 +143,7 @@ def test_mathieu_first_tongue_growth_rate():
     """Growth at δ = 1/4 is ε/2 + O(ε²) (tolerance ε²/10); multipliers are real, negative."""
     epsilon = 0.1
     result = floquet(mathieu(0.25, epsilon))
-    assert abs(result.max_growth - epsilon / 2) < epsilon ** 2 / 10
+    assert abs(result.max_growth - epsilon / 2) < epsilon**2 / 10
     assert np.all(result.multipliers.real < 0)
     np.testing.assert_allclose(np.abs(result.multipliers.imag), 0.0, atol=1e-10)
     # ρ < 0: the response is 2T-periodic × growth, frequency Ω/2
@@ -145,22 +164,26 @@ def test_damped_mathieu_stable_and_multipliers_scale_exactly():
     delta, epsilon, zeta = 0.25, 0.1, 0.1
     damped = floquet(mathieu(delta, epsilon, zeta))
     assert damped.is_stable
-    undamped = floquet(mathieu(delta - zeta ** 2, epsilon))
+    undamped = floquet(mathieu(delta - zeta**2, epsilon))
     period = 2 * np.pi
-    np.testing.assert_allclose(sorted_complex(damped.multipliers),
-                               sorted_complex(np.exp(-zeta * period) * undamped.multipliers),
-                               rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(la.det(damped.monodromy.matrix), np.exp(-2 * zeta * period),
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        sorted_complex(damped.multipliers),
+        sorted_complex(np.exp(-zeta * period) * undamped.multipliers),
+        rtol=1e-9,
+        atol=1e-12,
+    )
+    np.testing.assert_allclose(
+        la.det(damped.monodromy.matrix), np.exp(-2 * zeta * period), rtol=1e-9
+    )
     assert damped.liouville_error < LIOUVILLE_TOL
 
 
 def test_damped_mathieu_inside_tongue_still_unstable_when_damping_small():
     """ζ = 0.02 < ε/2 = 0.05: growth ≈ ε/2 − ζ stays positive (tolerance ε²/10)."""
     result = floquet(mathieu(0.25, 0.1, 0.02))
-    undamped = floquet(mathieu(0.25 - 0.02 ** 2, 0.1))
+    undamped = floquet(mathieu(0.25 - 0.02**2, 0.1))
     np.testing.assert_allclose(result.max_growth, undamped.max_growth - 0.02, atol=1e-9)
-    assert abs(result.max_growth - (0.05 - 0.02)) < 0.1 ** 2 / 10
+    assert abs(result.max_growth - (0.05 - 0.02)) < 0.1**2 / 10
 
 
 def test_results_are_frozen():

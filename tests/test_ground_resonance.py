@@ -19,12 +19,11 @@ from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.coleman import coleman, rotating_frame
 from whirlmb.stability.floquet import floquet
 
-E_HINGE, M_BLADE, I_BLADE = 0.3048, 94.9, 1084.7      # thesis Table 3.1
-SWEEP = np.arange(5.0, 40.5, 1.0)                      # rad/s, 36 speeds
+E_HINGE, M_BLADE, I_BLADE = 0.3048, 94.9, 1084.7  # thesis Table 3.1
+SWEEP = np.arange(5.0, 40.5, 1.0)  # rad/s, 36 speeds
 
 
-def hammond_fe(S_b=281.1, blades=4, c_b=None, c_x=0.0, c_y=0.0, M=(8026.6, 3283.6),
-               link="rigid"):
+def hammond_fe(S_b=281.1, blades=4, c_b=None, c_x=0.0, c_y=0.0, M=(8026.6, 3283.6), link="rigid"):
     """The shipped FE model with Hammond's parameters; ``link="beam"`` replaces the rigid
     link by one stiff massless beam element (its K_g carries the centrifugal tension)."""
     data = model_data("hammond-rigid.toml")
@@ -32,7 +31,7 @@ def hammond_fe(S_b=281.1, blades=4, c_b=None, c_x=0.0, c_y=0.0, M=(8026.6, 3283.
     rotor = data["rotors"][0]
     rotor["blades"] = blades
     rotor["nodes"]["cg"] = [E_HINGE + offset, 0.0, 0.0]
-    i_cg = I_BLADE - M_BLADE * offset ** 2
+    i_cg = I_BLADE - M_BLADE * offset**2
     rotor["masses"][0]["inertia"] = [0.0, 0.0, i_cg]
     data["masses"][0]["m"] = [M[0], M[1], 0.0]
     if c_b is not None:
@@ -43,8 +42,16 @@ def hammond_fe(S_b=281.1, blades=4, c_b=None, c_x=0.0, c_y=0.0, M=(8026.6, 3283.
         # EA/L and 3EI/L³ put the link's own modes near 3000 and 1100 rad/s, far above
         # the 1–15 rad/s ground-resonance modes; a rod-like blade has I_yy = I_zz.
         data["materials"] = {"stiff": {"E": 1e12, "rho": 0.0, "nu": 0.3}}
-        data["sections"] = {"link": {"material": "stiff", "shape": "general",
-                                     "A": 3e-3, "Iy": 1e-3, "Iz": 1e-3, "J": 1e-3}}
+        data["sections"] = {
+            "link": {
+                "material": "stiff",
+                "shape": "general",
+                "A": 3e-3,
+                "Iy": 1e-3,
+                "Iz": 1e-3,
+                "J": 1e-3,
+            }
+        }
         rotor["beams"] = [{"from": "hinge", "to": "cg", "section": "link", "elements": 1}]
         rotor["masses"][0]["inertia"] = [0.0, i_cg, i_cg]
     return model_from(data)
@@ -54,8 +61,9 @@ def assert_growth_matches(fe_model, equations, speeds):
     for speed in speeds:
         fe = floquet(system.periodic_system(fe_model, speed), check=False).max_growth
         reference = floquet(equations(speed), check=False).max_growth
-        assert abs(fe - reference) <= max(0.01 * abs(reference), 0.005), \
+        assert abs(fe - reference) <= max(0.01 * abs(reference), 0.005), (
             f"Ω = {speed}: FE {fe:.6f} vs equations {reference:.6f} 1/s (1 % or 0.005)"
+        )
 
 
 def test_thesis_parameters_undamped():
@@ -115,8 +123,9 @@ def test_isotropic_floquet_coleman_rotating_frame_agree(speed):
     reference = np.sort(floquet(ps).exponents.real)
     for result in (coleman(ps), rotating_frame(ps, [0.0, 0.0, 1.0])):
         assert result.exact, f"{result.method}: periodicity {result.periodicity:.1e}"
-        np.testing.assert_allclose(np.sort(result.exponents.real), reference,
-                                   rtol=1e-6, atol=1e-9, err_msg=result.method)
+        np.testing.assert_allclose(
+            np.sort(result.exponents.real), reference, rtol=1e-6, atol=1e-9, err_msg=result.method
+        )
 
 
 def test_dissimilar_blades_need_floquet():
@@ -132,16 +141,29 @@ def test_dissimilar_blades_need_floquet():
 
 def two_rotors_on_a_pivot(second_axis):
     """Two equal point-mass rings (as in test_coupling.pivot_rotor) on one pivot."""
-    rotor = {"hub": "pivot", "blades": 4, "coupling": "full", "speed": 0.0,
-             "nodes": {"root": [0.0, 0.0, 0.0], "mass": [0.5, 0.0, 0.3]},
-             "rigid": [{"from": "root", "to": "mass"}], "masses": [{"node": "mass", "m": 2.0}],
-             "roots": [{"node": "root"}]}
-    return parse_model({
-        "model": {"name": "two-rotors"}, "nodes": {"pivot": [0.0, 0.0, 0.0]},
-        "supports": [{"node": "pivot", "fix": ["x", "y", "z", "rz"]}],
-        "springs": [{"node": "pivot", "k": [0, 0, 0, 5000.0, 5000.0, 0]}],
-        "rotors": [dict(rotor, name="front", axis=[0.0, 0.0, 1.0]),
-                   dict(rotor, name="rear", axis=second_axis)]}, "two-rotors")
+    rotor = {
+        "hub": "pivot",
+        "blades": 4,
+        "coupling": "full",
+        "speed": 0.0,
+        "nodes": {"root": [0.0, 0.0, 0.0], "mass": [0.5, 0.0, 0.3]},
+        "rigid": [{"from": "root", "to": "mass"}],
+        "masses": [{"node": "mass", "m": 2.0}],
+        "roots": [{"node": "root"}],
+    }
+    return parse_model(
+        {
+            "model": {"name": "two-rotors"},
+            "nodes": {"pivot": [0.0, 0.0, 0.0]},
+            "supports": [{"node": "pivot", "fix": ["x", "y", "z", "rz"]}],
+            "springs": [{"node": "pivot", "k": [0, 0, 0, 5000.0, 5000.0, 0]}],
+            "rotors": [
+                dict(rotor, name="front", axis=[0.0, 0.0, 1.0]),
+                dict(rotor, name="rear", axis=second_axis),
+            ],
+        },
+        "two-rotors",
+    )
 
 
 @pytest.mark.parametrize("direction", [-1.0, 1.0], ids=["counter", "co"])
@@ -151,14 +173,15 @@ def test_two_rotors_on_one_hub(direction):
     frequencies are sqrt(k / I_d,total); co-rotating, they split as I_d ω² ∓ 2 I_p Ω ω − k = 0.
     Floquet keeps |ρ| = 1 (1e-8); frequencies to 1e-9 relative."""
     k, speed = 5000.0, 150.0
-    I_p = 2 * 4 * 2.0 * 0.5 ** 2 * (1.0 if direction > 0 else 0.0)
-    I_d = 2 * (4 * 2.0 * 0.5 ** 2 / 2 + 4 * 2.0 * 0.3 ** 2)
+    I_p = 2 * 4 * 2.0 * 0.5**2 * (1.0 if direction > 0 else 0.0)
+    I_d = 2 * (4 * 2.0 * 0.5**2 / 2 + 4 * 2.0 * 0.3**2)
     ps = system.periodic_system(two_rotors_on_a_pivot([0.0, 0.0, direction]), speed)
     result = floquet(ps)
     np.testing.assert_allclose(np.abs(result.multipliers), 1.0, atol=1e-8)
     poles = modal.poles(*ps.averaged())
-    analytic = np.abs(np.concatenate([np.roots([I_d, -I_p * speed, -k]),
-                                      np.roots([I_d, I_p * speed, -k])]))
+    analytic = np.abs(
+        np.concatenate([np.roots([I_d, -I_p * speed, -k]), np.roots([I_d, I_p * speed, -k])])
+    )
     np.testing.assert_allclose(np.sort(np.abs(poles.values.imag)), np.sort(analytic), rtol=1e-9)
 
 

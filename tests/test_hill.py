@@ -67,13 +67,14 @@ def test_mathieu_matches_floquet(delta, epsilon):
 def test_hammond_hill_agrees_with_floquet(parameters):
     system = hammond_equations(26.0, **parameters)
     reference = floquet(system, rtol=1e-12, atol=1e-14)
-    assert reference.max_growth > 0.1                      # unstable: 1.851 and 0.319 1/s
+    assert reference.max_growth > 0.1  # unstable: 1.851 and 0.319 1/s
     errors, results = [], {}
     for harmonics in (1, 2, 4):
         results[harmonics] = hill(system, harmonics)
-        errors.append(abs(results[harmonics].max_growth - reference.max_growth)
-                      / reference.max_growth)
-    assert errors[0] > 1e-4                                # one harmonic is not enough
+        errors.append(
+            abs(results[harmonics].max_growth - reference.max_growth) / reference.max_growth
+        )
+    assert errors[0] > 1e-4  # one harmonic is not enough
     assert errors[1] < 1e-4 and errors[2] < 1e-10
     assert errors[1] < errors[0]
     result = results[4]
@@ -98,7 +99,8 @@ def test_fe_model_time_varying_mass_fourier_series():
     reference = floquet(system, rtol=1e-12, atol=1e-14)
     result = hill(system, 4)
     assert abs(result.max_growth - reference.max_growth) <= 1e-8 * max(
-        abs(reference.max_growth), 1.0)
+        abs(reference.max_growth), 1.0
+    )
 
 
 def test_bad_input():

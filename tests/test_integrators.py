@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -37,15 +37,26 @@ from scipy.integrate import solve_ivp
 
 from fem import system as fem_system
 from fem.periodic import derivative_coefficients, harmonic_weights
-from tests.test_floquet import constant_system, mathieu
 from tests.helpers import MODELS
+from tests.test_floquet import constant_system, mathieu
 from tests.test_ground_resonance import hammond_fe
 from whirlmb.reference_models import hammond_equations
-from whirlmb.stability.floquet import (exponent_differences, floquet, monodromy,
-                                       state_permutation, symmetry_residual)
-from whirlmb.stability.integrators import (INTEGRATORS, FixedStepIntegrator, GeneralizedAlpha,
-                                           MonodromyIntegrator, expm, get_integrator,
-                                           register)
+from whirlmb.stability.floquet import (
+    exponent_differences,
+    floquet,
+    monodromy,
+    state_permutation,
+    symmetry_residual,
+)
+from whirlmb.stability.integrators import (
+    INTEGRATORS,
+    FixedStepIntegrator,
+    GeneralizedAlpha,
+    MonodromyIntegrator,
+    expm,
+    get_integrator,
+    register,
+)
 
 FIXED = ["newmark", "newmark-premultiplied", "generalized-alpha", "magnus"]
 SECOND_ORDER = ["newmark", "newmark-premultiplied", "generalized-alpha"]
@@ -67,19 +78,32 @@ def max_growth(matrix, period) -> float:
 
 # ---------------------------------------------------------------- registry
 
+
 def test_registry_names_orders_and_contract():
-    assert set(INTEGRATORS) == {"newmark", "newmark-premultiplied", "generalized-alpha", "rk45",
-                                "dop853", "magnus"}
+    assert set(INTEGRATORS) == {
+        "newmark",
+        "newmark-premultiplied",
+        "generalized-alpha",
+        "rk45",
+        "dop853",
+        "magnus",
+    }
     orders = {name: integrator.order for name, integrator in INTEGRATORS.items()}
-    assert orders == {"newmark": 2, "newmark-premultiplied": 2, "generalized-alpha": 2, "rk45": 5,
-                      "dop853": 8, "magnus": 4}
+    assert orders == {
+        "newmark": 2,
+        "newmark-premultiplied": 2,
+        "generalized-alpha": 2,
+        "rk45": 5,
+        "dop853": 8,
+        "magnus": 4,
+    }
     for name, integrator in INTEGRATORS.items():
         assert isinstance(integrator, MonodromyIntegrator) and integrator.name == name
         assert integrator.adaptive == (name in ("rk45", "dop853"))
     assert get_integrator("DOP853") is INTEGRATORS["dop853"]
     custom = GeneralizedAlpha(rho_inf=0.5)
     assert get_integrator(custom) is custom
-    assert get_integrator("Radau").adaptive                # any scipy OdeSolver
+    assert get_integrator("Radau").adaptive  # any scipy OdeSolver
     with pytest.raises(ValueError, match="unknown integrator"):
         get_integrator("euler")
     with pytest.raises(ValueError):
@@ -88,6 +112,7 @@ def test_registry_names_orders_and_contract():
 
 def test_registering_a_new_integrator():
     """The base-class contract: a subclass with ``start``/``step`` is usable by floquet."""
+
     class ForwardEuler(FixedStepIntegrator):
         name, order = "test-euler", 1
 
@@ -119,13 +144,19 @@ def test_numpy_expm_matches_scipy():
 
 # ---------------------------------------------------------------- constant coefficients
 
-@pytest.mark.parametrize("name, options", [("rk45", dict(rtol=1e-12, atol=1e-14)),
-                                           ("dop853", dict(rtol=1e-12, atol=1e-14)),
-                                           ("magnus", dict(steps=50))])
+
+@pytest.mark.parametrize(
+    "name, options",
+    [
+        ("rk45", dict(rtol=1e-12, atol=1e-14)),
+        ("dop853", dict(rtol=1e-12, atol=1e-14)),
+        ("magnus", dict(steps=50)),
+    ],
+)
 def test_constant_system_exact_to_1e10(name, options):
     system = constant_system(speed=5.0)
     A, period = system.state_matrix(0.0), system.period
-    times = period * np.array([0.0, 0.13, 0.5, 0.77])     # off-grid samples too
+    times = period * np.array([0.0, 0.13, 0.5, 0.77])  # off-grid samples too
     result = INTEGRATORS[name].monodromy(system, 0.0, period, sample_times=times, **options)
     assert relative(result.matrix, la.expm(A * period)) < 1e-10
     assert result.nfev > 0 and result.nsteps > 0
@@ -133,7 +164,7 @@ def test_constant_system_exact_to_1e10(name, options):
     # error bound h⁴ max‖Φ⁗‖/384 is ≈ (ω_max h)⁴/384 relative, 6e-6 here
     omega_h = np.max(np.abs(la.eigvals(A))) * period / options.get("steps", np.inf)
     for t, sample in zip(times, result.samples):
-        assert relative(sample, la.expm(A * t)) < max(1e-9, 2 * omega_h ** 4 / 384)
+        assert relative(sample, la.expm(A * t)) < max(1e-9, 2 * omega_h**4 / 384)
 
 
 @pytest.mark.parametrize("name", SECOND_ORDER)
@@ -142,8 +173,10 @@ def test_constant_system_second_order_schemes(name):
     extrapolation (4Φ₈₀₀₀ − Φ₄₀₀₀)/3 matches expm(AT) to 1e-10."""
     system = constant_system(speed=5.0)
     exact = la.expm(system.state_matrix(0.0) * system.period)
-    coarse, fine = (INTEGRATORS[name].monodromy(system, 0.0, system.period, steps=s).matrix
-                    for s in (4000, 8000))
+    coarse, fine = (
+        INTEGRATORS[name].monodromy(system, 0.0, system.period, steps=s).matrix
+        for s in (4000, 8000)
+    )
     errors = relative(coarse, exact), relative(fine, exact)
     assert abs(np.log2(errors[0] / errors[1]) - 2.0) < 0.02
     assert errors[1] < 1e-6
@@ -154,8 +187,10 @@ def test_newmark_premultiplied_is_the_same_map():
     """Newmark on M q'' + … and on q'' + M⁻¹C q' + … are the same map (time-varying M):
     equal to rounding (1e-11) on the FE ground-resonance model."""
     system = fem_system.periodic_system(hammond_fe(), 26.0)
-    a, b = (monodromy(system, integrator=n, steps=120, reduced=False).matrix
-            for n in ("newmark", "newmark-premultiplied"))
+    a, b = (
+        monodromy(system, integrator=n, steps=120, reduced=False).matrix
+        for n in ("newmark", "newmark-premultiplied")
+    )
     assert relative(a, b) < 1e-11
 
 
@@ -164,21 +199,43 @@ def test_newmark_v2_is_an_alias_of_newmark_premultiplied(tmp_path):
     the library and on the command line; results carry the registry name."""
     scheme = INTEGRATORS["newmark-premultiplied"]
     assert get_integrator("newmark-v2") is scheme and get_integrator("Newmark-V2") is scheme
-    assert "newmark-v2" not in INTEGRATORS           # one registry entry per scheme
+    assert "newmark-v2" not in INTEGRATORS  # one registry entry per scheme
     system = fem_system.periodic_system(hammond_fe(), 26.0)
     assert floquet(system, "newmark-v2", steps=60).monodromy.integrator == "newmark-premultiplied"
     from whirlmb.cli import main
+
     out = tmp_path / "out.json"
-    assert main(["stability", str(MODELS / "hammond-rigid.toml"), "--speeds", "26:26:1",
-                 "--integrator", "newmark-v2", "--steps", "60", "--json", str(out),
-                 "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "stability",
+                str(MODELS / "hammond-rigid.toml"),
+                "--speeds",
+                "26:26:1",
+                "--integrator",
+                "newmark-v2",
+                "--steps",
+                "60",
+                "--json",
+                str(out),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     assert json.loads(out.read_text())["integrator"] == "newmark-premultiplied"
 
 
 # ---------------------------------------------------------------- Mathieu
 
-MATHIEU = [(0.25, 0.1, True), (0.15, 0.1, False), (0.35, 0.1, False),
-           (1.0, 0.5, True), (0.9, 0.5, False), (1.2, 0.5, False)]
+MATHIEU = [
+    (0.25, 0.1, True),
+    (0.15, 0.1, False),
+    (0.35, 0.1, False),
+    (1.0, 0.5, True),
+    (0.9, 0.5, False),
+    (1.2, 0.5, False),
+]
 
 
 @pytest.mark.parametrize("name", sorted(INTEGRATORS))
@@ -198,7 +255,7 @@ def test_mathieu_classification_every_integrator(name):
 
 # ---------------------------------------------------------------- convergence order
 
-SPEED = 26.0             # rad/s, inside the upper unstable band (max Re γ ≈ 1.851 1/s)
+SPEED = 26.0  # rad/s, inside the upper unstable band (max Re γ ≈ 1.851 1/s)
 STEPS = {2: [40, 80, 160, 320], 4: [10, 20, 40, 80]}
 
 
@@ -208,15 +265,16 @@ def ground_resonance(kind: str):
     return fem_system.periodic_system(hammond_fe(), SPEED)
 
 
-@lru_cache(maxsize=None)
+@cache
 def reference_multipliers(kind: str) -> np.ndarray:
     system = ground_resonance(kind)
-    result = monodromy(system, integrator="dop853", rtol=1e-12, atol=1e-14, reduced=False,
-                       samples=1)
+    result = monodromy(
+        system, integrator="dop853", rtol=1e-12, atol=1e-14, reduced=False, samples=1
+    )
     return np.linalg.eigvals(result.matrix)
 
 
-@lru_cache(maxsize=None)
+@cache
 def measured_errors(kind: str, name: str):
     system = ground_resonance(kind)
     reference = reference_multipliers(kind)
@@ -224,8 +282,9 @@ def measured_errors(kind: str, name: str):
     errors = []
     for count in steps:
         result = monodromy(system, integrator=name, steps=count, reduced=False, samples=1)
-        errors.append(np.max(exponent_differences(np.linalg.eigvals(result.matrix),
-                                                  reference, system.period)))
+        errors.append(
+            np.max(exponent_differences(np.linalg.eigvals(result.matrix), reference, system.period))
+        )
     return np.array(steps), np.array(errors)
 
 
@@ -249,10 +308,24 @@ def test_generalized_alpha_second_order_for_any_rho(rho_inf):
     system = hammond_equations(SPEED)
     reference = reference_multipliers("equations")
     steps = np.array(STEPS[2])
-    errors = [np.max(exponent_differences(np.linalg.eigvals(
-        monodromy(system, integrator=GeneralizedAlpha(rho_inf), steps=int(count),
-                  reduced=False, samples=1).matrix), reference, system.period))
-        for count in steps]
+    errors = [
+        np.max(
+            exponent_differences(
+                np.linalg.eigvals(
+                    monodromy(
+                        system,
+                        integrator=GeneralizedAlpha(rho_inf),
+                        steps=int(count),
+                        reduced=False,
+                        samples=1,
+                    ).matrix
+                ),
+                reference,
+                system.period,
+            )
+        )
+        for count in steps
+    ]
     assert abs(np.polyfit(np.log(steps), np.log(errors), 1)[0] + 2) < 0.1
 
 
@@ -270,10 +343,15 @@ def thesis_newmark(system, steps):
     for k in range(steps):
         M0, C0, K0 = system.matrices(k * h)
         M1, C1, K1 = system.matrices((k + 1) * h)
-        H1 = np.block([[M1 + h * h * beta * K1, beta * h * h * C1],
-                       [gamma * h * K1, M1 + gamma * h * C1]])
-        H0 = np.block([[M0 - h * h * (0.5 - beta) * K0, h * M0 - (0.5 - beta) * h * h * C0],
-                       [-(1 - gamma) * h * K0, M0 - (1 - gamma) * h * C0]])
+        H1 = np.block(
+            [[M1 + h * h * beta * K1, beta * h * h * C1], [gamma * h * K1, M1 + gamma * h * C1]]
+        )
+        H0 = np.block(
+            [
+                [M0 - h * h * (0.5 - beta) * K0, h * M0 - (0.5 - beta) * h * h * C0],
+                [-(1 - gamma) * h * K0, M0 - (1 - gamma) * h * C0],
+            ]
+        )
         phi = np.linalg.solve(H1, H0 @ phi)
     return phi
 
@@ -290,12 +368,21 @@ def test_thesis_newmark_converges_to_a_different_system():
     def modified(t, y):
         M, C, K = system.matrices(t)
         dM = np.tensordot(harmonic_weights(system.speed * t), rate, 1)
-        A = np.block([[-np.linalg.solve(M, dM), np.eye(n)],
-                      [-np.linalg.solve(M, K), -np.linalg.solve(M, C + dM)]])
+        A = np.block(
+            [
+                [-np.linalg.solve(M, dM), np.eye(n)],
+                [-np.linalg.solve(M, K), -np.linalg.solve(M, C + dM)],
+            ]
+        )
         return (A @ y.reshape(2 * n, 2 * n)).ravel()
 
-    wrong_system = solve_ivp(modified, (0.0, period), np.eye(2 * n).ravel(), method="DOP853",
-                             rtol=1e-11, atol=1e-13).y[:, -1].reshape(2 * n, 2 * n)
+    wrong_system = (
+        solve_ivp(
+            modified, (0.0, period), np.eye(2 * n).ravel(), method="DOP853", rtol=1e-11, atol=1e-13
+        )
+        .y[:, -1]
+        .reshape(2 * n, 2 * n)
+    )
     wrong = max_growth(wrong_system, period)
     true = growth(reference_multipliers("equations"), period)
     assert abs(wrong - 1.1236) < 1e-3 and abs(true - 1.8513) < 1e-4
@@ -306,6 +393,7 @@ def test_thesis_newmark_converges_to_a_different_system():
 
 
 # ---------------------------------------------------------------- self-checks
+
 
 def test_step_error_estimate_fixed_step():
     """Richardson estimate of the half-step rerun: within a factor 1.5 of the true error
@@ -332,12 +420,16 @@ def test_step_error_estimate_adaptive_is_conservative():
 
 # ---------------------------------------------------------------- T/N reduction
 
+
 def symmetric_systems():
-    return {"equations": hammond_equations(SPEED),
-            "equations-3": hammond_equations(SPEED, blades=3, c_b=2000.0, c_x=3e4, c_y=1e4),
-            "fe": fem_system.periodic_system(hammond_fe(), SPEED),
-            "fe-damped": fem_system.periodic_system(hammond_fe(c_b=[4067.5] * 4, c_x=5e4,
-                                                               c_y=2.5e4), SPEED)}
+    return {
+        "equations": hammond_equations(SPEED),
+        "equations-3": hammond_equations(SPEED, blades=3, c_b=2000.0, c_x=3e4, c_y=1e4),
+        "fe": fem_system.periodic_system(hammond_fe(), SPEED),
+        "fe-damped": fem_system.periodic_system(
+            hammond_fe(c_b=[4067.5] * 4, c_x=5e4, c_y=2.5e4), SPEED
+        ),
+    }
 
 
 @pytest.mark.parametrize("kind", ["equations", "equations-3", "fe", "fe-damped"])
@@ -363,10 +455,14 @@ def test_reduction_same_multipliers_fewer_evaluations(kind):
     cost = np.abs(full.multipliers[:, None] - part.multipliers[None, :])
     assert np.max(np.min(cost, axis=1)) < 1e-9
     assert relative(part.monodromy.matrix, full.monodromy.matrix) < 1e-9
-    np.testing.assert_allclose(part.monodromy.samples, full.monodromy.samples, atol=1e-8 *
-                               np.max(np.abs(full.monodromy.samples)))
-    np.testing.assert_allclose(np.sort(part.exponents.real), np.sort(full.exponents.real),
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        part.monodromy.samples,
+        full.monodromy.samples,
+        atol=1e-8 * np.max(np.abs(full.monodromy.samples)),
+    )
+    np.testing.assert_allclose(
+        np.sort(part.exponents.real), np.sort(full.exponents.real), atol=1e-9
+    )
     assert full.monodromy.nfev > 0.6 * N * part.monodromy.nfev
     fixed_full = monodromy(system, integrator="magnus", steps=96, reduced=False)
     fixed_part = monodromy(system, integrator="magnus", steps=96)

@@ -21,12 +21,16 @@ from scipy.integrate import quad
 from tests.helpers import model_data, model_from
 from whirlmb.aero import propeller as prop
 from whirlmb.aero.propeller import BladeGeometry, propeller_matrices, windmilling_advance_ratio
-from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
-                                rigid_propeller_model)
+from whirlmb.aero.whirl import (
+    REED_BLAND,
+    REED_BLAND_DERIVATIVES,
+    RigidPropeller,
+    rigid_propeller_model,
+)
 from whirlmb.errors import ModelError
 
 R_REED = REED_BLAND["radius"]
-SIGMA_REED = 0.1834                     # Reed & Bland's solidity
+SIGMA_REED = 0.1834  # Reed & Bland's solidity
 
 
 def reed_blade(angle_deg, blades=4):
@@ -51,7 +55,7 @@ def test_windmilling_derivatives_closed_form(angle):
     C_zr = -(s / 4) * (math.sqrt(1 + J * J) - J * J * math.asinh(1 / J))
     np.testing.assert_allclose(d.C_zr, C_zr, rtol=1e-6)
     np.testing.assert_allclose(d.C_mpsi, -C_zr / 2, rtol=1e-6)
-    C_mq = -(s / 4) * quad(lambda x: x ** 4 / (J * math.hypot(J, x)), 0.0, 1.0, epsabs=0)[0]
+    C_mq = -(s / 4) * quad(lambda x: x**4 / (J * math.hypot(J, x)), 0.0, 1.0, epsabs=0)[0]
     np.testing.assert_allclose(d.C_mq, C_mq, rtol=1e-6)
     for name in ("C_zpsi", "C_zq", "C_mtheta", "C_mr"):
         assert abs(getattr(d, name)) < 1e-12 * abs(d.C_ztheta), name
@@ -79,8 +83,13 @@ def test_against_reed_bland_figure_5(angle, name):
     derivatives would be twice Fig. 5's: 2.2 × C_mq, 1.8 × C_mψ)."""
     blade = reed_blade(angle)
     _, V, speed = windmilling(blade)
-    ours, reed = getattr(blade.derivatives(V, speed), name), getattr(REED_BLAND_DERIVATIVES[angle], name)
-    np.testing.assert_allclose(ours, reed, rtol=0.2, err_msg=f"{name} at {angle}°: Reed & Bland Fig. 5")
+    ours, reed = (
+        getattr(blade.derivatives(V, speed), name),
+        getattr(REED_BLAND_DERIVATIVES[angle], name),
+    )
+    np.testing.assert_allclose(
+        ours, reed, rtol=0.2, err_msg=f"{name} at {angle}°: Reed & Bland Fig. 5"
+    )
 
 
 def test_reed_table_obeys_the_strip_theory_identity():
@@ -111,10 +120,13 @@ def test_disc_symmetry_relations(factor):
     V *= factor
     loads = blade.loads(1.0, V, speed)
     A_F, B_F, A_M, B_M = blade.derivatives(V, speed).blocks()
-    q = 0.5 * V ** 2 * math.pi * R_REED ** 2
-    for block, table, scale in ((loads.force_angle, A_F, q), (loads.force_rate, B_F, q * R_REED / V),
-                                (loads.moment_angle, A_M, 2 * q * R_REED),
-                                (loads.moment_rate, B_M, 2 * q * R_REED ** 2 / V)):
+    q = 0.5 * V**2 * math.pi * R_REED**2
+    for block, table, scale in (
+        (loads.force_angle, A_F, q),
+        (loads.force_rate, B_F, q * R_REED / V),
+        (loads.moment_angle, A_M, 2 * q * R_REED),
+        (loads.moment_rate, B_M, 2 * q * R_REED**2 / V),
+    ):
         np.testing.assert_allclose(block, scale * table, atol=1e-10 * np.max(np.abs(block)))
 
 
@@ -125,8 +137,12 @@ def test_plunge_is_the_effective_angle_at_windmilling():
     _, V, speed = windmilling(blade)
     loads = blade.loads(1.2, V, speed)
     S = np.array([[0.0, 1.0], [-1.0, 0.0]])
-    np.testing.assert_allclose(loads.force_velocity, loads.force_angle @ S / V, rtol=1e-10, atol=1e-12)
-    np.testing.assert_allclose(loads.moment_velocity, loads.moment_angle @ S / V, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(
+        loads.force_velocity, loads.force_angle @ S / V, rtol=1e-10, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        loads.moment_velocity, loads.moment_angle @ S / V, rtol=1e-10, atol=1e-12
+    )
 
 
 def test_spin_reversal_mirrors_the_cross_derivatives():
@@ -136,8 +152,10 @@ def test_spin_reversal_mirrors_the_cross_derivatives():
     _, V, speed = windmilling(blade)
     left = blade.loads(1.0, V, speed, sense=-1.0)
     mirrored = prop.table_loads(blade.derivatives(V, speed).mirrored(), R_REED, 1.0, V)
-    for a, b in zip((left.force_angle, left.force_rate, left.moment_angle, left.moment_rate),
-                    (mirrored.force_angle, mirrored.force_rate, mirrored.moment_angle, mirrored.moment_rate)):
+    for a, b in zip(
+        (left.force_angle, left.force_rate, left.moment_angle, left.moment_rate),
+        (mirrored.force_angle, mirrored.force_rate, mirrored.moment_angle, mirrored.moment_rate),
+    ):
         np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-10 * np.max(np.abs(a)))
 
 
@@ -156,15 +174,19 @@ def test_propeller_matrices_at_the_hub():
     d = REED_BLAND_DERIVATIVES[34]
     M_a, C_a, K_a = propeller_matrices(model, V, 50.0)
     hub = 6 * list(model.nodes).index("hub")
-    q = 0.5 * rho * V ** 2
-    np.testing.assert_allclose(K_a[hub + 4:hub + 6, hub + 4:hub + 6],
-                               -rho * V ** 2 * math.pi * R ** 3 * np.array([[0.0, d.C_mpsi], [-d.C_mpsi, 0.0]]),
-                               rtol=1e-12)
-    np.testing.assert_allclose(K_a[hub + 1:hub + 3, hub + 4:hub + 6],
-                               -q * math.pi * R ** 2 * np.array([[d.C_zpsi, -d.C_ztheta], [d.C_ztheta, d.C_zpsi]]),
-                               rtol=1e-12)
+    q = 0.5 * rho * V**2
+    np.testing.assert_allclose(
+        K_a[hub + 4 : hub + 6, hub + 4 : hub + 6],
+        -rho * V**2 * math.pi * R**3 * np.array([[0.0, d.C_mpsi], [-d.C_mpsi, 0.0]]),
+        rtol=1e-12,
+    )
+    np.testing.assert_allclose(
+        K_a[hub + 1 : hub + 3, hub + 4 : hub + 6],
+        -q * math.pi * R**2 * np.array([[d.C_zpsi, -d.C_ztheta], [d.C_ztheta, d.C_zpsi]]),
+        rtol=1e-12,
+    )
     mask = np.zeros_like(K_a, dtype=bool)
-    mask[hub:hub + 6, hub:hub + 6] = True
+    mask[hub : hub + 6, hub : hub + 6] = True
     assert not np.any(K_a[~mask]) and not np.any(C_a[~mask]) and not np.any(M_a)
     assert all(not np.any(X) for X in propeller_matrices(model, 0.0, 50.0))
 
@@ -181,12 +203,12 @@ def test_geometry_on_the_wing_propeller_model():
     A_F, _, A_M, _ = blade.derivatives(V, speed).blocks()
     _, _, K_a = propeller_matrices(model, V, speed)
     hub = 6 * list(model.nodes).index("hub")
-    q = 0.5 * model.aero.density * V ** 2
-    flip = np.diag([1.0, -1.0])               # global (y, z) → body (y_b, z_b), same for rotations
-    force = flip @ K_a[hub + 1:hub + 3, hub + 4:hub + 6] @ flip
-    moment = flip @ K_a[hub + 4:hub + 6, hub + 4:hub + 6] @ flip
-    np.testing.assert_allclose(force, -q * math.pi * p.radius ** 2 * A_F, rtol=1e-10, atol=1e-9)
-    np.testing.assert_allclose(moment, -2 * q * math.pi * p.radius ** 3 * A_M, rtol=1e-10, atol=1e-9)
+    q = 0.5 * model.aero.density * V**2
+    flip = np.diag([1.0, -1.0])  # global (y, z) → body (y_b, z_b), same for rotations
+    force = flip @ K_a[hub + 1 : hub + 3, hub + 4 : hub + 6] @ flip
+    moment = flip @ K_a[hub + 4 : hub + 6, hub + 4 : hub + 6] @ flip
+    np.testing.assert_allclose(force, -q * math.pi * p.radius**2 * A_F, rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(moment, -2 * q * math.pi * p.radius**3 * A_M, rtol=1e-10, atol=1e-9)
 
 
 def test_rotor_axis_must_follow_the_flow():

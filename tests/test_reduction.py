@@ -5,6 +5,7 @@ system against those of the full one, both from the same converged integration s
 and linear algebra — a basis that spans every coordinate must reproduce the full system.
 Speed-ups are measured by ``benchmarks/run.py``, not here.
 """
+
 import json
 import tomllib
 from pathlib import Path
@@ -22,8 +23,8 @@ from whirlmb.stability.floquet import floquet, state_permutation, symmetry_resid
 
 REPO = Path(__file__).resolve().parents[1]
 GR_FE = REPO / "studies" / "models" / "ground-resonance-fe.toml"
-SPEED = 20.0           # rad/s
-TOLERANCE = 1e-3       # issue 8: exponent error of the tracked modes below 1e-3 relative
+SPEED = 20.0  # rad/s
+TOLERANCE = 1e-3  # issue 8: exponent error of the tracked modes below 1e-3 relative
 
 
 def coarse_data(elements=2):
@@ -66,17 +67,21 @@ def test_spanning_basis_reproduces_the_full_system(periodic):
     """11 modes + static corrections span a 12-DOF blade: the reduction is a change of basis."""
     reduced = reduce_system(periodic, Reduction(blade_modes=11, static=True)).system
     assert reduced.size == periodic.size
-    np.testing.assert_allclose(tracked_poles(reduced, 12), tracked_poles(periodic, 12),
-                               rtol=1e-9, atol=1e-9 * SPEED)
+    np.testing.assert_allclose(
+        tracked_poles(reduced, 12), tracked_poles(periodic, 12), rtol=1e-9, atol=1e-9 * SPEED
+    )
     P = state_permutation(reduced)
     assert symmetry_residual(reduced, P) < 1e-9
 
 
 def test_static_corrections_and_more_modes_converge(periodic):
     reference = tracked_poles(periodic, 8)
-    errors = [np.max(relative_error(tracked_poles(reduce_system(periodic, r).system, 8),
-                                    reference, SPEED))
-              for r in (Reduction(blade_modes=1), Reduction(blade_modes=4, static=True))]
+    errors = [
+        np.max(
+            relative_error(tracked_poles(reduce_system(periodic, r).system, 8), reference, SPEED)
+        )
+        for r in (Reduction(blade_modes=1), Reduction(blade_modes=4, static=True))
+    ]
     assert errors[1] < 1e-3 * errors[0], f"errors {errors}"
 
 
@@ -90,9 +95,14 @@ def test_model_key_reduces_and_reports_error():
     assert 0 < checks["reduction_error"] < TOLERANCE
 
 
-@pytest.mark.parametrize("table, key", [({"stationary_modes": 0}, "reduction.stationary_modes"),
-                                        ({}, "reduction"),
-                                        ({"blade_mode": 2}, "reduction.blade_mode")])
+@pytest.mark.parametrize(
+    "table, key",
+    [
+        ({"stationary_modes": 0}, "reduction.stationary_modes"),
+        ({}, "reduction"),
+        ({"blade_mode": 2}, "reduction.blade_mode"),
+    ],
+)
 def test_bad_reduction_table(table, key):
     data = coarse_data()
     data["reduction"] = table
@@ -105,8 +115,24 @@ def test_cli_reduce(tmp_path, capsys):
     model = tmp_path / "gr.toml"
     model.write_text(GR_FE.read_text().replace("elements = 8", "elements = 2"))
     out = tmp_path / "out.json"
-    assert main(["stability", str(model), "--speeds", "20:20:1", "--method", "lti",
-                 "--reduce", "all,3", "--json", str(out), "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "stability",
+                str(model),
+                "--speeds",
+                "20:20:1",
+                "--method",
+                "lti",
+                "--reduce",
+                "all,3",
+                "--json",
+                str(out),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     point = json.loads(out.read_text())["points"][0]
     assert point["reduced_size"] == 14 and point["reduction_error"] < TOLERANCE
     assert main(["stability", str(model), "--speeds", "20:20:1", "--reduce", "0,3"]) == 2

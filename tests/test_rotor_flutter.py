@@ -13,6 +13,7 @@ Independent references:
 * Reed's rigid propeller on a pivot (equations-level RigidPropeller, whirlmb.aero.whirl):
   its eigenvalues and whirl direction against the FE twin through the rotor p-k path.
 """
+
 import json
 
 import numpy as np
@@ -24,42 +25,82 @@ from whirlmb.aero.propeller import propeller_matrices
 from whirlmb.aero.strips import strip_parts
 from whirlmb.errors import ModelError
 from whirlmb.flutter import run_flutter
+from whirlmb.flutter.rotor import (
+    add_stationary,
+    coleman_poles,
+    hub_whirl,
+    rotor_sweep,
+    run_flutter_map,
+    stationary_basis,
+    transformed_system,
+)
 from whirlmb.model import load_model
-from whirlmb.flutter.rotor import (add_stationary, coleman_poles, hub_whirl, rotor_sweep,
-                                   run_flutter_map, stationary_basis, transformed_system)
 from whirlmb.stability.coleman import coleman
 
-SPAN = 6.096                       # Goland semi-span (m)
-GOLAND_PK = 136.86                 # m/s, bare-wing p-k, 20 elements (test_strips_flutter.py)
+SPAN = 6.096  # Goland semi-span (m)
+GOLAND_PK = 136.86  # m/s, bare-wing p-k, 20 elements (test_strips_flutter.py)
 WING_PROPELLER = "studies/models/wing-propeller.toml"
 
 
-def goland_rotor(elements=20, mass=1e-6, speed=30.0, blade_elements=2, radius=0.5, blades=3,
-                 **section):
+def goland_rotor(
+    elements=20, mass=1e-6, speed=30.0, blade_elements=2, radius=0.5, blades=3, **section
+):
     """The Goland wing with a 3-blade flexible rotor on a rigid arm at the tip (blade mass
     ``mass`` kg/m)."""
     data = model_data("goland.toml")
     data["beams"][0]["elements"] = elements
     data["nodes"]["hub"] = [-0.3, SPAN, 0.0]
     data["rigid"] = [{"from": "tip", "to": "hub"}]
-    blade = {"material": "goland_equivalent", "shape": "general", "A": 1e-4, "Iy": 1e-7,
-             "Iz": 1e-6, "J": 1e-7, "mass_per_length": mass, "mass_radius_of_gyration": 0.01}
+    blade = {
+        "material": "goland_equivalent",
+        "shape": "general",
+        "A": 1e-4,
+        "Iy": 1e-7,
+        "Iz": 1e-6,
+        "J": 1e-7,
+        "mass_per_length": mass,
+        "mass_radius_of_gyration": 0.01,
+    }
     data["sections"]["blade"] = {**blade, **section}
-    data["rotors"] = [{"name": "prop", "hub": "hub", "axis": [-1.0, 0.0, 0.0], "blades": blades,
-                       "coupling": "full", "speed": speed,
-                       "nodes": {"root": [0.0, 0.0, 0.0], "end": [0.0, 0.0, radius]},
-                       "beams": [{"name": "blade", "from": "root", "to": "end",
-                                  "section": "blade", "elements": blade_elements,
-                                  "up": [0.0, 1.0, 0.0]}],
-                       "roots": [{"node": "root"}]}]
+    data["rotors"] = [
+        {
+            "name": "prop",
+            "hub": "hub",
+            "axis": [-1.0, 0.0, 0.0],
+            "blades": blades,
+            "coupling": "full",
+            "speed": speed,
+            "nodes": {"root": [0.0, 0.0, 0.0], "end": [0.0, 0.0, radius]},
+            "beams": [
+                {
+                    "name": "blade",
+                    "from": "root",
+                    "to": "end",
+                    "section": "blade",
+                    "elements": blade_elements,
+                    "up": [0.0, 1.0, 0.0],
+                }
+            ],
+            "roots": [{"node": "root"}],
+        }
+    ]
     return model_from(data)
 
 
 def soft_rotor():
     """A heavier, softer rotor (9.6 kg) on a 4-element Goland wing: stiff modes low enough
     for Floquet with a few thousand steps."""
-    return goland_rotor(elements=4, mass=4.0, blade_elements=1, radius=0.8, A=1e-5, Iy=2e-8,
-                        Iz=2e-7, J=2e-8, mass_radius_of_gyration=0.03)
+    return goland_rotor(
+        elements=4,
+        mass=4.0,
+        blade_elements=1,
+        radius=0.8,
+        A=1e-5,
+        Iy=2e-8,
+        Iz=2e-7,
+        J=2e-8,
+        mass_radius_of_gyration=0.03,
+    )
 
 
 # --- (a) a negligible rotor leaves the wing's flutter speed ---------------------------------------
@@ -71,8 +112,12 @@ def test_negligible_rotor_keeps_the_goland_flutter_speed():
     assert rotor.aerodynamics == "theodorsen" and rotor.tracked
     np.testing.assert_allclose(bare.flutter_speed, GOLAND_PK, rtol=1e-4)
     # measured: 136.859956 against 136.859949 m/s (5e-8)
-    np.testing.assert_allclose(rotor.flutter_speed, bare.flutter_speed, rtol=1e-6,
-                               err_msg="negligible rotor: bare-wing p-k flutter speed")
+    np.testing.assert_allclose(
+        rotor.flutter_speed,
+        bare.flutter_speed,
+        rtol=1e-6,
+        err_msg="negligible rotor: bare-wing p-k flutter speed",
+    )
     np.testing.assert_allclose(rotor.flutter_frequency, bare.flutter_frequency, rtol=1e-6)
     payload = json.loads(json.dumps(rotor.to_dict()))
     assert payload["transform"] == "coleman" and payload["points"][0]["velocity"] == 120.0
@@ -119,8 +164,9 @@ def test_stationary_basis_maps_the_strips_like_periodic_system():
     base = system.periodic_system(model, 30.0)
     added = system.periodic_system(model, 30.0, added=(0 * A, 0 * A, A))
     S = stationary_basis(model, base)
-    np.testing.assert_allclose(S.T @ A @ S, added.stiffness[0] - base.stiffness[0],
-                               atol=1e-9 * np.abs(A).max())
+    np.testing.assert_allclose(
+        S.T @ A @ S, added.stiffness[0] - base.stiffness[0], atol=1e-9 * np.abs(A).max()
+    )
 
 
 def test_add_stationary_equals_transforming_periodic_system_with_added():
@@ -128,6 +174,7 @@ def test_add_stationary_equals_transforming_periodic_system_with_added():
     transformed M, C, K) = the Coleman matrices of periodic_system(added = A): the
     multi-blade basis is the identity on stationary coordinates."""
     from whirlmb.aero import aero_terms
+
     model, speed = soft_rotor(), 30.0
     added = aero_terms(model, 70.0, speed)
     route = transformed_system(model, speed)
@@ -153,8 +200,9 @@ def test_quasi_steady_coleman_matches_floquet():
         floquet = run_flutter(model, [velocity], speed, method="floquet", steps=steps)
         assert floquet.method == "floquet" and floquet.aerodynamics == "quasi-steady"
         values = floquet.points[0].exponents
-        folded = np.abs(((values.imag[None, :] - low.imag[:, None] + speed / 2) % speed)
-                        - speed / 2)
+        folded = np.abs(
+            ((values.imag[None, :] - low.imag[:, None] + speed / 2) % speed) - speed / 2
+        )
         return np.max(np.min(np.abs(values.real[None, :] - low.real[:, None]) + folded, axis=1))
 
     coarse, fine = error(512), error(2048)
@@ -171,10 +219,17 @@ def test_rigid_propeller_against_the_equations_level_model():
     """The FE twin of Reed's rigid propeller (point-mass rotor: time-invariant, no strips)
     through the rotor p-k path: tilt eigenvalues and whirl direction of the equations-level
     model (whirlmb.aero.whirl.RigidPropeller, Reed & Bland 1961 derivatives)."""
-    from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
-                                    critical_mode, rigid_propeller_model)
-    propeller = RigidPropeller(**REED_BLAND, stiffness=(3.0e6, 3.0e6),
-                               aero=REED_BLAND_DERIVATIVES[34])
+    from whirlmb.aero.whirl import (
+        REED_BLAND,
+        REED_BLAND_DERIVATIVES,
+        RigidPropeller,
+        critical_mode,
+        rigid_propeller_model,
+    )
+
+    propeller = RigidPropeller(
+        **REED_BLAND, stiffness=(3.0e6, 3.0e6), aero=REED_BLAND_DERIVATIVES[34]
+    )
     speed = 120.0
     model = rigid_propeller_model(propeller, speed=speed)
     velocities = [50.0, 150.0, 250.0]
@@ -200,12 +255,16 @@ def test_wing_propeller_divergence_without_propeller_aero_is_the_wing_s():
     data = model_data("wing-propeller.toml")
     data["aero"].pop("propellers")
     b, span = 0.5 * 1.025, 5.7
-    q = np.pi ** 2 * 2.0e5 / (4.0 * span ** 2 * 2.0 * np.pi * 2.0 * b ** 2 * 0.5)
+    q = np.pi**2 * 2.0e5 / (4.0 * span**2 * 2.0 * np.pi * 2.0 * b**2 * 0.5)
     result = run_flutter(model_from(data), [100.0, 115.0, 130.0], 500.0)
     assert result.transform == "coleman"
-    np.testing.assert_allclose(result.flutter_speed, np.sqrt(2.0 * q / 1.225), rtol=2e-3,
-                               err_msg="torsional divergence, Bisplinghoff et al. §8-2")
-    assert result.flutter_frequency < 1e-6            # static: a real root
+    np.testing.assert_allclose(
+        result.flutter_speed,
+        np.sqrt(2.0 * q / 1.225),
+        rtol=2e-3,
+        err_msg="torsional divergence, Bisplinghoff et al. §8-2",
+    )
+    assert result.flutter_frequency < 1e-6  # static: a real root
 
 
 # --- (d) wing-propeller: no spurious instability, the map ---------------------------------------
@@ -229,16 +288,21 @@ def test_wing_propeller_map_on_a_coarse_grid(tmp_path):
     result = run_flutter_map(model, [20.0, 80.0, 130.0], [400.0, 600.0], modes=6)
     assert result.growth.shape == (2, 3) and np.all(np.isfinite(result.growth))
     assert np.all(result.growth[:, 0] < 0.0)
-    assert len(result.whirl) == 2 and all(w in ("FW", "BW", "") for row in result.whirl
-                                          for w in row)
+    assert len(result.whirl) == 2 and all(
+        w in ("FW", "BW", "") for row in result.whirl for w in row
+    )
     payload = json.loads(json.dumps(result.to_dict()))
     assert payload["speeds"] == [400.0, 600.0] and len(payload["flutter_speed"]) == 2
     figure = result.plot(tmp_path / "map.png")
     assert (tmp_path / "map.png").exists() and figure is not None
     # one rotor speed: growth against airspeed; Goland + negligible rotor: its p-k boundary
     single = run_flutter_map(goland_rotor(elements=5), [120.0, 150.0], [30.0], modes=4)
-    np.testing.assert_allclose(single.flutter_speed[0], 137.64, rtol=1e-3,
-                               err_msg="bare Goland p-k with 5 elements (docs/aerodynamics.md)")
+    np.testing.assert_allclose(
+        single.flutter_speed[0],
+        137.64,
+        rtol=1e-3,
+        err_msg="bare Goland p-k with 5 elements (docs/aerodynamics.md)",
+    )
     single.plot(tmp_path / "single.png")
     assert (tmp_path / "single.png").exists()
 

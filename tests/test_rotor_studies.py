@@ -67,4 +67,4 @@ def test_partial_coupling_loses_the_gyroscopic_splitting():
     f0, f1 = (np.array(wing_propeller.mount_modes(full, i)) for i in range(2))
     np.testing.assert_allclose(p1, p0, rtol=1e-4)
     assert f1[0] < f0[0] and f1[1] > f0[1]
-    assert (f1[1] - f1[0]) - (f0[1] - f0[0]) > 5.0        # rad/s over 200 rad/s
+    assert (f1[1] - f1[0]) - (f0[1] - f0[0]) > 5.0  # rad/s over 200 rad/s

@@ -12,6 +12,7 @@ References:
   of the strip stiffness that does not pass through the flutter code.
 * Elliptic lift slope (thesis eq. 4.12): ∫₀^ℓ 2π √(1 − y²/ℓ²) dy = π² ℓ / 2.
 """
+
 import math
 
 import numpy as np
@@ -27,9 +28,9 @@ from whirlmb.aero.theodorsen import theodorsen
 from whirlmb.errors import ModelError
 from whirlmb.flutter import run_flutter
 
-RHO, SEMICHORD, SPAN, A_EA = 1.225, 0.9144, 6.096, -0.34     # Goland: a = 2·0.33 − 1
+RHO, SEMICHORD, SPAN, A_EA = 1.225, 0.9144, 6.096, -0.34  # Goland: a = 2·0.33 − 1
 GJ = 0.987e6
-FLUTTER_SPEED, FLUTTER_FREQUENCY = 137.2, 70.7                # Patil et al. 2001, Table 2
+FLUTTER_SPEED, FLUTTER_FREQUENCY = 137.2, 70.7  # Patil et al. 2001, Table 2
 
 
 def goland(elements=20, **strip):
@@ -50,11 +51,15 @@ def nodal(model, dof, value=1.0):
 def test_steady_lift_and_moment_of_uniform_pitch():
     model, velocity, alpha = goland(), 100.0, 0.01
     _, _, K = quasi_steady_matrices(model, velocity)
-    load = -K @ nodal(model, 4, alpha)              # pitch nose-up = rotation about +y
-    lift = 2 * math.pi * RHO * velocity ** 2 * SEMICHORD * alpha * SPAN
+    load = -K @ nodal(model, 4, alpha)  # pitch nose-up = rotation about +y
+    lift = 2 * math.pi * RHO * velocity**2 * SEMICHORD * alpha * SPAN
     np.testing.assert_allclose(load[2::6].sum(), lift, rtol=1e-12, err_msg="lift 2πρV²bα ℓ")
-    np.testing.assert_allclose(load[4::6].sum(), lift * SEMICHORD * (A_EA + 0.5), rtol=1e-12,
-                               err_msg="moment about the elastic axis L b (a + ½)")
+    np.testing.assert_allclose(
+        load[4::6].sum(),
+        lift * SEMICHORD * (A_EA + 0.5),
+        rtol=1e-12,
+        err_msg="moment about the elastic axis L b (a + ½)",
+    )
 
 
 def test_harmonic_heave_and_apparent_mass():
@@ -63,14 +68,17 @@ def test_harmonic_heave_and_apparent_mass():
     omega = k * velocity / SEMICHORD
     M, C, K = strip_matrices(model, velocity, k)
     q = nodal(model, 2)
-    load = -(-omega ** 2 * M + 1j * omega * C + K) @ q
-    h_dot, h_ddot = -1j * omega, omega ** 2                     # h = −1 e^{iωt}
-    lift = (math.pi * RHO * SEMICHORD ** 2 * h_ddot
-            + 2 * math.pi * RHO * velocity * SEMICHORD * theodorsen(k) * h_dot) * SPAN
+    load = -(-(omega**2) * M + 1j * omega * C + K) @ q
+    h_dot, h_ddot = -1j * omega, omega**2  # h = −1 e^{iωt}
+    lift = (
+        math.pi * RHO * SEMICHORD**2 * h_ddot
+        + 2 * math.pi * RHO * velocity * SEMICHORD * theodorsen(k) * h_dot
+    ) * SPAN
     np.testing.assert_allclose(load[2::6].sum(), lift, rtol=1e-12)
-    moment = (math.pi * RHO * SEMICHORD ** 3 * A_EA * h_ddot
-              + 2 * math.pi * RHO * velocity * SEMICHORD ** 2 * (A_EA + 0.5)
-              * theodorsen(k) * h_dot) * SPAN
+    moment = (
+        math.pi * RHO * SEMICHORD**3 * A_EA * h_ddot
+        + 2 * math.pi * RHO * velocity * SEMICHORD**2 * (A_EA + 0.5) * theodorsen(k) * h_dot
+    ) * SPAN
     np.testing.assert_allclose(load[4::6].sum(), moment, rtol=1e-12)
 
 
@@ -83,7 +91,7 @@ def test_quasi_steady_pitch_damping(elastic_axis):
     a = 2 * elastic_axis - 1
     _, C, _ = quasi_steady_matrices(model, velocity)
     moment = -(C @ nodal(model, 4))[4::6].sum()
-    expected = math.pi * RHO * SEMICHORD ** 3 * velocity * (0.5 - a) * 2 * a * SPAN
+    expected = math.pi * RHO * SEMICHORD**3 * velocity * (0.5 - a) * 2 * a * SPAN
     np.testing.assert_allclose(moment, expected, rtol=1e-12, atol=1e-9)
 
 
@@ -93,11 +101,11 @@ def test_lift_slope_option_and_elliptic_distribution():
     lift = {}
     for slope in (2 * math.pi, 5.0, "elliptic"):
         _, _, K = quasi_steady_matrices(goland(lift_slope=slope), velocity)
-        lift[slope] = -(K @ q)[2::6].sum() / (RHO * velocity ** 2 * SEMICHORD)
+        lift[slope] = -(K @ q)[2::6].sum() / (RHO * velocity**2 * SEMICHORD)
     np.testing.assert_allclose(lift[2 * math.pi], 2 * math.pi * SPAN, rtol=1e-12)
     np.testing.assert_allclose(lift[5.0], 5.0 * SPAN, rtol=1e-12)
     # ∫ 2π √(1 − y²/ℓ²) dy = π² ℓ / 2 (the √ at the tip limits the quadrature's accuracy)
-    np.testing.assert_allclose(lift["elliptic"], math.pi ** 2 * SPAN / 2, rtol=2e-4)
+    np.testing.assert_allclose(lift["elliptic"], math.pi**2 * SPAN / 2, rtol=2e-4)
 
 
 def test_reversed_span_gives_the_same_system():
@@ -126,10 +134,12 @@ def test_torsional_divergence_speed():
     K = stationary.stiffness
     _, _, Ka1 = quasi_steady_matrices(model, 1.0)
     Ka1 = project(stationary.transform, Ka1)
-    q_d = math.pi ** 2 * GJ / (4 * SPAN ** 2 * 2 * math.pi * 2 * SEMICHORD ** 2 * (A_EA + 0.5))
-    v_d = math.sqrt(2 * q_d / RHO)                                      # ≈ 252 m/s
-    lowest = [np.min(np.linalg.eigvals(np.linalg.solve(K, K + v ** 2 * Ka1)).real)
-              for v in (0.998 * v_d, 1.002 * v_d)]
+    q_d = math.pi**2 * GJ / (4 * SPAN**2 * 2 * math.pi * 2 * SEMICHORD**2 * (A_EA + 0.5))
+    v_d = math.sqrt(2 * q_d / RHO)  # ≈ 252 m/s
+    lowest = [
+        np.min(np.linalg.eigvals(np.linalg.solve(K, K + v**2 * Ka1)).real)
+        for v in (0.998 * v_d, 1.002 * v_d)
+    ]
     assert lowest[0] > 0 > lowest[1], f"divergence not between ±0.2 % of {v_d:.2f} m/s: {lowest}"
 
 
@@ -152,10 +162,18 @@ def test_goland_flutter_pk_and_k():
     pk = run_flutter(goland(), velocities, method="pk")
     k = run_flutter(goland(), velocities, method="k")
     for result in (pk, k):
-        np.testing.assert_allclose(result.flutter_speed, FLUTTER_SPEED, rtol=0.02,
-                                   err_msg=f"{result.method}: Patil et al. 2001, 137.2 m/s")
-        np.testing.assert_allclose(result.flutter_frequency, FLUTTER_FREQUENCY, rtol=0.02,
-                                   err_msg=f"{result.method}: Patil et al. 2001, 70.7 rad/s")
+        np.testing.assert_allclose(
+            result.flutter_speed,
+            FLUTTER_SPEED,
+            rtol=0.02,
+            err_msg=f"{result.method}: Patil et al. 2001, 137.2 m/s",
+        )
+        np.testing.assert_allclose(
+            result.flutter_frequency,
+            FLUTTER_FREQUENCY,
+            rtol=0.02,
+            err_msg=f"{result.method}: Patil et al. 2001, 70.7 rad/s",
+        )
     # both methods are exact at zero damping: they must agree much better than 2 %
     np.testing.assert_allclose(k.flutter_speed, pk.flutter_speed, rtol=1e-6)
     np.testing.assert_allclose(k.flutter_frequency, pk.flutter_frequency, rtol=1e-6)
@@ -199,12 +217,20 @@ def goland_with_rotor(blades, mass=1e-6, speed=30.0, elements=5):
     data["beams"][0]["elements"] = elements
     data["nodes"]["hub"] = [-0.3, SPAN, 0.0]
     data["rigid"] = [{"from": "tip", "to": "hub"}]
-    data["rotors"] = [{"name": "prop", "hub": "hub", "axis": [-1.0, 0.0, 0.0],
-                       "blades": blades, "coupling": "full", "speed": speed,
-                       "nodes": {"root": [0.0, 0.0, 0.0], "end": [0.0, 0.0, 0.5]},
-                       "rigid": [{"from": "root", "to": "end"}],
-                       "masses": [{"node": "end", "m": mass}],
-                       "roots": [{"node": "root"}]}]
+    data["rotors"] = [
+        {
+            "name": "prop",
+            "hub": "hub",
+            "axis": [-1.0, 0.0, 0.0],
+            "blades": blades,
+            "coupling": "full",
+            "speed": speed,
+            "nodes": {"root": [0.0, 0.0, 0.0], "end": [0.0, 0.0, 0.5]},
+            "rigid": [{"from": "root", "to": "end"}],
+            "masses": [{"node": "end", "m": mass}],
+            "roots": [{"node": "root"}],
+        }
+    ]
     return model_from(data)
 
 
@@ -224,14 +250,16 @@ def test_rotor_model_uses_the_periodic_system():
     bare = [bare_wing_poles(v).real.max() for v in velocities]
     three = run_flutter(goland_with_rotor(3), velocities, method="floquet")
     np.testing.assert_allclose(three.max_growth, bare, rtol=1e-5, atol=1e-6)
-    assert three.method == "lti" and three.rotor_speed == 30.0 and three.aerodynamics == "quasi-steady"
+    assert (
+        three.method == "lti" and three.rotor_speed == 30.0 and three.aerodynamics == "quasi-steady"
+    )
     two = run_flutter(goland_with_rotor(2), velocities[1:], steps=64)
     assert two.method == "floquet"
     np.testing.assert_allclose(two.max_growth, bare[1:], rtol=1e-5)
     # the flutter speed of the sweep: the bare wing's crossing, up to the linear interpolation
     crossing = run_flutter(goland_with_rotor(3), [60.0, 64.0, 68.0], method="floquet").flutter_speed
 
-    def bare_growth(velocity):          # bending–torsion modes; the others carry round-off
+    def bare_growth(velocity):  # bending–torsion modes; the others carry round-off
         values = bare_wing_poles(velocity)
         return values[np.abs(values) < 200.0].real.max()
 
@@ -243,6 +271,7 @@ def test_goland_study(tmp_path):
     """The study's headline numbers against REFERENCE_VALUES.md (modes 7.66/15.23/38.79 Hz,
     as tests/test_validation.py; flutter 137.2 m/s, 70.7 rad/s, Patil et al. 2001)."""
     from studies import goland
+
     result = goland.compute()
     np.testing.assert_allclose(result.modes_hz, goland.REFERENCE_HZ, rtol=0.015)
     for method in ("pk", "k"):
@@ -251,7 +280,7 @@ def test_goland_study(tmp_path):
         np.testing.assert_allclose(frequency, FLUTTER_FREQUENCY, rtol=0.02)
     np.testing.assert_allclose(result.sweep.flutter_speed, result.meshes[20]["pk"][0], rtol=1e-6)
     np.testing.assert_allclose(goland.extrapolated(result), FLUTTER_SPEED, rtol=0.02)
-    assert result.elliptic[0] > result.meshes[20]["pk"][0]   # less lift outboard
+    assert result.elliptic[0] > result.meshes[20]["pk"][0]  # less lift outboard
     figures = goland.figures(result, tmp_path)
     report = goland.report(result, figures)
     assert "137.2" in report and "70.7" in report
@@ -262,6 +291,7 @@ def test_aero_terms_add_strips_and_propellers():
     """aero_terms = quasi-steady strips + propeller matrices (wing-propeller.toml), on the
     same unreduced stationary DOFs; a strips-only model gives the strips alone."""
     from whirlmb.aero.propeller import propeller_matrices
+
     model = model_from(model_data("wing-propeller.toml"))
     total = aero_terms(model, 60.0, 500.0)
     strips = quasi_steady_matrices(model, 60.0)

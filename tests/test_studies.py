@@ -12,9 +12,10 @@ from whirlmb.cli import main
 
 def test_cantilever_study(tmp_path):
     from studies import cantilever
+
     result = cantilever.compute()
     fe = result.computed_hz[16]
-    np.testing.assert_allclose(fe, result.analytic_hz, rtol=1e-3)   # 0.1 %, REFERENCE_VALUES.md
+    np.testing.assert_allclose(fe, result.analytic_hz, rtol=1e-3)  # 0.1 %, REFERENCE_VALUES.md
     assert 3.5 < cantilever.observed_order(result) < 4.5
     report = cantilever.report(result, cantilever.figures(result, tmp_path))
     assert "7.885" in report and (tmp_path / "cantilever-convergence.png").exists()
@@ -22,14 +23,16 @@ def test_cantilever_study(tmp_path):
 
 def test_centrifugal_study():
     from studies import centrifugal
+
     result = centrifugal.compute()
-    np.testing.assert_allclose(result.tip_components, 8.4439e-3, rtol=1e-3)   # Code_Aster SSLV104
+    np.testing.assert_allclose(result.tip_components, 8.4439e-3, rtol=1e-3)  # Code_Aster SSLV104
     np.testing.assert_allclose(result.axial, result.analytic, rtol=1e-3)
-    assert np.all(result.axial_geometric < result.axial)                    # thesis Fig. 2.3
+    assert np.all(result.axial_geometric < result.axial)  # thesis Fig. 2.3
 
 
 def test_rotating_blade_study():
     from studies import rotating_blade
+
     result = rotating_blade.compute()
     for lam, (flap, lag) in rotating_blade.REFERENCE.items():
         f, g = rotating_blade.nondimensional(result, lam)
@@ -39,8 +42,11 @@ def test_rotating_blade_study():
 
 def test_unbalance_study():
     from studies import unbalance
+
     result = unbalance.compute()
-    np.testing.assert_allclose(result.force, result.analytic, atol=1e-9 * np.abs(result.analytic).max())
+    np.testing.assert_allclose(
+        result.force, result.analytic, atol=1e-9 * np.abs(result.analytic).max()
+    )
 
 
 def test_study_command(tmp_path, capsys):
@@ -61,9 +67,12 @@ def test_ground_resonance_study_quick(tmp_path):
     Hill's method gives), the same with every scheme (converged, 1e-4 1/s). The full study
     is the README's main job."""
     from studies import ground_resonance
+
     result = ground_resonance.compute(quick=True)
     for name, growth in result.rigid.items():
-        assert np.all(np.abs(growth - result.equations) <= np.maximum(0.01 * np.abs(result.equations), 0.005)), name
+        assert np.all(
+            np.abs(growth - result.equations) <= np.maximum(0.01 * np.abs(result.equations), 0.005)
+        ), name
     assert result.hammond_floquet[result.hammond_speeds == 25.0][0] > 0.1
     assert np.all(result.hammond_coleman < 0.0)
     undamped = [g for (case, _, _), g in result.flexible.items() if case == "undamped"]

@@ -6,6 +6,7 @@ process. A sweep killed with SIGKILL and resumed, one on 2 worker processes and 
 stores floats at full ``repr`` precision). No timing assertions: speed-ups are measured by
 ``benchmarks/run.py``.
 """
+
 import json
 import os
 import signal
@@ -63,12 +64,16 @@ def test_campbell_two_workers_equal_one(hammond):
 
 def test_local_cluster_equals_local(hammond, serial):
     distributed = pytest.importorskip("dask.distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         on_cluster = run_stability(hammond, SPEEDS, "floquet", scheduler=client).to_dict()
-        by_address = run_campbell(hammond, SPEEDS[:3], "lti", count=4,
-                                  scheduler=cluster.scheduler_address).to_dict()
+        by_address = run_campbell(
+            hammond, SPEEDS[:3], "lti", count=4, scheduler=cluster.scheduler_address
+        ).to_dict()
     assert on_cluster == serial
     assert by_address == run_campbell(hammond, SPEEDS[:3], "lti", count=4).to_dict()
 
@@ -76,13 +81,15 @@ def test_local_cluster_equals_local(hammond, serial):
 def test_resume_computes_only_missing_points(tmp_path):
     log, journal = tmp_path / "calls.txt", tmp_path / "out.partial.jsonl"
     items = [1.0, 2.0, 3.0, 4.0]
-    first = run_sweep(partial(_square, log), items[:2] + items[2:], journal=journal,
-                      signature={"t": 1})
+    first = run_sweep(
+        partial(_square, log), items[:2] + items[2:], journal=journal, signature={"t": 1}
+    )
     lines = journal.read_text().splitlines()
-    journal.write_text("\n".join(lines[:3]) + "\n" + lines[3][:7])     # 2 points + a cut line
+    journal.write_text("\n".join(lines[:3]) + "\n" + lines[3][:7])  # 2 points + a cut line
     log.unlink()
-    resumed = run_sweep(partial(_square, log), items, journal=journal, resume=True,
-                        signature={"t": 1})
+    resumed = run_sweep(
+        partial(_square, log), items, journal=journal, resume=True, signature={"t": 1}
+    )
     assert resumed == first == [{"x": x, "square": x * x} for x in items]
     assert log.read_text().split() == ["3.0", "4.0"]
 
@@ -101,7 +108,7 @@ def test_bad_executor_options(monkeypatch):
         run_sweep(abs, [1.0], workers=0)
     with pytest.raises(SweepError, match="needs the output"):
         run_sweep(abs, [1.0], resume=True)
-    monkeypatch.setitem(sys.modules, "dask.distributed", None)       # dask not installed
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # dask not installed
     with pytest.raises(SweepError, match="not installed"):
         run_sweep(abs, [1.0], scheduler="tcp://127.0.0.1:8786")
 
@@ -132,8 +139,18 @@ def test_killed_sweep_resumes_to_the_same_json(tmp_path):
     kept = len(partial_file.read_text().splitlines()) - 1
     assert 5 <= kept < 37
 
-    command, env = _cli("stability", HAMMOND, "--speeds", speeds, "--quiet", "--json", broken,
-                        "--resume", "--workers", "2")
+    command, env = _cli(
+        "stability",
+        HAMMOND,
+        "--speeds",
+        speeds,
+        "--quiet",
+        "--json",
+        broken,
+        "--resume",
+        "--workers",
+        "2",
+    )
     subprocess.run(command, env=env, check=True, timeout=300)
     assert json.loads(broken.read_text()) == json.loads(whole.read_text())
     assert not partial_file.exists()
@@ -141,16 +158,35 @@ def test_killed_sweep_resumes_to_the_same_json(tmp_path):
 
 def test_cli_executor_errors_are_one_line(monkeypatch, capsys, tmp_path):
     from whirlmb.cli import main, parse_speeds
-    monkeypatch.setitem(sys.modules, "dask.distributed", None)       # dask not installed
+
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # dask not installed
     assert main(["stability", str(HAMMOND), "--speeds", "5:6:2", "--scheduler", "tcp://x:1"]) == 2
     assert main(["campbell", str(HAMMOND), "--speeds", "5:6:2", "--workers", "0"]) == 2
     assert main(["campbell", str(HAMMOND), "--speeds", "5:6:2", "--resume"]) == 2
     lines = capsys.readouterr().err.splitlines()
-    assert len(lines) == 3 and "not installed" in lines[0] and "--workers" in lines[1] \
+    assert (
+        len(lines) == 3
+        and "not installed" in lines[0]
+        and "--workers" in lines[1]
         and "--resume" in lines[2]
+    )
     out = tmp_path / "c.json"
-    assert main(["campbell", str(HAMMOND), "--speeds", "5:40:4", "--workers", "2", "--quiet",
-                 "--json", str(out)]) == 0
+    assert (
+        main(
+            [
+                "campbell",
+                str(HAMMOND),
+                "--speeds",
+                "5:40:4",
+                "--workers",
+                "2",
+                "--quiet",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     serial = run_campbell(load_model(HAMMOND), parse_speeds("5:40:4"), "lti").to_dict()
     assert json.loads(out.read_text()) == json.loads(json.dumps(serial))
     assert not journal_path(out).exists()
@@ -167,8 +203,25 @@ def test_worker_errors_come_back_whole(tmp_path):
 def test_cli_json_of_every_method_through_the_journal(method, tmp_path):
     """Every method's checks (numpy bools and floats among them) go through the journal."""
     from whirlmb.cli import main, parse_speeds
+
     out = tmp_path / "s.json"
-    assert main(["stability", str(HAMMOND), "--speeds", "5:40:3", "--method", method,
-                 "--workers", "2", "--quiet", "--json", str(out)]) == 0
+    assert (
+        main(
+            [
+                "stability",
+                str(HAMMOND),
+                "--speeds",
+                "5:40:3",
+                "--method",
+                method,
+                "--workers",
+                "2",
+                "--quiet",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     serial = run_stability(load_model(HAMMOND), parse_speeds("5:40:3"), method).to_dict()
     assert json.loads(out.read_text()) == json.loads(json.dumps(serial, default=bool))

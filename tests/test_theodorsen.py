@@ -9,6 +9,7 @@ References:
 * Limits: C(0) = 1 (steady lift), C(k) → ½ for k → ∞ (half the circulatory lift).
 * Jones (NACA Rep. 681, 1940): two-pole approximation, accurate to about 1.5 % of |C|.
 """
+
 import numpy as np
 import pytest
 from scipy.special import kv
@@ -29,8 +30,9 @@ def test_exact_against_table(k, F, G):
 def test_exact_against_modified_bessel_form():
     k = np.geomspace(1e-3, 1e2, 60)
     second = kv(1, 1j * k) / (kv(0, 1j * k) + kv(1, 1j * k))
-    np.testing.assert_allclose(theodorsen(k), second, rtol=1e-10,
-                               err_msg="Hankel and K-Bessel forms of C(k) must agree")
+    np.testing.assert_allclose(
+        theodorsen(k), second, rtol=1e-10, err_msg="Hankel and K-Bessel forms of C(k) must agree"
+    )
 
 
 def test_limits():
@@ -57,8 +59,9 @@ def test_jones_within_its_accuracy():
     assert error.max() > 0.005, "Jones's approximation cannot be this exact: wrong function?"
     for k, F, G in TABLE:
         c = jones(k)
-        assert abs(c.real - F) < 0.012 and abs(c.imag - G) < 0.013, \
+        assert abs(c.real - F) < 0.012 and abs(c.imag - G) < 0.013, (
             f"Jones at k={k}: {c:.4f} vs table F={F}, G={G}"
+        )
 
 
 def test_jones_limits_and_thesis_form():

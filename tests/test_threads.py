@@ -35,7 +35,7 @@ def test_one_thread_inside_restored_after(outside):
     before = blas_threads()
     with single_blas_thread():
         assert set(blas_threads()) == {1}
-        with single_blas_thread():                  # nested: still one, no new limit
+        with single_blas_thread():  # nested: still one, no new limit
             assert set(blas_threads()) == {1}
         assert set(blas_threads()) == {1}
     assert blas_threads() == before
@@ -45,6 +45,7 @@ def test_decorator_form(outside):
     @single_blas_thread()
     def inside():
         return blas_threads()
+
     assert set(inside()) <= {1}
 
 
@@ -60,10 +61,13 @@ def test_user_choice_is_honoured(outside, monkeypatch):
 def test_import_sets_no_environment_variable():
     """Importing fem, whirlmb and studies changes no thread variable (a clean child)."""
     env = {k: v for k, v in os.environ.items() if k not in THREAD_VARIABLES}
-    code = ("import os, fem, whirlmb, whirlmb.cli, studies; "
-            f"print([n for n in {THREAD_VARIABLES!r} if n in os.environ])")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True).stdout
+    code = (
+        "import os, fem, whirlmb, whirlmb.cli, studies; "
+        f"print([n for n in {THREAD_VARIABLES!r} if n in os.environ])"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    ).stdout
     assert out.strip() == "[]"
 
 

@@ -21,8 +21,9 @@ def cantilever_reference(data):
     length = np.linalg.norm(np.subtract(data["nodes"]["tip"], data["nodes"]["root"]))
     out = []
     for inertia in (sec["b"] * sec["h"] ** 3 / 12, sec["h"] * sec["b"] ** 3 / 12):
-        out.append(BETA_L ** 2 * np.sqrt(mat["E"] * inertia / (mat["rho"] * area * length ** 4))
-                   / (2 * np.pi))
+        out.append(
+            BETA_L**2 * np.sqrt(mat["E"] * inertia / (mat["rho"] * area * length**4)) / (2 * np.pi)
+        )
     return out
 
 
@@ -75,18 +76,26 @@ def sslv104_model():
         "sections": {"bar": {"material": "steel", "shape": "rectangle", "b": 0.04, "h": 0.04}},
         "nodes": {"hub": [0.0, 0.0, 0.0]},
         "supports": [{"node": "hub", "fix": "all"}],
-        "rotors": [{"name": "bar", "hub": "hub", "axis": [1.0, 0.0, -1.0], "blades": 1,
-                    "coupling": "full", "speed": 3000.0,
-                    "nodes": {"root": [0.0, 0.0, 0.0], "tip": tip},
-                    "beams": [{"from": "root", "to": "tip", "section": "bar", "elements": 20}],
-                    "roots": [{"node": "root"}]}],
+        "rotors": [
+            {
+                "name": "bar",
+                "hub": "hub",
+                "axis": [1.0, 0.0, -1.0],
+                "blades": 1,
+                "coupling": "full",
+                "speed": 3000.0,
+                "nodes": {"root": [0.0, 0.0, 0.0], "tip": tip},
+                "beams": [{"from": "root", "to": "tip", "section": "bar", "elements": 20}],
+                "roots": [{"node": "root"}],
+            }
+        ],
     }
     return model_from(data, "sslv104")
 
 
 def tip_displacement(rs, speed, with_geometric):
-    K = rs.stiffness + (speed ** 2 * rs.geometric if with_geometric else 0.0)
-    q = np.linalg.solve(K, speed ** 2 * rs.centrifugal)
+    K = rs.stiffness + (speed**2 * rs.geometric if with_geometric else 0.0)
+    q = np.linalg.solve(K, speed**2 * rs.centrifugal)
     return np.array([q[rs.labels.index(f"tip.{d}")] for d in "xyz"])
 
 
@@ -94,9 +103,13 @@ def test_sslv104_tip_displacement():
     """REFERENCE_VALUES.md, SSLV104: each global tip component u_r/√3 = ρΩ²L³/(3√3 E)
     = 8.4438e-3 m (Code_Aster 8.4439e-3) within 0.1 %."""
     rs = system.fixed_hub_system(sslv104_model())
-    analytic = 7800 * 3000.0 ** 2 * 0.5 ** 3 / (3 * 2e11) / np.sqrt(3)
-    np.testing.assert_allclose(tip_displacement(rs, 3000.0, False), analytic, rtol=1e-3,
-                               err_msg="SSLV104 tip displacement vs analytic (0.1 %)")
+    analytic = 7800 * 3000.0**2 * 0.5**3 / (3 * 2e11) / np.sqrt(3)
+    np.testing.assert_allclose(
+        tip_displacement(rs, 3000.0, False),
+        analytic,
+        rtol=1e-3,
+        err_msg="SSLV104 tip displacement vs analytic (0.1 %)",
+    )
 
 
 def test_sslv104_geometric_stiffness_stiffens():
@@ -106,8 +119,9 @@ def test_sslv104_geometric_stiffness_stiffens():
     plain = tip_displacement(rs, 3000.0, False)
     stiffened = tip_displacement(rs, 3000.0, True)
     assert np.all(stiffened < plain)
-    np.testing.assert_allclose(stiffened / np.linalg.norm(stiffened), np.ones(3) / np.sqrt(3),
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        stiffened / np.linalg.norm(stiffened), np.ones(3) / np.sqrt(3), atol=1e-9
+    )
 
 
 # --- rotating cantilever ------------------------------------------------------------------
@@ -143,7 +157,7 @@ def test_rotating_cantilever_flap_and_lag(lam):
     model = model_from(data)
     section = model.sections["rod"]
     length = model.rotors[0].nodes["tip"][0]
-    scale = np.sqrt(section.material.E * section.Iy / (section.mass_per_length * length ** 4))
+    scale = np.sqrt(section.material.E * section.Iy / (section.mass_per_length * length**4))
     rs = system.fixed_hub_system(model)
     flap, lag = rotating_blade_frequencies(rs, lam * scale, scale)
     ref = ROTATING_TABLE[lam]
@@ -183,16 +197,22 @@ def test_goland_uncoupled_bending_and_torsion():
     data = model_data("goland.toml")
     section = next(iter(data["sections"].values()))
     chord = 1.8288
-    i_alpha = 35.71 * ((0.25 * chord) ** 2 + (0.10 * chord) ** 2)   # parallel axis
+    i_alpha = 35.71 * ((0.25 * chord) ** 2 + (0.10 * chord) ** 2)  # parallel axis
     section["cg_offset"] = [0.0, 0.0]
     section["mass_radius_of_gyration"] = float(np.sqrt(i_alpha / 35.71))
     rest = system.rest_system(model_from(data))
     modes = rest.modes(6)
     omega = 2 * np.pi * modes.frequency_hz
-    torsion = [w for w, s in zip(omega, modes.shapes.T)
-               if direction_fraction(s, rest.labels, ("ry",)) > 0.99]
-    bending = [w for w, s in zip(omega, modes.shapes.T)
-               if direction_fraction(s, rest.labels, ("z", "rx")) > 0.99]
+    torsion = [
+        w
+        for w, s in zip(omega, modes.shapes.T)
+        if direction_fraction(s, rest.labels, ("ry",)) > 0.99
+    ]
+    bending = [
+        w
+        for w, s in zip(omega, modes.shapes.T)
+        if direction_fraction(s, rest.labels, ("z", "rx")) > 0.99
+    ]
     np.testing.assert_allclose(bending[0], 49.5, rtol=5e-3, err_msg="Goland first bending")
     np.testing.assert_allclose(torsion[0], 87.1, rtol=5e-3, err_msg="Goland first torsion")
 
@@ -241,7 +261,7 @@ def test_modal_damping_builder():
     data["damping"] = {"ratio": 0.02, "modes": 3}
     rest = system.rest_system(model_from(data))
     modes = rest.modes()
-    modal_C = modes.shapes.T @ rest.damping @ modes.shapes   # mass-normalised shapes
+    modal_C = modes.shapes.T @ rest.damping @ modes.shapes  # mass-normalised shapes
     omega = modes.angular_frequency
     zeta = np.diag(modal_C) / (2 * omega)
     np.testing.assert_allclose(zeta[:3], 0.02, rtol=1e-8)
@@ -255,7 +275,7 @@ def test_mac_tracking_recovers_a_permutation():
     assignment (scipy linear_sum_assignment) recovers a shuffled mode order."""
     rs = system.fixed_hub_system(model_from(model_data("rotating-blade.toml")))
     p = rs.poles(10.0)
-    shapes = p.shapes[:, p.values.imag > 0][:, :8]   # one of each conjugate pair
+    shapes = p.shapes[:, p.values.imag > 0][:, :8]  # one of each conjugate pair
     shuffled = shapes[:, [3, 0, 7, 1, 6, 2, 5, 4]] * (2.0 - 1.0j)
     order = modal.track(shapes, shuffled)
     np.testing.assert_allclose(modal.mac(shapes, shuffled[:, order]).diagonal(), 1.0, rtol=1e-12)

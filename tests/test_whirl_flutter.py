@@ -15,20 +15,29 @@ import pytest
 
 from fem import modal, system
 from whirlmb.aero.propeller import propeller_matrices, windmilling_advance_ratio
-from whirlmb.aero.whirl import (REED_BLAND, REED_BLAND_DERIVATIVES, RigidPropeller,
-                                critical_mode, flutter_speed, match_poles, required_damping, rigid_map,
-                                rigid_propeller_model)
+from whirlmb.aero.whirl import (
+    REED_BLAND,
+    REED_BLAND_DERIVATIVES,
+    RigidPropeller,
+    critical_mode,
+    flutter_speed,
+    match_poles,
+    required_damping,
+    rigid_map,
+    rigid_propeller_model,
+)
 from whirlmb.stability.floquet import floquet
 
-FREQUENCY = 2 * math.pi * 4.0                    # rad/s, wind-off pitch/yaw frequency
-K_REED = REED_BLAND["pitch_inertia"] * FREQUENCY ** 2
+FREQUENCY = 2 * math.pi * 4.0  # rad/s, wind-off pitch/yaw frequency
+K_REED = REED_BLAND["pitch_inertia"] * FREQUENCY**2
 
 
 def reed(angle=34, ratio=1.0, zeta=0.0):
     """Reed & Bland's propeller, k_ψ/k_θ = ``ratio`` at fixed sqrt(k_θ k_ψ), damping ratio ζ."""
     k = (K_REED / math.sqrt(ratio), K_REED * math.sqrt(ratio))
-    return RigidPropeller(**REED_BLAND, stiffness=k,
-                          aero=REED_BLAND_DERIVATIVES[angle]).with_damping_ratio(zeta)
+    return RigidPropeller(
+        **REED_BLAND, stiffness=k, aero=REED_BLAND_DERIVATIVES[angle]
+    ).with_damping_ratio(zeta)
 
 
 def fe_poles(propeller, velocity, speed):
@@ -53,15 +62,25 @@ def test_zero_airspeed_is_the_gyroscopic_rotor(speed):
         assert np.max(np.abs(poles.values.real)) < 1e-9 * FREQUENCY
     if speed > 0:
         poles = p.poles(0.0, speed)
-        directions = {round(poles.values.imag[i], 6): critical_mode(
-            modal.Poles(poles.values[i:i + 1], poles.shapes[:, i:i + 1]))[2]
-            for i in np.flatnonzero(poles.values.imag > 0)}
+        directions = {
+            round(poles.values.imag[i], 6): critical_mode(
+                modal.Poles(poles.values[i : i + 1], poles.shapes[:, i : i + 1])
+            )[2]
+            for i in np.flatnonzero(poles.values.imag > 0)
+        }
         assert directions[round(backward, 6)] == -1 and directions[round(forward, 6)] == 1
 
 
-@pytest.mark.parametrize("angle, ratio, zeta, velocity", [
-    (34, 1.0, 0.0, 60.0), (34, 2.0, 0.01, 150.0), (58, 0.5, 0.02, 250.0), (58, 1.0, 0.0, 400.0),
-    (34, 1.0, 0.0, 58.442282)])                     # the last one: at the flutter point
+@pytest.mark.parametrize(
+    "angle, ratio, zeta, velocity",
+    [
+        (34, 1.0, 0.0, 60.0),
+        (34, 2.0, 0.01, 150.0),
+        (58, 0.5, 0.02, 250.0),
+        (58, 1.0, 0.0, 400.0),
+        (34, 1.0, 0.0, 58.442282),
+    ],
+)  # the last one: at the flutter point
 def test_fe_model_matches_the_equations(angle, ratio, zeta, velocity):
     """The FE twin (pivot, rigid link, point-mass rotor, full coupling, derivative table at
     the hub) has the equations-level eigenvalues to 1e-9, in and out of flutter."""
@@ -81,15 +100,21 @@ def test_floquet_on_the_fe_model_agrees():
     speed = velocity / (windmilling_advance_ratio(math.radians(34)) * p.radius)
     ps, poles = fe_poles(p, velocity, speed)
     result = floquet(ps)
-    np.testing.assert_allclose(np.sort(result.exponents.real), np.sort(poles.values.real), atol=1e-6)
+    np.testing.assert_allclose(
+        np.sort(result.exponents.real), np.sort(poles.values.real), atol=1e-6
+    )
     assert result.max_growth > 0.1
 
 
-@pytest.mark.parametrize("angle, ratio, zeta", [(34, 1.0, 0.0), (34, 1.0, 0.02), (34, 3.0, 0.01),
-                                               (58, 1.0, 0.0), (58, 0.4, 0.01)])
+@pytest.mark.parametrize(
+    "angle, ratio, zeta",
+    [(34, 1.0, 0.0), (34, 1.0, 0.02), (34, 3.0, 0.01), (58, 1.0, 0.0), (58, 0.4, 0.01)],
+)
 def test_instability_is_backward_whirl(angle, ratio, zeta):
     """Reed & Bland: the mode that goes unstable whirls against the rotation."""
-    point = flutter_speed(reed(angle, ratio, zeta), windmilling_advance_ratio(math.radians(angle)), 1500.0)
+    point = flutter_speed(
+        reed(angle, ratio, zeta), windmilling_advance_ratio(math.radians(angle)), 1500.0
+    )
     assert point is not None and point.whirl == -1
 
 
@@ -100,7 +125,7 @@ def test_flutter_point_is_a_zero_crossing():
     coarse, fine = flutter_speed(p, J, 600.0, points=60), flutter_speed(p, J, 600.0, points=150)
     assert abs(coarse.velocity - fine.velocity) < 1e-5
     growth = p.poles(coarse.velocity, coarse.rotor_speed).max_growth
-    slope = (p.poles(coarse.velocity + 1.0, coarse.rotor_speed).max_growth - growth)
+    slope = p.poles(coarse.velocity + 1.0, coarse.rotor_speed).max_growth - growth
     assert abs(growth) < 1e-5 * abs(slope)
 
 
@@ -108,8 +133,10 @@ def test_flutter_point_is_a_zero_crossing():
 def test_damping_raises_the_flutter_speed(angle):
     """Flutter airspeed strictly increasing with the structural damping ratio 0 … 3 %."""
     J = windmilling_advance_ratio(math.radians(angle))
-    speeds = [flutter_speed(reed(angle, zeta=z), J, 3000.0, points=120).velocity
-              for z in (0.0, 0.005, 0.01, 0.02, 0.03)]
+    speeds = [
+        flutter_speed(reed(angle, zeta=z), J, 3000.0, points=120).velocity
+        for z in (0.0, 0.005, 0.01, 0.02, 0.03)
+    ]
     assert all(b > a for a, b in zip(speeds, speeds[1:])), speeds
 
 
@@ -119,7 +146,9 @@ def test_equal_stiffness_needs_the_most_damping(velocity):
     damping ratio needed for stability is largest at k_ψ/k_θ = 1 (the θ ↔ ψ symmetry of the
     disc only makes ratio 1 stationary; that it is the maximum is the result)."""
     speed = velocity / (windmilling_advance_ratio(math.radians(34)) * REED_BLAND["radius"])
-    needed = {r: required_damping(reed(ratio=r), velocity, speed) for r in (0.5, 0.8, 1.0, 1.25, 2.0)}
+    needed = {
+        r: required_damping(reed(ratio=r), velocity, speed) for r in (0.5, 0.8, 1.0, 1.25, 2.0)
+    }
     assert needed[1.0] > 0.0
     assert all(needed[1.0] > needed[r] for r in needed if r != 1.0), needed
 
@@ -148,6 +177,7 @@ def clamped_mount(blade_stiffness_factor):
     """wing-propeller.toml with the wing node under the gimbal clamped (a rigid mount) and
     the blade section's EI, GJ scaled by ``blade_stiffness_factor``."""
     from tests.helpers import model_data, model_from
+
     data = model_data("wing-propeller.toml")
     data["supports"].append({"node": "wing_mid", "fix": "all"})
     for key in ("Iy", "Iz", "J"):
@@ -163,12 +193,21 @@ def test_wing_propeller_whirl_converges_to_the_rigid_propeller():
     speed at Ω = 500 rad/s differs by 2.8 % with the model's flexible blades and the
     difference falls ~10× per 10× blade stiffness (0.24 %, then 0.03 %); both backward."""
     from scipy.optimize import brentq
+
     from studies.whirl_flutter import NEUTRAL_BAND, critical
     from whirlmb.aero.propeller import BladeGeometry
     from whirlmb.flutter.rotor import transformed_system
-    I_Q = 8 * 0.76 ** 2 / 3
-    rigid = RigidPropeller(8 * 1.16 ** 2 + 35 * 0.86 ** 2 + I_Q / 2, I_Q, 0.76, 1.16,
-                           (70e3, 70e3), (0.16017, 0.16017), BladeGeometry(3, 0.76, 0.08, 0.6))
+
+    I_Q = 8 * 0.76**2 / 3
+    rigid = RigidPropeller(
+        8 * 1.16**2 + 35 * 0.86**2 + I_Q / 2,
+        I_Q,
+        0.76,
+        1.16,
+        (70e3, 70e3),
+        (0.16017, 0.16017),
+        BladeGeometry(3, 0.76, 0.08, 0.6),
+    )
     speed = 500.0
     reference = brentq(lambda v: rigid.poles(v, speed).max_growth, 44.0, 50.0, xtol=1e-4)
     assert critical_mode(rigid.poles(reference + 1.0, speed))[2] == -1
@@ -177,12 +216,19 @@ def test_wing_propeller_whirl_converges_to_the_rigid_propeller():
         model = clamped_mount(factor)
         route = transformed_system(model, speed)
         assert route.coleman.exact
-        growth = lambda v: critical(model, route, propeller_matrices(model, v, speed), 300.0)[0] - NEUTRAL_BAND  # noqa: E731
+        def growth(v, model=model, route=route):
+            matrices = propeller_matrices(model, v, speed)
+            return critical(model, route, matrices, 300.0)[0] - NEUTRAL_BAND
+
         velocity = brentq(growth, 44.0, 50.0, xtol=1e-3)
-        assert critical(model, route, propeller_matrices(model, velocity + 1.0, speed), 300.0)[2] == -1
+        assert (
+            critical(model, route, propeller_matrices(model, velocity + 1.0, speed), 300.0)[2] == -1
+        )
         differences.append(abs(velocity / reference - 1.0))
     assert differences[0] < 0.04 and differences[2] < 1e-3, differences
-    assert differences[1] < 0.2 * differences[0] and differences[2] < 0.3 * differences[1], differences
+    assert differences[1] < 0.2 * differences[0] and differences[2] < 0.3 * differences[1], (
+        differences
+    )
 
 
 def test_whirl_flutter_study_quick(tmp_path):
@@ -191,6 +237,7 @@ def test_whirl_flutter_study_quick(tmp_path):
     wing–propeller Coleman route exact (periodicity < 1e-9) and equal to the full route
     (1e-6); propeller-only whirl flutter at 500 rad/s backward; report and figures written."""
     from studies import whirl_flutter
+
     result = whirl_flutter.compute(quick=True)
     v = result.boundary[(34, 0.0)]
     np.testing.assert_allclose(v, v[::-1], rtol=1e-6)

@@ -19,21 +19,24 @@ from whirlmb.errors import ModelError, model_errors
 from whirlmb.model import Model
 from whirlmb.sweep import Codec, run_sweep
 
-
-UNSTABLE_TOLERANCE = modal.UNSTABLE_TOLERANCE     # the one definition, re-exported
+UNSTABLE_TOLERANCE = modal.UNSTABLE_TOLERANCE  # the one definition, re-exported
 
 
 @dataclass(frozen=True)
 class ModesResult:
     """Undamped modes of the structure at rest (rotors standing, blades at their azimuths)."""
+
     model: str
     frequency_hz: np.ndarray
     shapes: np.ndarray
     labels: tuple[str, ...]
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "command": "modes",
-                "frequency_hz": [float(f) for f in self.frequency_hz]}
+        return {
+            "model": self.model,
+            "command": "modes",
+            "frequency_hz": [float(f) for f in self.frequency_hz],
+        }
 
 
 @dataclass(frozen=True)
@@ -45,25 +48,30 @@ class StabilityPoint(modal.ExponentSummary):
     growth rate positive beyond round-off) and ``unstable_mask`` (per exponent) are those of
     :class:`fem.modal.ExponentSummary`.
     """
+
     speed: float
     exponents: np.ndarray
     checks: tuple = ()
-    multipliers: np.ndarray | None = None      # Floquet only, aligned with exponents
-    harmonics: np.ndarray | None = None        # Floquet only: harmonic numbers k
-    participation: np.ndarray | None = None    # Floquet only: (exponents, harmonics)
-    rayleigh: np.ndarray | None = None         # Floquet only: mode frequency estimate (rad/s)
+    multipliers: np.ndarray | None = None  # Floquet only, aligned with exponents
+    harmonics: np.ndarray | None = None  # Floquet only: harmonic numbers k
+    participation: np.ndarray | None = None  # Floquet only: (exponents, harmonics)
+    rayleigh: np.ndarray | None = None  # Floquet only: mode frequency estimate (rad/s)
 
     def to_dict(self) -> dict:
-        return {"speed": self.speed,
-                "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
-                "frequency_hz": [float(f) for f in self.frequency_hz],
-                "damping_ratio": [float(z) for z in self.damping_ratio],
-                "max_growth": self.max_growth, **dict(self.checks)}
+        return {
+            "speed": self.speed,
+            "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
+            "frequency_hz": [float(f) for f in self.frequency_hz],
+            "damping_ratio": [float(z) for z in self.damping_ratio],
+            "max_growth": self.max_growth,
+            **dict(self.checks),
+        }
 
 
 @dataclass(frozen=True)
 class StabilityResult:
     """Exponents over a sweep of spin speeds."""
+
     model: str
     method: str
     points: tuple[StabilityPoint, ...]
@@ -85,12 +93,18 @@ class StabilityResult:
     def plot(self, path=None, **options):
         """Growth rates and frequencies against speed (:func:`whirlmb.plots.stability_plot`)."""
         from whirlmb.plots import stability_plot
+
         return stability_plot(self, path, **options)
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "command": "stability", "method": self.method,
-                "integrator": self.integrator, "speeds": [float(s) for s in self.speeds],
-                "points": [p.to_dict() for p in self.points]}
+        return {
+            "model": self.model,
+            "command": "stability",
+            "method": self.method,
+            "integrator": self.integrator,
+            "speeds": [float(s) for s in self.speeds],
+            "points": [p.to_dict() for p in self.points],
+        }
 
 
 @single_blas_thread()
@@ -106,10 +120,20 @@ METHODS = ("floquet", "lti", "coleman")
 
 
 @single_blas_thread()
-def run_stability(model: Model, speeds, method: str = "floquet", integrator: str | None = None,
-                  progress=None, *, workers: int | None = None, scheduler=None,
-                  journal=None, resume: bool = False, reduction=None,
-                  **options) -> StabilityResult:
+def run_stability(
+    model: Model,
+    speeds,
+    method: str = "floquet",
+    integrator: str | None = None,
+    progress=None,
+    *,
+    workers: int | None = None,
+    scheduler=None,
+    journal=None,
+    resume: bool = False,
+    reduction=None,
+    **options,
+) -> StabilityResult:
     """Stability over ``speeds`` (rad/s) by ``method``:
 
     * ``lti`` — a rotor on a fully supported hub: its blades in the rotating frame (exact);
@@ -129,6 +153,7 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
     reduces each periodic system to modal coordinates and adds ``reduction_error``.
     """
     from whirlmb.stability.integrators import registry_name
+
     if method not in METHODS:
         raise ModelError(model.path, "", f"unknown method '{method}'")
     reduction = reduction if reduction is not None else getattr(model, "reduction", None)
@@ -137,15 +162,32 @@ def run_stability(model: Model, speeds, method: str = "floquet", integrator: str
             points = _fixed_hub_points(model, speeds, progress or (lambda iterable: iterable))
         else:
             task = partial(stability_point, model, method, integrator, reduction, options)
-            signature = {"command": "stability", "model": model_digest(model), "method": method,
-                         "integrator": integrator, "options": options,
-                         "reduction": None if reduction is None else reduction.to_dict()}
+            signature = {
+                "command": "stability",
+                "model": model_digest(model),
+                "method": method,
+                "integrator": integrator,
+                "options": options,
+                "reduction": None if reduction is None else reduction.to_dict(),
+            }
             with _counter(progress, len(speeds)) as report:
-                points = run_sweep(task, [float(s) for s in speeds], workers=workers,
-                                   scheduler=scheduler, journal=journal, resume=resume,
-                                   signature=signature, codec=POINT_CODEC, progress=report)
-    return StabilityResult(model.name, method, tuple(points),
-                           registry_name(integrator) if method == "floquet" else None)
+                points = run_sweep(
+                    task,
+                    [float(s) for s in speeds],
+                    workers=workers,
+                    scheduler=scheduler,
+                    journal=journal,
+                    resume=resume,
+                    signature=signature,
+                    codec=POINT_CODEC,
+                    progress=report,
+                )
+    return StabilityResult(
+        model.name,
+        method,
+        tuple(points),
+        registry_name(integrator) if method == "floquet" else None,
+    )
 
 
 def model_digest(model: Model) -> str:
@@ -155,18 +197,23 @@ def model_digest(model: Model) -> str:
     return f"{model.name}:{hashlib.sha256(content.encode()).hexdigest()[:16]}"
 
 
-def stability_point(model: Model, method: str, integrator, reduction, options,
-                    speed: float) -> StabilityPoint:
+def stability_point(
+    model: Model, method: str, integrator, reduction, options, speed: float
+) -> StabilityPoint:
     """One point of :func:`run_stability` (a picklable task for the sweep executors)."""
     analyse = {"lti": _averaged_point, "coleman": _coleman_point, "floquet": _floquet_point}[method]
     ps = system.periodic_system(model, speed)
     if reduction is None:
         return analyse(ps, speed, integrator, options)
     from fem.reduction import reduce_system
+
     reduced = reduce_system(ps, reduction)
     point = analyse(reduced.system, speed, integrator, options)
-    return replace(point, checks=point.checks + (("reduction_error", reduced.error),
-                                                 ("reduced_size", reduced.system.size)))
+    return replace(
+        point,
+        checks=point.checks
+        + (("reduction_error", reduced.error), ("reduced_size", reduced.system.size)),
+    )
 
 
 @contextmanager
@@ -183,6 +230,7 @@ def _counter(progress, total: int):
         while seen[0] < count:
             next(ticks, None)
             seen[0] += 1
+
     try:
         yield report
     finally:
@@ -193,12 +241,16 @@ def _counter(progress, total: int):
 def _encode_point(p: StabilityPoint) -> dict:
     def pairs(values):
         return None if values is None else [[float(v.real), float(v.imag)] for v in values]
-    return {"speed": p.speed, "exponents": pairs(p.exponents),
-            "checks": [[name, _json_value(value)] for name, value in p.checks],
-            "multipliers": pairs(p.multipliers),
-            "harmonics": None if p.harmonics is None else [int(k) for k in p.harmonics],
-            "participation": None if p.participation is None else p.participation.tolist(),
-            "rayleigh": None if p.rayleigh is None else p.rayleigh.tolist()}
+
+    return {
+        "speed": p.speed,
+        "exponents": pairs(p.exponents),
+        "checks": [[name, _json_value(value)] for name, value in p.checks],
+        "multipliers": pairs(p.multipliers),
+        "harmonics": None if p.harmonics is None else [int(k) for k in p.harmonics],
+        "participation": None if p.participation is None else p.participation.tolist(),
+        "rayleigh": None if p.rayleigh is None else p.rayleigh.tolist(),
+    }
 
 
 def _json_value(value):
@@ -215,11 +267,16 @@ def _json_value(value):
 def _decode_point(d: dict) -> StabilityPoint:
     def values(pairs):
         return None if pairs is None else np.array([complex(a, b) for a, b in pairs])
-    return StabilityPoint(d["speed"], values(d["exponents"]), tuple(tuple(c) for c in d["checks"]),
-                          values(d["multipliers"]),
-                          None if d["harmonics"] is None else np.array(d["harmonics"], dtype=int),
-                          None if d["participation"] is None else np.array(d["participation"]),
-                          None if d.get("rayleigh") is None else np.array(d["rayleigh"]))
+
+    return StabilityPoint(
+        d["speed"],
+        values(d["exponents"]),
+        tuple(tuple(c) for c in d["checks"]),
+        values(d["multipliers"]),
+        None if d["harmonics"] is None else np.array(d["harmonics"], dtype=int),
+        None if d["participation"] is None else np.array(d["participation"]),
+        None if d.get("rayleigh") is None else np.array(d["rayleigh"]),
+    )
 
 
 def run_lti(model: Model, speeds, progress=None) -> StabilityResult:
@@ -230,11 +287,15 @@ def run_lti(model: Model, speeds, progress=None) -> StabilityResult:
 def _fixed_hub_points(model, speeds, progress):
     if not model.rotors:
         rest = system.rest_system(model)
-        return [StabilityPoint(float(s), rest.poles().values, (("exact", True),))
-                for s in progress(speeds)]
+        return [
+            StabilityPoint(float(s), rest.poles().values, (("exact", True),))
+            for s in progress(speeds)
+        ]
     blades = [system.fixed_hub_system(model, i, b) for i, b in _distinct_blades(model)]
-    return [StabilityPoint(float(s), _all_poles(blades, s), (("exact", True),))
-            for s in progress(speeds)]
+    return [
+        StabilityPoint(float(s), _all_poles(blades, s), (("exact", True),))
+        for s in progress(speeds)
+    ]
 
 
 def _averaged_point(ps, speed, integrator, options):
@@ -244,16 +305,21 @@ def _averaged_point(ps, speed, integrator, options):
 
 def _coleman_point(ps, speed, integrator, options):
     from whirlmb.stability.coleman import coleman
+
     try:
         result = coleman(ps)
     except ValueError as exc:
         raise StructureError("rotors", str(exc)) from None
-    return StabilityPoint(speed, _sorted(result.exponents), (("exact", result.exact),
-                                                             ("periodicity", result.periodicity)))
+    return StabilityPoint(
+        speed,
+        _sorted(result.exponents),
+        (("exact", result.exact), ("periodicity", result.periodicity)),
+    )
 
 
 def _floquet_point(ps, speed, integrator, options):
     from whirlmb.stability.floquet import floquet
+
     if integrator is not None:
         options = dict(options, integrator=integrator)
     result = floquet(ps, **options)
@@ -261,12 +327,20 @@ def _floquet_point(ps, speed, integrator, options):
     for name in ("step_error", "converged"):
         if hasattr(result, name) and getattr(result, name) is not None:
             value = getattr(result, name)
-            checks.append((name, bool(value) if isinstance(value, (bool, np.bool_)) else float(value)))
+            checks.append(
+                (name, bool(value) if isinstance(value, (bool, np.bool_)) else float(value))
+            )
     order = _order(result.exponents)
     multipliers = None if result.multipliers is None else result.multipliers[order]
-    return StabilityPoint(speed, result.exponents[order], tuple(checks), multipliers,
-                          result.harmonics, result.participation[order],
-                          rayleigh_frequencies(ps, result.eigenvectors[:ps.size, order]))
+    return StabilityPoint(
+        speed,
+        result.exponents[order],
+        tuple(checks),
+        multipliers,
+        result.harmonics,
+        result.participation[order],
+        rayleigh_frequencies(ps, result.eigenvectors[: ps.size, order]),
+    )
 
 
 def rayleigh_frequencies(ps, shapes) -> np.ndarray:

@@ -27,6 +27,7 @@ from whirlmb.sweep import Codec, run_sweep
 class CampbellResult:
     """Tracked modes: arrays (speeds × modes); ``whirl`` holds "FW", "BW" or "" per mode
     at each speed."""
+
     model: str
     method: str
     speeds: np.ndarray
@@ -34,33 +35,47 @@ class CampbellResult:
     growth: np.ndarray
     damping_ratio: np.ndarray
     whirl: tuple
-    unstable: np.ndarray | None = None     # speeds × modes: growth beyond round-off
+    unstable: np.ndarray | None = None  # speeds × modes: growth beyond round-off
 
     def __post_init__(self):
-        if self.unstable is None:           # not given: judged on the tracked modes alone,
+        if self.unstable is None:  # not given: judged on the tracked modes alone,
             #                                 their largest frequency as the spectrum's scale
             scale = 2 * np.pi * np.nanmax(self.frequency_hz, initial=0.0)
-            object.__setattr__(self, "unstable",
-                               np.asarray(self.growth) > modal.growth_threshold(scale))
+            object.__setattr__(
+                self, "unstable", np.asarray(self.growth) > modal.growth_threshold(scale)
+            )
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "command": "campbell", "method": self.method,
-                "speeds": [float(s) for s in self.speeds],
-                "modes": [{"frequency_hz": [float(f) for f in self.frequency_hz[:, m]],
-                           "growth": [float(g) for g in self.growth[:, m]],
-                           "damping_ratio": [float(z) for z in self.damping_ratio[:, m]],
-                           "whirl": [w[m] for w in self.whirl]}
-                          for m in range(self.frequency_hz.shape[1])]}
+        return {
+            "model": self.model,
+            "command": "campbell",
+            "method": self.method,
+            "speeds": [float(s) for s in self.speeds],
+            "modes": [
+                {
+                    "frequency_hz": [float(f) for f in self.frequency_hz[:, m]],
+                    "growth": [float(g) for g in self.growth[:, m]],
+                    "damping_ratio": [float(z) for z in self.damping_ratio[:, m]],
+                    "whirl": [w[m] for w in self.whirl],
+                }
+                for m in range(self.frequency_hz.shape[1])
+            ],
+        }
 
     def plot(self, path=None, **options):
         from whirlmb.plots import campbell_plot
+
         return campbell_plot(self, path, **options)
 
 
 def _modes_at(model: Model, speed: float, method: str):
     """(poles, shapes, stationary labels or "" for blade coordinates) of the upper
     half-plane modes at one speed."""
-    if method == "lti" and all(system.hub_is_fixed(model, r) for r in model.rotors) and model.rotors:
+    if (
+        method == "lti"
+        and all(system.hub_is_fixed(model, r) for r in model.rotors)
+        and model.rotors
+    ):
         blocks = [system.fixed_hub_system(model, i, b) for i, b in _distinct_blades(model)]
         values, shapes, labels = [], [], []
         size = sum(len(b.labels) for b in blocks)
@@ -68,7 +83,7 @@ def _modes_at(model: Model, speed: float, method: str):
         for b in blocks:
             p = b.poles(speed)
             padded = np.zeros((size, p.values.size), dtype=complex)
-            padded[offset:offset + len(b.labels)] = p.shapes
+            padded[offset : offset + len(b.labels)] = p.shapes
             values.append(p.values)
             shapes.append(padded)
             labels += [""] * len(b.labels)
@@ -80,11 +95,17 @@ def _modes_at(model: Model, speed: float, method: str):
         values, shapes, labels = p.values, p.shapes, _stationary_labels(ps)
     elif method == "floquet":
         from whirlmb.stability.floquet import floquet
+
         ps = system.periodic_system(model, speed)
         result = floquet(ps)
-        values, shapes, labels = result.exponents, result.eigenvectors[:ps.size], _stationary_labels(ps)
+        values, shapes, labels = (
+            result.exponents,
+            result.eigenvectors[: ps.size],
+            _stationary_labels(ps),
+        )
     elif method == "coleman":
         from whirlmb.stability.coleman import coleman
+
         ps = system.periodic_system(model, speed)
         try:
             transformed = coleman(ps)
@@ -93,8 +114,9 @@ def _modes_at(model: Model, speed: float, method: str):
         p = modal.poles(transformed.mass, transformed.damping, transformed.stiffness)
         values, shapes, labels = p.values, p.shapes, _stationary_labels(ps)
     else:
-        raise StructureError("", f"Campbell diagrams support methods 'lti', 'coleman' and "
-                                 f"'floquet', not '{method}'")
+        raise StructureError(
+            "", f"Campbell diagrams support methods 'lti', 'coleman' and 'floquet', not '{method}'"
+        )
     upper = values.imag > 1e-9 * max(np.max(np.abs(values)), 1.0)
     return values[upper], shapes[:, upper], labels
 
@@ -103,7 +125,7 @@ def _stationary_labels(ps) -> list[str]:
     return [label if r < 0 else "" for label, r in zip(ps.labels, ps.rotor_of)]
 
 
-ORBIT_PRESENCE = 1e-12   # a mode whose Σ|u|² on the stationary coordinates is below this ×
+ORBIT_PRESENCE = 1e-12  # a mode whose Σ|u|² on the stationary coordinates is below this ×
 #                          the largest of the tracked modes has no whirl label (a blade mode
 #                          whose hub motion is round-off: measured down to 1e-17 on the
 #                          rotating shaft, where real hub orbits are above 3e-8)
@@ -137,9 +159,18 @@ def _whirl(shapes, labels, axis) -> list[str]:
 
 
 @single_blas_thread()
-def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = None,
-                 progress=None, *, workers: int | None = None, scheduler=None, journal=None,
-                 resume: bool = False) -> CampbellResult:
+def run_campbell(
+    model: Model,
+    speeds,
+    method: str = "lti",
+    count: int | None = None,
+    progress=None,
+    *,
+    workers: int | None = None,
+    scheduler=None,
+    journal=None,
+    resume: bool = False,
+) -> CampbellResult:
     """Track the lowest ``count`` modes (default 8) over ``speeds`` (rad/s).
 
     The modes at each speed are independent points (:func:`whirlmb.sweep.run_sweep`:
@@ -151,28 +182,43 @@ def run_campbell(model: Model, speeds, method: str = "lti", count: int | None = 
     previous = None
     speeds = [float(s) for s in speeds]
     signature = {"command": "campbell", "model": model_digest(model), "method": method}
-    candidates = max(3 * count, count + 8)     # the lowest modes only: tracking cannot jump
+    candidates = max(3 * count, count + 8)  # the lowest modes only: tracking cannot jump
     #                                            to a stiff one
     with model_errors(model), _counter(progress, len(speeds)) as report:
-        points = run_sweep(partial(modes_at, model, method, candidates), speeds,
-                           workers=workers, scheduler=scheduler, journal=journal,
-                           resume=resume, signature=signature, codec=MODES_CODEC,
-                           progress=report)
+        points = run_sweep(
+            partial(modes_at, model, method, candidates),
+            speeds,
+            workers=workers,
+            scheduler=scheduler,
+            journal=journal,
+            resume=resume,
+            signature=signature,
+            codec=MODES_CODEC,
+            progress=report,
+        )
     for values, shapes, labels, scale in points:
         if previous is None:
             order = np.arange(min(count, values.size))
         else:
             order = modal.track(previous, shapes, conjugate=True)
         values, shapes = values[order], shapes[:, order]
-        unstable.append(values.real > modal.growth_threshold(scale))   # of the whole spectrum
+        unstable.append(values.real > modal.growth_threshold(scale))  # of the whole spectrum
         previous = shapes
         poles = modal.Poles(values, shapes)
         frequency.append(poles.frequency_hz)
         growth.append(values.real)
         damping.append(poles.damping_ratio)
         whirl.append(tuple(_whirl(shapes, labels, axis)))
-    return CampbellResult(model.name, method, np.asarray(speeds, dtype=float), np.array(frequency),
-                          np.array(growth), np.array(damping), tuple(whirl), np.array(unstable))
+    return CampbellResult(
+        model.name,
+        method,
+        np.asarray(speeds, dtype=float),
+        np.array(frequency),
+        np.array(growth),
+        np.array(damping),
+        tuple(whirl),
+        np.array(unstable),
+    )
 
 
 def modes_at(model: Model, method: str, keep: int, speed: float):
@@ -186,14 +232,18 @@ def modes_at(model: Model, method: str, keep: int, speed: float):
 
 def _encode_modes(point) -> dict:
     values, shapes, labels, scale = point
-    return {"values": [values.real.tolist(), values.imag.tolist()],
-            "shapes": [shapes.real.tolist(), shapes.imag.tolist()], "labels": list(labels),
-            "scale": scale}
+    return {
+        "values": [values.real.tolist(), values.imag.tolist()],
+        "shapes": [shapes.real.tolist(), shapes.imag.tolist()],
+        "labels": list(labels),
+        "scale": scale,
+    }
 
 
 def _decode_modes(d: dict):
     def complex_array(parts):
         return np.array(parts[0], dtype=float) + 1j * np.array(parts[1], dtype=float)
+
     shapes = complex_array(d["shapes"]).reshape(len(d["labels"]), -1)
     return complex_array(d["values"]), shapes, list(d["labels"]), float(d["scale"])
 

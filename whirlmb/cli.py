@@ -39,8 +39,14 @@ from importlib.metadata import entry_points
 from fem.threads import single_blas_thread
 from whirlmb import __version__
 from whirlmb.analysis import METHODS
-from whirlmb.cli_support import (UsageError, add_output_options, check_plot_path, parse_speeds,
-                                 progress, write_json_atomic)
+from whirlmb.cli_support import (
+    UsageError,
+    add_output_options,
+    check_plot_path,
+    parse_speeds,
+    progress,
+    write_json_atomic,
+)
 from whirlmb.errors import ModelError
 
 EXIT_BAD_INPUT = 2
@@ -49,16 +55,26 @@ COMMAND_ORDER = ("modes", "stability", "campbell", "crosscheck", "flutter", "stu
 """The commands of this distribution in the order ``whirlmb --help`` lists them (the
 entry-point ones among them expected to be registered); other entry points follow."""
 
-__all__ = ["main", "build_parser", "parse_speeds", "write_json_atomic", "UsageError",
-           "METHODS", "COMMAND_GROUP"]
+__all__ = [
+    "main",
+    "build_parser",
+    "parse_speeds",
+    "write_json_atomic",
+    "UsageError",
+    "METHODS",
+    "COMMAND_GROUP",
+]
 
 
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors as one-line :class:`UsageError` (exit 2, no usage dump)."""
 
     def error(self, message):
-        hint = " (a value starting with '-' needs '=', e.g. --speeds=-1:2:3)" \
-            if "expected one argument" in message else ""
+        hint = (
+            " (a value starting with '-' needs '=', e.g. --speeds=-1:2:3)"
+            if "expected one argument" in message
+            else ""
+        )
         raise UsageError(self.prog, "", message + hint)
 
 
@@ -66,6 +82,7 @@ class _Parser(argparse.ArgumentParser):
 def cmd_modes(args) -> dict:
     from whirlmb.analysis import run_modes
     from whirlmb.model import load_model
+
     if args.count is not None and args.count < 1:
         raise UsageError("--count", "", f"must be at least 1, got {args.count}")
     result = run_modes(load_model(args.model), args.count or 10)
@@ -79,6 +96,7 @@ def cmd_modes(args) -> dict:
 def cmd_stability(args) -> dict:
     from whirlmb.analysis import run_stability
     from whirlmb.model import load_model
+
     speeds = parse_speeds(args.speeds)
     check_plot_path(args.plot)
     model = load_model(args.model)
@@ -87,50 +105,81 @@ def cmd_stability(args) -> dict:
         raise UsageError("--steps", "", f"must be at least 1, got {args.steps}")
     if args.integrator is not None:
         from whirlmb.stability.integrators import get_integrator
+
         try:
             get_integrator(args.integrator)
         except ValueError as exc:
             raise UsageError("--integrator", "", str(exc)) from None
-    result = run_stability(model, speeds, args.method, args.integrator,
-                           progress=lambda s: progress(s, args.method), **_sweep_options(args),
-                           reduction=_reduction(args.reduce), **options)
+    result = run_stability(
+        model,
+        speeds,
+        args.method,
+        args.integrator,
+        progress=lambda s: progress(s, args.method),
+        **_sweep_options(args),
+        reduction=_reduction(args.reduce),
+        **options,
+    )
     if args.plot:
         result.plot(args.plot)
     if not args.quiet:
         print(f"{result.model}: method {result.method}, {len(speeds)} speeds")
         print(f"  {'speed rad/s':>12} {'max growth 1/s':>15}  lowest frequencies Hz")
         for p in result.points:
-            freqs = " ".join(f"{f:9.4f}" for f in sorted(set(round(x, 6) for x in p.frequency_hz))[:4])
+            freqs = " ".join(
+                f"{f:9.4f}" for f in sorted(set(round(x, 6) for x in p.frequency_hz))[:4]
+            )
             print(f"  {p.speed:12.4f} {p.max_growth:15.6g}  {freqs}")
         unstable = [p.speed for p in result.points if p.unstable]
-        print(f"  unstable at {len(unstable)} of {len(speeds)} speeds"
-              + (f": {unstable[0]:g} … {unstable[-1]:g} rad/s" if unstable else ""))
+        print(
+            f"  unstable at {len(unstable)} of {len(speeds)} speeds"
+            + (f": {unstable[0]:g} … {unstable[-1]:g} rad/s" if unstable else "")
+        )
     return result.to_dict()
 
 
 def cmd_campbell(args) -> dict:
     from whirlmb.campbell import run_campbell
     from whirlmb.model import load_model
+
     speeds = parse_speeds(args.speeds)
     check_plot_path(args.plot)
     model = load_model(args.model)
-    result = run_campbell(model, speeds, args.method, args.count,
-                          progress=lambda s: progress(s, "campbell"), **_sweep_options(args))
+    result = run_campbell(
+        model,
+        speeds,
+        args.method,
+        args.count,
+        progress=lambda s: progress(s, "campbell"),
+        **_sweep_options(args),
+    )
     if args.plot and args.method == "floquet":
         from whirlmb.analysis import run_stability
         from whirlmb.plots import periodic_campbell_plot
-        sweep = run_stability(model, speeds, "floquet", progress=lambda s: progress(s, "floquet"),
-                              workers=args.workers, scheduler=args.scheduler)
-        periodic_campbell_plot(sweep, args.plot,
-                               max_frequency_hz=1.2 * float(result.frequency_hz.max()))
+
+        sweep = run_stability(
+            model,
+            speeds,
+            "floquet",
+            progress=lambda s: progress(s, "floquet"),
+            workers=args.workers,
+            scheduler=args.scheduler,
+        )
+        periodic_campbell_plot(
+            sweep, args.plot, max_frequency_hz=1.2 * float(result.frequency_hz.max())
+        )
     elif args.plot:
         result.plot(args.plot)
     if not args.quiet:
-        print(f"{result.model}: Campbell diagram ({result.method}), {len(speeds)} speeds, "
-              f"{result.frequency_hz.shape[1]} modes tracked")
+        print(
+            f"{result.model}: Campbell diagram ({result.method}), {len(speeds)} speeds, "
+            f"{result.frequency_hz.shape[1]} modes tracked"
+        )
         for m in range(result.frequency_hz.shape[1]):
-            print(f"  mode {m + 1:2d}: {result.frequency_hz[0, m]:9.4f} → "
-                  f"{result.frequency_hz[-1, m]:9.4f} Hz {result.whirl[-1][m]}")
+            print(
+                f"  mode {m + 1:2d}: {result.frequency_hz[0, m]:9.4f} → "
+                f"{result.frequency_hz[-1, m]:9.4f} Hz {result.whirl[-1][m]}"
+            )
     return result.to_dict()
 
 
@@ -139,16 +188,24 @@ def _sweep_options(args) -> dict:
     """Executor and journal keywords of ``run_stability`` / ``run_campbell``; the journal is
     ``OUT.partial.jsonl`` next to ``--json OUT``, removed once OUT is written."""
     from whirlmb.sweep import journal_path
+
     if args.workers is not None and args.workers < 1:
         raise UsageError("--workers", "", f"must be at least 1, got {args.workers}")
     if args.resume and not args.json:
-        raise UsageError("--resume", "", "needs --json OUT: the partial results it continues "
-                                         "are kept next to OUT")
+        raise UsageError(
+            "--resume",
+            "",
+            "needs --json OUT: the partial results it continues are kept next to OUT",
+        )
     args.journal = journal_path(args.json) if args.json else None
     if args.journal is not None and not args.journal.parent.is_dir():
         raise UsageError("--json", "", f"directory '{args.journal.parent}' does not exist")
-    return {"workers": args.workers, "scheduler": args.scheduler, "journal": args.journal,
-            "resume": args.resume}
+    return {
+        "workers": args.workers,
+        "scheduler": args.scheduler,
+        "journal": args.journal,
+        "resume": args.resume,
+    }
 
 
 def _reduction(text):
@@ -156,56 +213,84 @@ def _reduction(text):
     if text is None:
         return None
     from fem.reduction import Reduction
+
     parts = text.split(",")
-    try:                 # Reduction's own StructureError (a count < 1) is a ValueError too
+    try:  # Reduction's own StructureError (a count < 1) is a ValueError too
         counts = [None if p.strip() == "all" else int(p) for p in parts]
         if len(counts) != 2:
             raise ValueError
         return Reduction(*counts)
     except ValueError:
-        raise UsageError("--reduce", "", f"expected STATIONARY,BLADE mode counts (whole numbers "
-                                         f"or 'all'), e.g. 12,4; got '{text}'") from None
+        raise UsageError(
+            "--reduce",
+            "",
+            f"expected STATIONARY,BLADE mode counts (whole numbers "
+            f"or 'all'), e.g. 12,4; got '{text}'",
+        ) from None
 
 
 def _sweep_arguments(p, reduce: bool):
-    p.add_argument("--workers", type=int, default=None,
-                   help="worker processes for the sweep (default 1)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="run the sweep on a Dask distributed scheduler (needs whirlmb[dask])")
-    p.add_argument("--resume", action="store_true",
-                   help="continue an interrupted run from OUT.partial.jsonl (needs --json OUT)")
+    p.add_argument(
+        "--workers", type=int, default=None, help="worker processes for the sweep (default 1)"
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run the sweep on a Dask distributed scheduler (needs whirlmb[dask])",
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue an interrupted run from OUT.partial.jsonl (needs --json OUT)",
+    )
     if reduce:
-        p.add_argument("--reduce", default=None, metavar="S,B",
-                       help="modal reduction: S stationary modes, B modes per blade ('all' keeps)")
+        p.add_argument(
+            "--reduce",
+            default=None,
+            metavar="S,B",
+            help="modal reduction: S stationary modes, B modes per blade ('all' keeps)",
+        )
 
 
 def cmd_flutter(args) -> dict:
     from whirlmb.flutter import run_flutter
     from whirlmb.model import load_model
+
     velocities = parse_speeds(args.velocities, "--velocities")
     check_plot_path(args.plot)
     model = load_model(args.model)
     if model.aero is None:
-        raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
-                                             "density, flow and [[aero.strips]]")
+        raise ModelError(
+            model.path,
+            "aero",
+            "the model has no [aero] table: flutter needs density, flow and [[aero.strips]]",
+        )
     if args.speed is not None and not (math.isfinite(args.speed) and args.speed >= 0):
         raise UsageError("--speed", "", f"must be a rotor speed >= 0 in rad/s, got {args.speed}")
-    result = run_flutter(model, velocities, args.speed, args.method,
-                         progress=lambda s: progress(s, "flutter"))
+    result = run_flutter(
+        model, velocities, args.speed, args.method, progress=lambda s: progress(s, "flutter")
+    )
     if args.plot:
         result.plot(args.plot)
     if not args.quiet:
         how = result.method if result.transform is None else f"{result.method}, {result.transform}"
-        print(f"{result.model}: flutter ({how}, {result.aerodynamics}), {len(velocities)} "
-              f"airspeeds {velocities[0]:g} … {velocities[-1]:g} m/s")
+        print(
+            f"{result.model}: flutter ({how}, {result.aerodynamics}), {len(velocities)} "
+            f"airspeeds {velocities[0]:g} … {velocities[-1]:g} m/s"
+        )
         if result.flutter_speed is None and result.points and result.points[0].unstable:
-            print(f"  already unstable at {velocities[0]:g} m/s (largest growth "
-                  f"{result.points[0].max_growth:.4g} 1/s): no crossing in this range")
+            print(
+                f"  already unstable at {velocities[0]:g} m/s (largest growth "
+                f"{result.points[0].max_growth:.4g} 1/s): no crossing in this range"
+            )
         elif result.flutter_speed is None:
             print("  no flutter in this airspeed range")
         else:
-            print(f"  flutter speed {result.flutter_speed:.4f} m/s, "
-                  f"frequency {result.flutter_frequency:.4f} rad/s")
+            print(
+                f"  flutter speed {result.flutter_speed:.4f} m/s, "
+                f"frequency {result.flutter_frequency:.4f} rad/s"
+            )
     return result.to_dict()
 
 
@@ -221,9 +306,14 @@ def _add_stability(sub):
     p.add_argument("model")
     p.add_argument("--speeds", required=True, help="START:STOP:COUNT in rad/s, e.g. 2:40:39")
     p.add_argument("--method", choices=METHODS, default="floquet")
-    p.add_argument("--integrator", default=None,
-                   help="Floquet integrator (default dop853; see docs/integrators.md)")
-    p.add_argument("--steps", type=int, default=None, help="steps per period (fixed-step integrators)")
+    p.add_argument(
+        "--integrator",
+        default=None,
+        help="Floquet integrator (default dop853; see docs/integrators.md)",
+    )
+    p.add_argument(
+        "--steps", type=int, default=None, help="steps per period (fixed-step integrators)"
+    )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _sweep_arguments(p, reduce=True)
     add_output_options(p, cmd_stability)
@@ -233,8 +323,12 @@ def _add_campbell(sub):
     p = sub.add_parser("campbell", help="Campbell diagram over a speed sweep")
     p.add_argument("model")
     p.add_argument("--speeds", required=True)
-    p.add_argument("--method", choices=("lti", "coleman", "floquet"), default="lti",
-                   help="floquet draws the periodic diagram (every harmonic, sized by participation)")
+    p.add_argument(
+        "--method",
+        choices=("lti", "coleman", "floquet"),
+        default="lti",
+        help="floquet draws the periodic diagram (every harmonic, sized by participation)",
+    )
     p.add_argument("--count", type=int, default=None, help="modes to track (default 8)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
     _sweep_arguments(p, reduce=False)
@@ -244,20 +338,33 @@ def _add_campbell(sub):
 def _add_flutter(sub):
     p = sub.add_parser("flutter", help="aeroelastic stability over airspeed")
     p.add_argument("model")
-    p.add_argument("--velocities", required=True,
-                   help="START:STOP:COUNT airspeeds in m/s, e.g. 100:160:13")
-    p.add_argument("--speed", type=float, default=None,
-                   help="rotor speed in rad/s (models with rotors; default the nominal)")
-    p.add_argument("--method", choices=("pk", "k", "floquet"), default=None,
-                   help="pk (default; with rotors on the Coleman system when N >= 3 identical "
-                        "blades), k (V-g, no rotors) or floquet (rotors, quasi-steady strips; "
-                        "the default when Coleman does not apply)")
+    p.add_argument(
+        "--velocities", required=True, help="START:STOP:COUNT airspeeds in m/s, e.g. 100:160:13"
+    )
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=None,
+        help="rotor speed in rad/s (models with rotors; default the nominal)",
+    )
+    p.add_argument(
+        "--method",
+        choices=("pk", "k", "floquet"),
+        default=None,
+        help="pk (default; with rotors on the Coleman system when N >= 3 identical "
+        "blades), k (V-g, no rotors) or floquet (rotors, quasi-steady strips; "
+        "the default when Coleman does not apply)",
+    )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     add_output_options(p, cmd_flutter)
 
 
-BUILTIN_COMMANDS = {"modes": _add_modes, "stability": _add_stability,
-                    "campbell": _add_campbell, "flutter": _add_flutter}
+BUILTIN_COMMANDS = {
+    "modes": _add_modes,
+    "stability": _add_stability,
+    "campbell": _add_campbell,
+    "flutter": _add_flutter,
+}
 
 
 def registered_commands() -> dict:
@@ -270,17 +377,20 @@ def registered_commands() -> dict:
         try:
             found[point.name] = point.load()
         except (ImportError, AttributeError) as exc:
-            found[point.name] = _unavailable(point.name, f"its entry point '{point.value}' "
-                                                         f"does not load ({exc})")
+            found[point.name] = _unavailable(
+                point.name, f"its entry point '{point.value}' does not load ({exc})"
+            )
     return found
 
 
 def _unavailable(name: str, reason: str):
     """A stand-in ``register`` for a command that cannot be run: it takes any arguments and
     fails with one line naming the command and ``reason`` (exit 2)."""
+
     def register(sub):
         p = sub.add_parser(name, help="(not available: run it for the reason)", add_help=False)
         p.set_defaults(handler=partial(_refuse, name, reason), json=None, any_arguments=True)
+
     return register
 
 
@@ -291,13 +401,19 @@ def _refuse(name: str, reason: str, args):
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command: the built-in ones and the registered ones, in
     :data:`COMMAND_ORDER`, then any other registered ones by name."""
-    parser = _Parser(prog="whirlmb", description=(
-        "Stability of structures with spinning rotors (whirl flutter, ground resonance)."))
+    parser = _Parser(
+        prog="whirlmb",
+        description=(
+            "Stability of structures with spinning rotors (whirl flutter, ground resonance)."
+        ),
+    )
     parser.add_argument("--version", action="version", version=f"whirlmb {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     commands = {**BUILTIN_COMMANDS, **registered_commands()}
-    missing = (f"no entry point '{{}}' in group '{COMMAND_GROUP}' of the installed whirlmb "
-               "(reinstall it: pip install -e .)")
+    missing = (
+        f"no entry point '{{}}' in group '{COMMAND_GROUP}' of the installed whirlmb "
+        "(reinstall it: pip install -e .)"
+    )
     for name in list(COMMAND_ORDER) + sorted(set(commands) - set(COMMAND_ORDER)):
         register = commands[name] if name in commands else _unavailable(name, missing.format(name))
         register(sub)
@@ -309,13 +425,13 @@ def main(argv=None) -> int:
         parser = build_parser()
         args, extra = parser.parse_known_args(argv)
         if extra and not getattr(args, "any_arguments", False):
-            parser.error(f"unrecognized arguments: {' '.join(extra)}")   # as parse_args does
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")  # as parse_args does
         with single_blas_thread():
             payload = args.handler(args)
         if args.json:
             write_json_atomic(args.json, payload)
             if getattr(args, "journal", None) is not None and args.journal.exists():
-                args.journal.unlink()       # the sweep's partial results, now in OUT
+                args.journal.unlink()  # the sweep's partial results, now in OUT
     except ModelError as exc:
         print(f"whirlmb: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

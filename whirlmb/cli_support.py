@@ -29,8 +29,9 @@ def parse_speeds(text: str, option: str = "--speeds") -> list[float]:
         start, stop = float(parts[0]), float(parts[1])
         count = int(parts[2])
     except ValueError:
-        raise UsageError(option, "", f"START and STOP must be numbers and COUNT a whole number, "
-                                     f"got '{text}'") from None
+        raise UsageError(
+            option, "", f"START and STOP must be numbers and COUNT a whole number, got '{text}'"
+        ) from None
     if not (math.isfinite(start) and math.isfinite(stop)):
         raise UsageError(option, "", f"START and STOP must be finite, got '{text}'")
     if count < 1:
@@ -69,6 +70,7 @@ def progress(iterable, description: str):
     if not sys.stderr.isatty():
         return iterable
     from tqdm import tqdm
+
     return tqdm(iterable, desc=description, unit="speed", file=sys.stderr)
 
 

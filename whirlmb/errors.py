@@ -32,7 +32,7 @@ class ModelError(Exception):
         self.reason = reason
         super().__init__(str(self))
 
-    def __reduce__(self):                 # picklable: sweeps send errors back from workers
+    def __reduce__(self):  # picklable: sweeps send errors back from workers
         return type(self), (self.file, self.key, self.reason)
 
     def __str__(self) -> str:

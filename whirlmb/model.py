@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
-from typing import Mapping
 
 from fem.reduction import Reduction
 from whirlmb.errors import ModelError
@@ -24,14 +24,19 @@ from whirlmb.reader import TableReader
 
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 ROTATION_NAMES = ("rx", "ry", "rz")
-SHAPES = {"circle": ("d",), "tube": ("d", "t"), "rectangle": ("b", "h"),
-          "general": ("A", "Iy", "Iz", "J")}
+SHAPES = {
+    "circle": ("d",),
+    "tube": ("d", "t"),
+    "rectangle": ("b", "h"),
+    "general": ("A", "Iy", "Iz", "J"),
+}
 COUPLINGS = ("partial", "full")
 
 
 @dataclass(frozen=True)
 class Material:
     """Isotropic material: Young's modulus ``E`` (Pa), density ``rho`` (kg/m³), shear modulus ``G`` (Pa)."""
+
     name: str
     E: float
     rho: float
@@ -47,6 +52,7 @@ class Section:
     axis in local (y, z); ``mass_radius_of_gyration`` (m) the torsional radius of gyration
     about the mass centre.
     """
+
     name: str
     material: Material
     shape: str
@@ -61,12 +67,13 @@ class Section:
     @property
     def torsional_inertia(self) -> float:
         """Polar mass moment of inertia per length about the mass centre (kg m)."""
-        return self.mass_per_length * self.mass_radius_of_gyration ** 2
+        return self.mass_per_length * self.mass_radius_of_gyration**2
 
 
 @dataclass(frozen=True)
 class Beam:
     """A line of ``elements`` beam elements from node ``start`` to node ``end``."""
+
     start: str
     end: str
     section: str
@@ -78,6 +85,7 @@ class Beam:
 @dataclass(frozen=True)
 class RigidLink:
     """Node ``slave`` follows node ``master`` rigidly (an RBE2-like link)."""
+
     master: str
     slave: str
 
@@ -85,6 +93,7 @@ class RigidLink:
 @dataclass(frozen=True)
 class PointMass:
     """Lumped mass at ``node``: effective mass per direction (kg) and inertia (kg m²)."""
+
     node: str
     mass: tuple[float, float, float]
     inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -96,6 +105,7 @@ class Spring:
 
     ``k`` in N/m (translations) and N m/rad (rotations); ``c`` in N s/m and N m s/rad.
     """
+
     node_a: str
     node_b: str | None
     k: tuple[float, ...]
@@ -105,6 +115,7 @@ class Spring:
 @dataclass(frozen=True)
 class Support:
     """Fixed DOFs of a node, as names from :data:`DOF_NAMES`."""
+
     node: str
     dofs: tuple[str, ...]
 
@@ -112,6 +123,7 @@ class Support:
 @dataclass(frozen=True)
 class Damping:
     """Thesis §2.1: modal damping ``ratio`` on the first ``modes`` modes, stiffness-proportional tail."""
+
     ratio: float
     modes: int
 
@@ -122,6 +134,7 @@ class Root:
 
     ``k`` and ``c`` hold, per blade, one value per released rotation (N m/rad, N m s/rad).
     """
+
     node: str
     hinge: tuple[str, ...]
     k: tuple[tuple[float, ...], ...]
@@ -135,6 +148,7 @@ class Rotor:
     ``axis`` is the unit spin axis (right-hand rule), ``speed`` the nominal spin speed (rad/s),
     ``nodes`` the blade's node positions (m) in the rotating frame with origin at the hub node.
     """
+
     name: str
     hub: str
     axis: tuple[float, float, float]
@@ -151,6 +165,7 @@ class Rotor:
 @dataclass(frozen=True)
 class Strip:
     """Aerodynamic strips along the named beam: chord (m), elastic axis (fraction of chord)."""
+
     beam: str
     chord: float
     elastic_axis: float
@@ -160,6 +175,7 @@ class Strip:
 @dataclass(frozen=True)
 class Propeller:
     """Propeller aerodynamic data of a rotor: blade geometry and/or derivative table."""
+
     rotor: str
     radius: float | None = None
     chord: float | None = None
@@ -171,6 +187,7 @@ class Propeller:
 @dataclass(frozen=True)
 class Aero:
     """Air density (kg/m³), unit free-stream direction, strips and propellers."""
+
     density: float
     flow: tuple[float, float, float]
     strips: tuple[Strip, ...] = ()
@@ -180,12 +197,15 @@ class Aero:
 @dataclass(frozen=True)
 class Model:
     """A validated model file."""
+
     name: str
     path: str
     description: str = ""
     materials: Mapping[str, Material] = field(default_factory=lambda: MappingProxyType({}))
     sections: Mapping[str, Section] = field(default_factory=lambda: MappingProxyType({}))
-    nodes: Mapping[str, tuple[float, float, float]] = field(default_factory=lambda: MappingProxyType({}))
+    nodes: Mapping[str, tuple[float, float, float]] = field(
+        default_factory=lambda: MappingProxyType({})
+    )
     beams: tuple[Beam, ...] = ()
     rigid: tuple[RigidLink, ...] = ()
     masses: tuple[PointMass, ...] = ()
@@ -194,14 +214,27 @@ class Model:
     damping: Damping | None = None
     rotors: tuple[Rotor, ...] = ()
     aero: Aero | None = None
-    reduction: Reduction | None = None      # [reduction]: modal reduction (fem.reduction)
+    reduction: Reduction | None = None  # [reduction]: modal reduction (fem.reduction)
 
     def rotor(self, name: str) -> Rotor:
         return next(r for r in self.rotors if r.name == name)
 
 
-TOP_LEVEL = ("model", "materials", "sections", "nodes", "beams", "rigid", "masses", "springs",
-             "supports", "damping", "rotors", "aero", "reduction")
+TOP_LEVEL = (
+    "model",
+    "materials",
+    "sections",
+    "nodes",
+    "beams",
+    "rigid",
+    "masses",
+    "springs",
+    "supports",
+    "damping",
+    "rotors",
+    "aero",
+    "reduction",
+)
 PROPELLER_DERIVATIVES = ("C_mq", "C_zr", "C_zpsi", "C_ztheta", "C_mpsi")
 
 
@@ -236,9 +269,13 @@ def parse_model(data: dict, file: str = "<model>") -> Model:
     rotors = tuple(_rotor(t, nodes, sections) for t in top.tables("rotors"))
     _check_unique_names(top, "rotors", rotors)
     model = Model(
-        name=head.string("name"), path=file, description=head.string("description", default=""),
-        materials=MappingProxyType(materials), sections=MappingProxyType(sections),
-        nodes=MappingProxyType(nodes), beams=beams,
+        name=head.string("name"),
+        path=file,
+        description=head.string("description", default=""),
+        materials=MappingProxyType(materials),
+        sections=MappingProxyType(sections),
+        nodes=MappingProxyType(nodes),
+        beams=beams,
         rigid=_rigid_links(top, nodes),
         masses=tuple(_mass(t, nodes) for t in top.tables("masses")),
         springs=tuple(_spring(t, nodes) for t in top.tables("springs")),
@@ -286,8 +323,10 @@ def _section(sec: TableReader, name: str, materials) -> Section:
     shape = sec.string("shape", choices=SHAPES)
     optional = ("cg_offset", "mass_radius_of_gyration")
     extra = ("mass_per_length",) if shape == "general" else ()
-    sec.check_keys(("material", "shape") + SHAPES[shape] + extra + optional,
-                   required=("material", "shape") + SHAPES[shape])
+    sec.check_keys(
+        ("material", "shape") + SHAPES[shape] + extra + optional,
+        required=("material", "shape") + SHAPES[shape],
+    )
     material = materials[sec.reference("material", materials, "material")]
     A, Iy, Iz, J = _section_constants(sec, shape)
     mass_per_length = sec.number("mass_per_length", nonnegative=True, default=material.rho * A)
@@ -303,20 +342,20 @@ def _section_constants(sec: TableReader, shape: str) -> tuple[float, float, floa
         return tuple(sec.number(k, positive=True) for k in ("A", "Iy", "Iz", "J"))
     if shape == "circle":
         d = sec.number("d", positive=True)
-        I = math.pi * d ** 4 / 64.0
-        return math.pi * d ** 2 / 4.0, I, I, 2.0 * I
+        I = math.pi * d**4 / 64.0
+        return math.pi * d**2 / 4.0, I, I, 2.0 * I
     if shape == "tube":
         d, t = sec.number("d", positive=True), sec.number("t", positive=True)
         if 2.0 * t > d:
             sec.fail("t", f"wall thickness {t:g} m exceeds the radius {d / 2:g} m")
         di = d - 2.0 * t
-        I = math.pi * (d ** 4 - di ** 4) / 64.0
-        return math.pi * (d ** 2 - di ** 2) / 4.0, I, I, 2.0 * I
+        I = math.pi * (d**4 - di**4) / 64.0
+        return math.pi * (d**2 - di**2) / 4.0, I, I, 2.0 * I
     b, h = sec.number("b", positive=True), sec.number("h", positive=True)
     long, short = max(b, h), min(b, h)
     ratio = short / long
-    J = long * short ** 3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio ** 4 / 12.0))  # Roark
-    return b * h, b * h ** 3 / 12.0, h * b ** 3 / 12.0, J
+    J = long * short**3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio**4 / 12.0))  # Roark
+    return b * h, b * h**3 / 12.0, h * b**3 / 12.0, J
 
 
 # --- nodes and elements ----------------------------------------------------------------
@@ -327,8 +366,10 @@ def _nodes(table: TableReader | None) -> dict[str, tuple[float, float, float]]:
 
 
 def _beam(t: TableReader, nodes, sections) -> Beam:
-    t.check_keys(("from", "to", "section", "elements", "up", "name"),
-                 required=("from", "to", "section", "elements"))
+    t.check_keys(
+        ("from", "to", "section", "elements", "up", "name"),
+        required=("from", "to", "section", "elements"),
+    )
     start = t.reference("from", nodes, "node")
     end = t.reference("to", nodes, "node")
     length = math.dist(nodes[start], nodes[end])
@@ -339,8 +380,14 @@ def _beam(t: TableReader, nodes, sections) -> Beam:
         axis = [(b - a) / length for a, b in zip(nodes[start], nodes[end])]
         if abs(sum(u * x for u, x in zip(up, axis))) > 1.0 - 1e-9:
             t.fail("up", "is parallel to the beam; it must fix the section's local y")
-    return Beam(start, end, t.reference("section", sections, "section"),
-                t.integer("elements", minimum=1), up, t.string("name", default=None))
+    return Beam(
+        start,
+        end,
+        t.reference("section", sections, "section"),
+        t.integer("elements", minimum=1),
+        up,
+        t.string("name", default=None),
+    )
 
 
 def _check_unique_names(top: TableReader, what: str, items):
@@ -457,19 +504,34 @@ def _reduction(t: TableReader | None) -> Reduction | None:
     if t is None:
         return None
     t.check_keys(("stationary_modes", "blade_modes"))
-    counts = [t.integer(name, minimum=1, default=None) for name in ("stationary_modes", "blade_modes")]
+    counts = [
+        t.integer(name, minimum=1, default=None) for name in ("stationary_modes", "blade_modes")
+    ]
     if counts == [None, None]:
         t.fail(None, "give stationary_modes, blade_modes or both")
     return Reduction(*counts)
 
 
 # --- rotors ----------------------------------------------------------------------------
-ROTOR_KEYS = ("name", "hub", "axis", "blades", "coupling", "speed", "nodes", "beams", "rigid",
-              "masses", "roots")
+ROTOR_KEYS = (
+    "name",
+    "hub",
+    "axis",
+    "blades",
+    "coupling",
+    "speed",
+    "nodes",
+    "beams",
+    "rigid",
+    "masses",
+    "roots",
+)
 
 
 def _rotor(t: TableReader, nodes, sections) -> Rotor:
-    t.check_keys(ROTOR_KEYS, required=("name", "hub", "axis", "blades", "coupling", "nodes", "roots"))
+    t.check_keys(
+        ROTOR_KEYS, required=("name", "hub", "axis", "blades", "coupling", "nodes", "roots")
+    )
     blades = t.integer("blades", minimum=1)
     rotor_nodes = _nodes(t.table_at("nodes", required=True))
     if not rotor_nodes:
@@ -478,25 +540,38 @@ def _rotor(t: TableReader, nodes, sections) -> Rotor:
     _check_unique_names(t, "beams", beams)
     roots = tuple(_root(r, rotor_nodes, blades) for r in t.tables("roots"))
     if not roots:
-        t.fail("roots", "a rotor needs at least one [[rotors.roots]] attaching a blade node to the hub")
+        t.fail(
+            "roots", "a rotor needs at least one [[rotors.roots]] attaching a blade node to the hub"
+        )
     return Rotor(
-        name=t.string("name"), hub=t.reference("hub", nodes, "stationary node"),
-        axis=t.direction("axis"), blades=blades, coupling=t.string("coupling", choices=COUPLINGS),
-        speed=t.number("speed", nonnegative=True, default=0.0), nodes=MappingProxyType(rotor_nodes),
-        beams=beams, rigid=_rigid_links(t, rotor_nodes),
-        masses=tuple(_mass(m, rotor_nodes) for m in t.tables("masses")), roots=roots,
+        name=t.string("name"),
+        hub=t.reference("hub", nodes, "stationary node"),
+        axis=t.direction("axis"),
+        blades=blades,
+        coupling=t.string("coupling", choices=COUPLINGS),
+        speed=t.number("speed", nonnegative=True, default=0.0),
+        nodes=MappingProxyType(rotor_nodes),
+        beams=beams,
+        rigid=_rigid_links(t, rotor_nodes),
+        masses=tuple(_mass(m, rotor_nodes) for m in t.tables("masses")),
+        roots=roots,
     )
 
 
 def _root(t: TableReader, nodes, blades: int) -> Root:
     t.check_keys(("node", "hinge", "k", "c"), required=("node",))
     node = t.reference("node", nodes, "rotor node")
-    hinge = _dof_list(t, "hinge", ROTATION_NAMES, "a list of released rotations") if t.has("hinge") else ()
+    hinge = (
+        _dof_list(t, "hinge", ROTATION_NAMES, "a list of released rotations")
+        if t.has("hinge")
+        else ()
+    )
     for name in ("k", "c"):
         if t.has(name) and not hinge:
             t.fail(name, "a clamped root has no hinge for a spring or damper; add 'hinge'")
-    return Root(node, hinge, _per_blade(t, "k", len(hinge), blades),
-                _per_blade(t, "c", len(hinge), blades))
+    return Root(
+        node, hinge, _per_blade(t, "k", len(hinge), blades), _per_blade(t, "c", len(hinge), blades)
+    )
 
 
 def _per_blade(t: TableReader, name: str, count: int, blades: int) -> tuple[tuple[float, ...], ...]:
@@ -507,8 +582,10 @@ def _per_blade(t: TableReader, name: str, count: int, blades: int) -> tuple[tupl
     if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
         if len(value) != blades:
             t.fail(name, f"per-blade list has {len(value)} entries for {blades} blades")
-        return tuple(t.vector(name, count, nonnegative=True, value=v, key=f"{name}[{i + 1}]")
-                     for i, v in enumerate(value))
+        return tuple(
+            t.vector(name, count, nonnegative=True, value=v, key=f"{name}[{i + 1}]")
+            for i, v in enumerate(value)
+        )
     return (t.vector(name, count, nonnegative=True),) * blades
 
 
@@ -518,8 +595,10 @@ def _aero(t: TableReader, model: Model) -> Aero:
     named_beams = {b.name for b in model.beams if b.name}
     strips = []
     for s in t.tables("strips"):
-        s.check_keys(("beam", "chord", "elastic_axis", "lift_slope"),
-                     required=("beam", "chord", "elastic_axis"))
+        s.check_keys(
+            ("beam", "chord", "elastic_axis", "lift_slope"),
+            required=("beam", "chord", "elastic_axis"),
+        )
         axis = s.number("elastic_axis")
         if not 0.0 <= axis <= 1.0:
             s.fail("elastic_axis", f"must be a fraction of the chord in [0, 1], got {axis:g}")
@@ -527,8 +606,14 @@ def _aero(t: TableReader, model: Model) -> Aero:
             slope = s.string("lift_slope", choices=("elliptic",))
         else:
             slope = s.number("lift_slope", positive=True, default=2.0 * math.pi)
-        strips.append(Strip(s.reference("beam", named_beams, "beam name"),
-                            s.number("chord", positive=True), axis, slope))
+        strips.append(
+            Strip(
+                s.reference("beam", named_beams, "beam name"),
+                s.number("chord", positive=True),
+                axis,
+                slope,
+            )
+        )
     rotor_names = {r.name for r in model.rotors}
     propellers = tuple(_propeller(p, rotor_names) for p in t.tables("propellers"))
     return Aero(t.number("density", positive=True), t.direction("flow"), tuple(strips), propellers)
@@ -550,6 +635,9 @@ def _propeller(p: TableReader, rotor_names) -> Propeller:
     if not given and derivatives is None:
         p.fail(None, "give blade geometry (radius, chord, pitch_075) or a derivatives table")
     values = {k: p.number(k, positive=(k != "pitch_075")) for k in given}
-    return Propeller(rotor, **values, lift_slope=p.number("lift_slope", positive=True,
-                                                          default=2.0 * math.pi),
-                     derivatives=derivatives)
+    return Propeller(
+        rotor,
+        **values,
+        lift_slope=p.number("lift_slope", positive=True, default=2.0 * math.pi),
+        derivatives=derivatives,
+    )

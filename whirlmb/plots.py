@@ -19,8 +19,10 @@ STABLE_COLOUR = "#1f77b4"
 
 def _pyplot():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -58,13 +60,31 @@ def stability_plot(result, path=None, title=None):
     speeds = result.speeds
     for point in result.points:
         colours = np.where(point.unstable_mask, UNSTABLE_COLOUR, STABLE_COLOUR)
-        top.scatter(np.full(point.exponents.size, point.speed), point.exponents.real, s=6,
-                    c=colours, alpha=0.5, linewidths=0)
+        top.scatter(
+            np.full(point.exponents.size, point.speed),
+            point.exponents.real,
+            s=6,
+            c=colours,
+            alpha=0.5,
+            linewidths=0,
+        )
         upper = point.exponents.imag >= 0
-        bottom.scatter(np.full(upper.sum(), point.speed), point.frequency_hz[upper], s=6,
-                       c=colours[upper], alpha=0.6, linewidths=0)
-        middle.scatter(np.full(upper.sum(), point.speed), 100 * point.damping_ratio[upper], s=6,
-                       c=colours[upper], alpha=0.6, linewidths=0)
+        bottom.scatter(
+            np.full(upper.sum(), point.speed),
+            point.frequency_hz[upper],
+            s=6,
+            c=colours[upper],
+            alpha=0.6,
+            linewidths=0,
+        )
+        middle.scatter(
+            np.full(upper.sum(), point.speed),
+            100 * point.damping_ratio[upper],
+            s=6,
+            c=colours[upper],
+            alpha=0.6,
+            linewidths=0,
+        )
     top.plot(speeds, result.max_growth, color="k", lw=1.2, label="largest growth rate")
     top.axhline(0.0, color="0.4", lw=0.8)
     middle.axhline(0.0, color="0.4", lw=0.8)
@@ -95,8 +115,13 @@ def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
     for mode in range(result.frequency_hz.shape[1]):
         ax.plot(speeds, result.frequency_hz[:, mode], lw=1.0, color="0.3")
         unstable = result.unstable[:, mode]
-        ax.scatter(speeds[unstable], result.frequency_hz[unstable, mode], s=12,
-                   color=UNSTABLE_COLOUR, zorder=3)
+        ax.scatter(
+            speeds[unstable],
+            result.frequency_hz[unstable, mode],
+            s=12,
+            color=UNSTABLE_COLOUR,
+            zorder=3,
+        )
     top = np.nanmax(result.frequency_hz) * 1.05 if result.frequency_hz.size else 1.0
     for n in orders:
         ax.plot(speeds, n * speeds / (2 * np.pi), ls="--", lw=0.8, color="0.6")
@@ -111,8 +136,14 @@ def campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None):
     return _finish(figure, path)
 
 
-def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
-                           min_participation=0.02, max_frequency_hz=None):
+def periodic_campbell_plot(
+    result,
+    path=None,
+    orders=(1, 2, 3, 4),
+    title=None,
+    min_participation=0.02,
+    max_frequency_hz=None,
+):
     """Periodic Campbell diagram (Riva / Bottasso; thesis Fig. 1.4) of a Floquet sweep:
     every harmonic ``|Im γ + kΩ|/2π`` of every mode, marker area proportional to its
     participation (harmonics below ``min_participation`` left out); red where unstable.
@@ -130,13 +161,20 @@ def periodic_campbell_plot(result, path=None, orders=(1, 2, 3, 4), title=None,
         if max_frequency_hz is not None:
             band = point.rayleigh if point.rayleigh is not None else point.exponents.imag
             upper &= band <= 2 * np.pi * max_frequency_hz
-        for gamma, weights, unstable in zip(point.exponents[upper], point.participation[upper],
-                                            point.unstable_mask[upper]):
+        for gamma, weights, unstable in zip(
+            point.exponents[upper], point.participation[upper], point.unstable_mask[upper]
+        ):
             keep = weights >= min_participation
             frequency = np.abs(gamma.imag + point.harmonics[keep] * point.speed) / (2 * np.pi)
             colour = UNSTABLE_COLOUR if unstable else STABLE_COLOUR
-            ax.scatter(np.full(frequency.size, point.speed), frequency, s=60 * weights[keep],
-                       color=colour, alpha=0.6, linewidths=0)
+            ax.scatter(
+                np.full(frequency.size, point.speed),
+                frequency,
+                s=60 * weights[keep],
+                color=colour,
+                alpha=0.6,
+                linewidths=0,
+            )
             top = max(top, float(frequency.max(initial=0.0)))
     speeds = result.speeds
     for n in orders:
@@ -162,8 +200,9 @@ def multipliers_plot(result, path=None, title=None):
         if point.multipliers is None:
             continue
         ax.scatter(point.multipliers.real, point.multipliers.imag, s=10, color=colour)
-    mappable = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(result.speeds.min(),
-                                                                        result.speeds.max()))
+    mappable = plt.cm.ScalarMappable(
+        cmap="viridis", norm=plt.Normalize(result.speeds.min(), result.speeds.max())
+    )
     figure.colorbar(mappable, ax=ax, label="rotor speed Ω (rad/s)")
     ax.set_aspect("equal")
     ax.set_xlabel("Re ρ")
@@ -186,26 +225,38 @@ def flutter_plot(result, path=None, title=None, frequency_max=None):
     if result.tracked and result.points:
         branches = np.array([p.exponents for p in result.points])
         top.plot(result.velocities, branches.real, color=STABLE_COLOUR, lw=0.6, alpha=0.6)
-        bottom.plot(result.velocities, np.abs(branches.imag), color=STABLE_COLOUR, lw=0.6,
-                    alpha=0.6)
+        bottom.plot(
+            result.velocities, np.abs(branches.imag), color=STABLE_COLOUR, lw=0.6, alpha=0.6
+        )
     for point in result.points:
         upper = point.exponents.imag >= 0
         values = point.exponents[upper]
-        colours = np.where(modal.unstable_mask(point.exponents)[upper], UNSTABLE_COLOUR,
-                           STABLE_COLOUR)
-        top.scatter(np.full(values.size, point.velocity), values.real, s=8, c=colours,
-                    linewidths=0)
-        bottom.scatter(np.full(values.size, point.velocity), values.imag, s=8, c=colours,
-                       linewidths=0)
+        colours = np.where(
+            modal.unstable_mask(point.exponents)[upper], UNSTABLE_COLOUR, STABLE_COLOUR
+        )
+        top.scatter(np.full(values.size, point.velocity), values.real, s=8, c=colours, linewidths=0)
+        bottom.scatter(
+            np.full(values.size, point.velocity), values.imag, s=8, c=colours, linewidths=0
+        )
     top.plot(result.velocities, result.max_growth, color="k", lw=1.0, label="largest growth rate")
     top.axhline(0.0, color="0.4", lw=0.8)
     if result.flutter_speed is not None:
         for ax in (top, bottom):
-            ax.axvspan(result.flutter_speed, result.velocities.max(), color=UNSTABLE_COLOUR,
-                       alpha=0.12, lw=0, label="unstable (above the flutter speed)")
-        bottom.plot([result.flutter_speed], [result.flutter_frequency], "k*", ms=10,
-                    label=f"flutter {result.flutter_speed:.1f} m/s, "
-                          f"{result.flutter_frequency:.1f} rad/s")
+            ax.axvspan(
+                result.flutter_speed,
+                result.velocities.max(),
+                color=UNSTABLE_COLOUR,
+                alpha=0.12,
+                lw=0,
+                label="unstable (above the flutter speed)",
+            )
+        bottom.plot(
+            [result.flutter_speed],
+            [result.flutter_frequency],
+            "k*",
+            ms=10,
+            label=f"flutter {result.flutter_speed:.1f} m/s, {result.flutter_frequency:.1f} rad/s",
+        )
     top.set_ylabel("growth rate Re p (1/s)")
     bottom.set_ylabel("frequency Im p (rad/s)")
     if frequency_max is not None:
@@ -230,15 +281,15 @@ def flutter_map_plot(result, path=None, title=None):
     if len(W) < 2 or len(V) < 2:
         for speed, row in zip(W, G):
             ax.plot(V, row, "o-", label=f"Ω = {speed:g} rad/s")
-            ax.fill_between(V, 0.0, row, where=row > 0, color=UNSTABLE_COLOUR, alpha=0.2,
-                            label="unstable")
+            ax.fill_between(
+                V, 0.0, row, where=row > 0, color=UNSTABLE_COLOUR, alpha=0.2, label="unstable"
+            )
         ax.axhline(0.0, color="0.4", lw=0.8)
         ax.set_xlabel("airspeed V (m/s)")
         ax.set_ylabel("growth rate of the least stable root (1/s)")
     else:
         scale = float(np.max(np.abs(G))) or 1.0
-        mesh = ax.pcolormesh(V, W, G, shading="nearest", cmap="coolwarm", vmin=-scale,
-                             vmax=scale)
+        mesh = ax.pcolormesh(V, W, G, shading="nearest", cmap="coolwarm", vmin=-scale, vmax=scale)
         figure.colorbar(mesh, ax=ax, label="growth rate of the least stable root (1/s)")
         if np.any(G > 0):
             ax.contourf(V, W, G, levels=[0.0, np.inf], colors="none", hatches=["//"])
@@ -246,11 +297,19 @@ def flutter_map_plot(result, path=None, title=None):
         ax.plot([], [], color="k", lw=1.2, label="zero growth (hatched: unstable)")
         finite = np.isfinite(result.flutter_speed)
         if np.any(finite):
-            ax.plot(result.flutter_speed[finite], W[finite], "k*", ms=9,
-                    label="flutter boundary V_F(Ω) (p-k branch crossing)")
+            ax.plot(
+                result.flutter_speed[finite],
+                W[finite],
+                "k*",
+                ms=9,
+                label="flutter boundary V_F(Ω) (p-k branch crossing)",
+            )
         ax.set_xlabel("airspeed V (m/s)")
         ax.set_ylabel("rotor speed Ω (rad/s)")
-    ax.set_title(title or f"{result.model}: flutter map, {result.method} "
-                          f"({result.transform}, {result.aerodynamics})")
+    ax.set_title(
+        title
+        or f"{result.model}: flutter map, {result.method} "
+        f"({result.transform}, {result.aerodynamics})"
+    )
     ax.legend(loc="upper left", fontsize=8)
     return _finish(figure, path)

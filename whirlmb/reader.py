@@ -40,7 +40,9 @@ class TableReader:
         for name in self.table:
             if name not in allowed:
                 close = difflib.get_close_matches(name, allowed, n=1)
-                hint = f"; did you mean '{close[0]}'?" if close else f"; allowed: {', '.join(allowed)}"
+                hint = (
+                    f"; did you mean '{close[0]}'?" if close else f"; allowed: {', '.join(allowed)}"
+                )
                 self.fail(name, f"unknown key '{name}'{hint}")
         for name in required:
             if name not in self.table:
@@ -61,8 +63,16 @@ class TableReader:
             return default, True
         return self.table[name], False
 
-    def number(self, name: str, *, positive=False, nonnegative=False, default=_MISSING,
-               value=_MISSING, key=None) -> float:
+    def number(
+        self,
+        name: str,
+        *,
+        positive=False,
+        nonnegative=False,
+        default=_MISSING,
+        value=_MISSING,
+        key=None,
+    ) -> float:
         """A finite real number; ``positive`` means > 0, ``nonnegative`` means >= 0."""
         key = key or name
         value, defaulted = self._raw(name, key, default, value)
@@ -104,8 +114,16 @@ class TableReader:
             self.fail(name, f"'{value}' is not one of {', '.join(repr(c) for c in choices)}")
         return value
 
-    def vector(self, name: str, length: int, *, nonnegative=False, default=_MISSING,
-               value=_MISSING, key=None) -> tuple[float, ...]:
+    def vector(
+        self,
+        name: str,
+        length: int,
+        *,
+        nonnegative=False,
+        default=_MISSING,
+        value=_MISSING,
+        key=None,
+    ) -> tuple[float, ...]:
         """A list of ``length`` finite numbers."""
         key = key or name
         value, defaulted = self._raw(name, key, default, value)
@@ -113,8 +131,10 @@ class TableReader:
             return value
         if not isinstance(value, list) or len(value) != length:
             self.fail(key, f"expected a list of {length} numbers, got {_describe(value)}")
-        return tuple(self.number(name, nonnegative=nonnegative, value=v, key=f"{key}[{i + 1}]")
-                     for i, v in enumerate(value))
+        return tuple(
+            self.number(name, nonnegative=nonnegative, value=v, key=f"{key}[{i + 1}]")
+            for i, v in enumerate(value)
+        )
 
     def direction(self, name: str) -> tuple[float, float, float]:
         """A non-zero 3-vector, returned normalised."""
@@ -136,7 +156,7 @@ class TableReader:
         return value
 
     # --- sub-tables -------------------------------------------------------------------
-    def table_at(self, name: str, *, required=False) -> "TableReader | None":
+    def table_at(self, name: str, *, required=False) -> TableReader | None:
         if name not in self.table:
             if required:
                 self.fail(name, "missing required table")
@@ -146,14 +166,16 @@ class TableReader:
             self.fail(name, f"expected a table, got {_describe(value)}")
         return TableReader(self.file, self.key(name), value)
 
-    def tables(self, name: str) -> list["TableReader"]:
+    def tables(self, name: str) -> list[TableReader]:
         """An array of tables (``[[name]]``), each with its 1-based path."""
         if name not in self.table:
             return []
         value = self.table[name]
         if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
             self.fail(name, f"expected an array of tables [[{name}]], got {_describe(value)}")
-        return [TableReader(self.file, f"{self.key(name)}[{i + 1}]", v) for i, v in enumerate(value)]
+        return [
+            TableReader(self.file, f"{self.key(name)}[{i + 1}]", v) for i, v in enumerate(value)
+        ]
 
 
 def _describe(value) -> str:

@@ -41,12 +41,23 @@ def _azimuth_harmonics(blades: int) -> tuple[np.ndarray, np.ndarray]:
     return sine, cosine
 
 
-def hammond_equations(speed: float, *, blades: int = 4, m_b: float = 94.9,
-                      S_b: float = 281.1, I_b: float = 1084.7, e: float = 0.3048,
-                      M_x: float = 8026.6, M_y: float = 3283.6,
-                      k_x: float = 1240481.08, k_y: float = 1240481.08,
-                      c_x: float = 0.0, c_y: float = 0.0,
-                      k_b=0.0, c_b=0.0) -> PeriodicSystem:
+def hammond_equations(
+    speed: float,
+    *,
+    blades: int = 4,
+    m_b: float = 94.9,
+    S_b: float = 281.1,
+    I_b: float = 1084.7,
+    e: float = 0.3048,
+    M_x: float = 8026.6,
+    M_y: float = 3283.6,
+    k_x: float = 1240481.08,
+    k_y: float = 1240481.08,
+    c_x: float = 0.0,
+    c_y: float = 0.0,
+    k_b=0.0,
+    c_b=0.0,
+) -> PeriodicSystem:
     """Rigid-blade ground resonance (Hammond 1974) as a periodic system.
 
     Coordinates ``q = [x_h, y_h, ζ_1 … ζ_N]`` (m, m, rad), labels ``"hub.x"``, ``"hub.y"``,
@@ -102,20 +113,29 @@ def hammond_equations(speed: float, *, blades: int = 4, m_b: float = 94.9,
     damping[_CONST, hub_x, hub_x], damping[_CONST, hub_y, hub_y] = c_x, c_y
     damping[_CONST, lag, lag] = lag_damper
     stiffness[_CONST, hub_x, hub_x], stiffness[_CONST, hub_y, hub_y] = k_x, k_y
-    stiffness[_CONST, lag, lag] = lag_spring + e * S_b * speed ** 2
+    stiffness[_CONST, lag, lag] = lag_spring + e * S_b * speed**2
 
     mass[:, hub_x, lag] = mass[:, lag, hub_x] = -S_b * sine
     mass[:, hub_y, lag] = mass[:, lag, hub_y] = S_b * cosine
     damping[:, hub_x, lag] = -2 * speed * S_b * cosine
     damping[:, hub_y, lag] = -2 * speed * S_b * sine
-    stiffness[:, hub_x, lag] = speed ** 2 * S_b * sine
-    stiffness[:, hub_y, lag] = -speed ** 2 * S_b * cosine
+    stiffness[:, hub_x, lag] = speed**2 * S_b * sine
+    stiffness[:, hub_y, lag] = -(speed**2) * S_b * cosine
 
     identical = np.all(lag_spring == lag_spring[0]) and np.all(lag_damper == lag_damper[0])
-    permutation = (np.concatenate([[hub_x, hub_y], np.roll(lag, -1)]) if identical and blades > 1
-                   else None)
+    permutation = (
+        np.concatenate([[hub_x, hub_y], np.roll(lag, -1)]) if identical and blades > 1 else None
+    )
     labels = ("hub.x", "hub.y") + tuple(f"blade{i + 1}.lag" for i in range(blades))
-    return PeriodicSystem(speed=float(speed), mass=mass, damping=damping, stiffness=stiffness,
-                          forcing=np.zeros((HARMONICS, size)), labels=labels,
-                          blades=blades, permutation=permutation,
-                          rotor_of=(-1, -1) + (0,) * blades, blade_of=(-1, -1) + tuple(range(blades)))
+    return PeriodicSystem(
+        speed=float(speed),
+        mass=mass,
+        damping=damping,
+        stiffness=stiffness,
+        forcing=np.zeros((HARMONICS, size)),
+        labels=labels,
+        blades=blades,
+        permutation=permutation,
+        rotor_of=(-1, -1) + (0,) * blades,
+        blade_of=(-1, -1) + tuple(range(blades)),
+    )

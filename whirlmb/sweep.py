@@ -27,11 +27,12 @@ import json
 import os
 import types
 import uuid
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from fem.threads import single_blas_thread
 from whirlmb.errors import ModelError
@@ -54,6 +55,7 @@ class SweepError(ModelError):
 @dataclass(frozen=True)
 class Codec:
     """How one point's result is written to and read back from the journal (JSON values)."""
+
     encode: Callable[[Any], Any]
     decode: Callable[[Any], Any]
 
@@ -82,17 +84,24 @@ def read_journal(path: Path, signature: dict) -> dict[int, Any] | None:
         try:
             records.append(json.loads(line))
         except json.JSONDecodeError:
-            if number >= len(lines) - 2:      # the last line, cut short by a kill
+            if number >= len(lines) - 2:  # the last line, cut short by a kill
                 break
-            raise SweepError(str(path), "", f"line {number + 1} is not JSON: the journal is "
-                                            "damaged; delete it to start again") from None
+            raise SweepError(
+                str(path),
+                "",
+                f"line {number + 1} is not JSON: the journal is damaged; delete it to start again",
+            ) from None
     if not records:
         return None
     if records[0].get("format") != JOURNAL_FORMAT:
         raise SweepError(str(path), "", "not a whirlmb sweep journal")
     if records[0].get("signature") != _plain(signature):
-        raise SweepError(str(path), "", "written by a different sweep (model, method, speeds "
-                                        "or options differ): delete it or drop --resume")
+        raise SweepError(
+            str(path),
+            "",
+            "written by a different sweep (model, method, speeds "
+            "or options differ): delete it or drop --resume",
+        )
     return {int(r["index"]): r["value"] for r in records[1:]}
 
 
@@ -139,8 +148,11 @@ def _distributed():
     try:
         import dask.distributed
     except ImportError:
-        raise SweepError("--scheduler", "", "needs dask.distributed, which is not installed "
-                                            "(pip install 'whirlmb[dask]')") from None
+        raise SweepError(
+            "--scheduler",
+            "",
+            "needs dask.distributed, which is not installed (pip install 'whirlmb[dask]')",
+        ) from None
     return dask.distributed
 
 
@@ -178,8 +190,10 @@ def _run_dask(task, pending, items, done, scheduler):
     as_completed = _distributed().as_completed
     client, owned = _dask_client(scheduler)
     try:
-        futures = [client.submit(task, items[i], key=f"whirlmb-point-{i}-{uuid.uuid4().hex}",
-                                 pure=False) for i in pending]
+        futures = [
+            client.submit(task, items[i], key=f"whirlmb-point-{i}-{uuid.uuid4().hex}", pure=False)
+            for i in pending
+        ]
         index = {f.key: i for f, i in zip(futures, pending)}
         try:
             for future in as_completed(futures):
@@ -199,10 +213,18 @@ def _single_threaded(task, item):
         return task(item)
 
 
-def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=None,
-              journal: str | os.PathLike | None = None, resume: bool = False,
-              signature: dict | None = None, codec: Codec = IDENTITY,
-              progress: Callable | None = None) -> list:
+def run_sweep(
+    task: Callable,
+    items,
+    *,
+    workers: int | None = None,
+    scheduler=None,
+    journal: str | os.PathLike | None = None,
+    resume: bool = False,
+    signature: dict | None = None,
+    codec: Codec = IDENTITY,
+    progress: Callable | None = None,
+) -> list:
     """``[task(item) for item in items]`` on an executor (module docstring).
 
     ``task`` must be picklable (a module-level function or a ``functools.partial`` of one)
@@ -215,8 +237,9 @@ def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=No
     if scheduler is not None and workers not in (None, 1):
         raise SweepError("--workers", "", "give either --workers or --scheduler, not both")
     if resume and journal is None:
-        raise SweepError("--resume", "", "needs the output file (--json OUT) whose partial "
-                                         "journal it continues")
+        raise SweepError(
+            "--resume", "", "needs the output file (--json OUT) whose partial journal it continues"
+        )
     items = list(items)
     signature = dict(signature or {}, items=[_plain(i) for i in items])
     path = None if journal is None else Path(journal)
@@ -230,10 +253,10 @@ def run_sweep(task: Callable, items, *, workers: int | None = None, scheduler=No
     def done(index, value):
         encoded = codec.encode(value)
         log.append(index, _plain(items[index]), encoded)
-        results[index] = codec.decode(encoded)       # the journal's value, resumed or not
+        results[index] = codec.decode(encoded)  # the journal's value, resumed or not
         report(len(results))
 
-    task = partial(_single_threaded, task)       # in this process or a worker's
+    task = partial(_single_threaded, task)  # in this process or a worker's
     try:
         with single_blas_thread():
             if scheduler is not None:

@@ -13,9 +13,10 @@ import pytest
 from tests.crosscheck.models import HAMMOND
 from whirlmb.model import load_model
 
-REASON = ("the Exudyn cross-check tests need Exudyn (pip install exudyn); "
-          "whirlmb itself runs without it")
-WITHOUT_EXUDYN = {"test_frames.py", "test_identify.py"}    # crosscheck.frames, .identify
+REASON = (
+    "the Exudyn cross-check tests need Exudyn (pip install exudyn); whirlmb itself runs without it"
+)
+WITHOUT_EXUDYN = {"test_frames.py", "test_identify.py"}  # crosscheck.frames, .identify
 
 
 class ExudynModule(pytest.Module):
@@ -28,7 +29,7 @@ class ExudynModule(pytest.Module):
 
 def pytest_pycollect_makemodule(module_path, parent):
     if module_path.name in WITHOUT_EXUDYN:
-        return None                                 # the default: collected as usual
+        return None  # the default: collected as usual
     return ExudynModule.from_parent(parent, path=module_path)
 
 

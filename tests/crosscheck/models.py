@@ -6,7 +6,7 @@ from tests.helpers import model_data, model_from
 
 HAMMOND = "studies/models/hammond-rigid.toml"
 BLADE = "studies/models/rotating-blade.toml"
-BLADE_SCALE = 13.993          # sqrt(EI/(m L⁴)) of the rod, rad/s (model file header)
+BLADE_SCALE = 13.993  # sqrt(EI/(m L⁴)) of the rod, rad/s (model file header)
 
 
 def hammond(c_b=None, S_b=281.1, c_x=0.0, c_y=0.0, M=(8026.6, 3283.6)):

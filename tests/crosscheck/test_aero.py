@@ -15,12 +15,19 @@ from crosscheck.aero import aero_matrices, coordinate_map
 from crosscheck.builder import build
 from crosscheck.compare import run_crosscheck
 from crosscheck.frames import rot_x, rot_y, rot_z, rotation_matrix, tait_bryan
-from whirlmb.model import load_model
 from whirlmb.flutter.rotor import coleman_poles
+from whirlmb.model import load_model
 
 SPEED = 500.0
-OPTIONS = dict(step=0.25e-3, revolutions=30, reference="coleman", max_frequency=3000.0,
-               blade_dofs=(), stationary_nodes=("wing_tip", "wing_mid"), max_rank=24)
+OPTIONS = dict(
+    step=0.25e-3,
+    revolutions=30,
+    reference="coleman",
+    max_frequency=3000.0,
+    blade_dofs=(),
+    stationary_nodes=("wing_tip", "wing_mid"),
+    max_rank=24,
+)
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +48,7 @@ def test_rotation_map_is_the_small_rotation(model):
         if s.node not in nodes:
             continue
         size = 6 if s.rigid else 3
-        block = T[:, column:column + size]
+        block = T[:, column : column + size]
         column += size
         if not s.rigid:
             continue
@@ -62,12 +69,13 @@ def test_reference_is_the_quasi_steady_coleman_system(model):
     whirlmb.flutter.rotor.coleman_poles (quasi-steady strips + propeller on the Coleman
     system) are two assemblies of the same linear system."""
     from crosscheck.compare import reference_exponents
+
     exponents, _ = reference_exponents(model, SPEED, method="coleman", velocity=130.0)
     poles = coleman_poles(model, 130.0, SPEED)
     a = np.max(exponents.real[np.abs(exponents.imag) < 3000])
     b = np.max(poles.real[np.abs(poles.imag) < 3000])
     np.testing.assert_allclose(a, b, rtol=1e-6)
-    assert a > 10.0                     # 12.515 1/s at 83.13 rad/s
+    assert a > 10.0  # 12.515 1/s at 83.13 rad/s
 
 
 def test_unstable_point_growth(model):
@@ -77,13 +85,21 @@ def test_unstable_point_growth(model):
     result = run_crosscheck(model, SPEED, velocity=130.0, **OPTIONS)
     reference = result.floquet_max_growth
     assert 12.0 < reference < 13.0
-    np.testing.assert_allclose(result.simulated_growth, reference, rtol=0.10,
-                               err_msg="Exudyn growth against the quasi-steady Coleman root")
-    dominant = next(m for m in result.frequencies
-                    if abs(m.simulated_growth - result.simulated_growth) < 1e-12)
+    np.testing.assert_allclose(
+        result.simulated_growth,
+        reference,
+        rtol=0.10,
+        err_msg="Exudyn growth against the quasi-steady Coleman root",
+    )
+    dominant = next(
+        m for m in result.frequencies if abs(m.simulated_growth - result.simulated_growth) < 1e-12
+    )
     np.testing.assert_allclose(dominant.simulated_frequency, 83.13, rtol=0.01)
-    real_roots = [m.simulated_growth for m in result.frequencies
-                  if m.simulated_frequency < 1e-9 and m.amplitude > 0.05]
+    real_roots = [
+        m.simulated_growth
+        for m in result.frequencies
+        if m.simulated_frequency < 1e-9 and m.amplitude > 0.05
+    ]
     assert any(abs(g - 4.66) < 0.5 for g in real_roots), real_roots
     assert result.velocity == 130.0 and result.to_dict()["velocity"] == 130.0
 
@@ -94,9 +110,10 @@ def test_stable_point_and_still_air_do_not_grow(model):
     aerodynamics (neutral; 20 revolutions):
     no growth beyond the identification's resolution (~1 1/s), far below the 12.5 1/s of
     the unstable point."""
-    for velocity, revolutions in ((60.0, 30), (None, 20)):   # measured −0.68, −0.46 1/s
-        result = run_crosscheck(model, SPEED, velocity=velocity,
-                                **{**OPTIONS, "revolutions": revolutions})
+    for velocity, revolutions in ((60.0, 30), (None, 20)):  # measured −0.68, −0.46 1/s
+        result = run_crosscheck(
+            model, SPEED, velocity=velocity, **{**OPTIONS, "revolutions": revolutions}
+        )
         assert result.floquet_max_growth < 0.2
         assert result.simulated_growth < 1.0, (velocity, result.simulated_growth)
 
@@ -105,6 +122,7 @@ def test_aero_matrices_are_the_fe_terms_on_the_exudyn_coordinates(model):
     """aero_matrices = (Tᵀ M_a T, Tᵀ C_a T, Tᵀ K_a T) with T the coordinate map and the FE's
     aero_terms at the same airspeed and rotor speed."""
     from whirlmb.aero import aero_terms
+
     system = build(model, SPEED)
     nodes, T = coordinate_map(system)
     same_nodes, matrices = aero_matrices(system, 130.0)

@@ -7,8 +7,7 @@ each checked by the growth it gives against Floquet of the FE model, and what it
 import numpy as np
 import pytest
 
-from crosscheck.builder import (UnsupportedModel, beam_nodes, build, cluster_masses,
-                                rigid_master)
+from crosscheck.builder import UnsupportedModel, beam_nodes, build, cluster_masses, rigid_master
 from crosscheck.compare import run_crosscheck
 from tests.crosscheck.models import hung_mass
 from tests.helpers import model_data, model_from
@@ -25,14 +24,19 @@ def test_two_stage_support():
     data = model_data("hammond-rigid.toml")
     data["nodes"].update({"base": [0.0, -1.0, 0.0], "anchor": [0.5, -2.0, 0.0]})
     data["masses"].append({"node": "base", "m": [2000.0, 2000.0, 0.0]})
-    data["springs"] = [{"nodes": ["hub", "base"], "k": [2.0e6, 1.5e6, 0, 0, 0, 0]},
-                       {"nodes": ["base", "anchor"], "k": [3.0e6, 3.0e6, 0, 0, 0, 0]}]
-    data["supports"] += [{"node": "base", "fix": ["z", "rx", "ry", "rz"]},
-                         {"node": "anchor", "fix": "all"}]
+    data["springs"] = [
+        {"nodes": ["hub", "base"], "k": [2.0e6, 1.5e6, 0, 0, 0, 0]},
+        {"nodes": ["base", "anchor"], "k": [3.0e6, 3.0e6, 0, 0, 0, 0]},
+    ]
+    data["supports"] += [
+        {"node": "base", "fix": ["z", "rx", "ry", "rz"]},
+        {"node": "anchor", "fix": "all"},
+    ]
     result = run_crosscheck(model_from(data), 20.0)
     assert result.labels[:4] == ("hub.x", "hub.y", "base.x", "base.y")
     assert result.floquet_max_growth > 1.0
     assert result.relative_difference < 0.10
+
 
 def test_rotor_about_the_x_axis():
     """The same rotor spinning about x (blades along y, lag hinge about x, hub free in y, z):
@@ -62,7 +66,7 @@ def test_stationary_rigid_link_carries_its_mass():
     data["rigid"] = [{"from": "hub", "to": "base"}]
     result = run_crosscheck(model_from(data), 26.0)
     assert 1.0 < result.floquet_max_growth < 2.0
-    assert abs(result.floquet_max_growth - 1.85129) > 1e-3        # the mass matters
+    assert abs(result.floquet_max_growth - 1.85129) > 1e-3  # the mass matters
     np.testing.assert_allclose(result.simulated_growth, result.floquet_max_growth, rtol=1e-3)
 
 
@@ -71,11 +75,14 @@ def _massless_hub_tilt(data):
     data["supports"][0]["fix"] = ["z"]
     data["springs"][0]["k"] = [1e6, 1e6, 0.0, 1e6, 1e6, 0.0]
 
+
 def _modal_damping(data):
     data["damping"] = {"ratio": 0.01, "modes": 2}
 
+
 def _anisotropic_blade_mass(data):
     data["rotors"][0]["masses"][0]["m"] = [94.9, 94.9, 0.0]
+
 
 def _stationary_rigid_link(data):
     data["nodes"]["base"] = [0.0, 0.0, -1.0]
@@ -83,10 +90,16 @@ def _stationary_rigid_link(data):
     data["rigid"] = [{"from": "hub", "to": "base"}]
     data["supports"].append({"node": "base", "fix": ["z"]})
 
-@pytest.mark.parametrize("edit, key", [(_massless_hub_tilt, "nodes.hub"),
-                                       (_stationary_rigid_link, "rigid[1].to"),
-                                       (_modal_damping, "damping"),
-                                       (_anisotropic_blade_mass, "rotors[1].masses[1].m")])
+
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (_massless_hub_tilt, "nodes.hub"),
+        (_stationary_rigid_link, "rigid[1].to"),
+        (_modal_damping, "damping"),
+        (_anisotropic_blade_mass, "rotors[1].masses[1].m"),
+    ],
+)
 def test_unsupported_models_are_refused(edit, key):
     """Free hub rotations without inertia under a partially coupled rotor (nothing holds
     them), a support on a stationary rigid-link slave, modal damping, direction-dependent blade mass: one clear
@@ -116,7 +129,7 @@ def test_rigid_link_slaves_carry_their_masses_to_the_master():
     mass, inertia = cluster_masses(model)
     np.testing.assert_allclose(mass["hub"], [8126.6, 3383.6, 100.0])
     r = np.array([0.3, 0.2, -1.0])
-    np.testing.assert_allclose(inertia["hub"], 100.0 * (r @ r - r ** 2))
+    np.testing.assert_allclose(inertia["hub"], 100.0 * (r @ r - r**2))
     assert not np.any(mass["base"]) and not np.any(inertia["base"])
 
 

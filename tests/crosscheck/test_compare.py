@@ -17,8 +17,12 @@ import math
 import numpy as np
 import pytest
 
-from crosscheck.compare import (CrosscheckResult, blade_frequencies, reference_exponents,
-                                run_crosscheck)
+from crosscheck.compare import (
+    CrosscheckResult,
+    blade_frequencies,
+    reference_exponents,
+    run_crosscheck,
+)
 from tests.crosscheck.models import BLADE, BLADE_SCALE, hammond
 from tests.test_coupling import pivot_rotor
 from whirlmb.model import load_model
@@ -41,9 +45,11 @@ def test_unstable_growth_matches_floquet(thesis_model, speed, result_26):
     assert result.floquet_max_growth > 0.5
     assert result.relative_difference < 0.10, (
         f"Ω = {speed}: Exudyn {result.simulated_growth:.5f} vs Floquet "
-        f"{result.floquet_max_growth:.5f} 1/s")
+        f"{result.floquet_max_growth:.5f} 1/s"
+    )
     assert result.uncertainty < 1e-3
     assert abs(result.difference) < 20 * result.uncertainty + 5e-3 * result.floquet_max_growth
+
 
 @pytest.mark.parametrize("speed", [10.0, 38.0])
 def test_stable_speeds_are_neutral(thesis_model, speed):
@@ -54,6 +60,7 @@ def test_stable_speeds_are_neutral(thesis_model, speed):
     assert result.simulated_growth < 0.01
     hinge = np.abs(result.response[:, 2:]).max()
     assert hinge < 1e-2, f"hinge angles grew to {hinge:.3g} rad"
+
 
 def test_frequencies_match_floquet_modulo_speed(result_26):
     """The identified modes carry the Floquet frequencies (both folded modulo Ω into
@@ -66,12 +73,14 @@ def test_frequencies_match_floquet_modulo_speed(result_26):
         if mode.amplitude > 0.05:
             assert abs(mode.simulated_frequency - mode.floquet_frequency) < 0.02, mode
 
+
 def test_damped_rotor_identical_blades(thesis_model):
     """Lag dampers of 4067.5 N m s/rad on all blades, thesis parameters otherwise, at 26 rad/s
     (still unstable: Floquet 1.1745 1/s): agreement within 10 % (measured 1e-4)."""
     result = run_crosscheck(hammond(c_b=[4067.5] * 4), 26.0)
     assert result.floquet_max_growth > 1.0
     assert result.relative_difference < 0.10
+
 
 def test_one_lag_damper_inoperative():
     """Hammond's headline case (S_b = 289.1, hub dampers, blade 4 undamped) at 26 rad/s:
@@ -82,6 +91,7 @@ def test_one_lag_damper_inoperative():
     assert result.sample_interval == pytest.approx(2 * np.pi / 26.0)
     assert result.floquet_max_growth > 0.1
     assert result.relative_difference < 0.10
+
 
 def test_step_convergence_near_band_edge(thesis_model):
     """Near the upper edge of the second band (Ω = 31.5, Floquet 0.543 1/s) the error falls
@@ -116,6 +126,7 @@ def test_flexible_blade_flap_and_lag(lam):
     assert result.flap_uncertainty < 1e-3 * result.flap
     assert result.lag_uncertainty < 1e-3 * result.lag
     assert result.lag < result.flap, "lag below flap once the blade spins"
+
 
 def test_flexible_blade_is_neutral():
     """run_crosscheck on the fixed-hub blade (time-invariant in the rotating frame, so the
@@ -154,6 +165,7 @@ def test_reference_refuses_what_it_cannot_compute(thesis_model):
 def test_result_json_version_and_rotor_turns(result_26):
     """The JSON has MODEL_FORMAT.md's keys and the Exudyn version; the rotor turned."""
     import exudyn
+
     data = json.loads(json.dumps(result_26.to_dict()))
     for key in ("speed", "floquet_max_growth", "simulated_growth"):
         assert key in data
@@ -164,13 +176,29 @@ def test_result_json_version_and_rotor_turns(result_26):
     history = json.loads(json.dumps(result_26.to_dict(history=True)))["history"]
     assert len(history["time"]) == len(result_26.time)
 
+
 def test_non_finite_values_become_null():
     result = CrosscheckResult(
-        model="m", speed=1.0, floquet_max_growth=0.0, simulated_growth=math.nan,
-        uncertainty=math.inf, envelope_growth=math.nan, envelope_uncertainty=math.nan,
-        frequencies=(), floquet_exponents=np.zeros(0), simulated_exponents=np.zeros(0),
-        exudyn_version="x", solver="trapezoidal", step=1e-3, duration=1.0,
-        sample_interval=0.1, fit_residual=0.0, perturbation={}, labels=(),
-        time=np.zeros(0), response=np.zeros((0, 0)))
+        model="m",
+        speed=1.0,
+        floquet_max_growth=0.0,
+        simulated_growth=math.nan,
+        uncertainty=math.inf,
+        envelope_growth=math.nan,
+        envelope_uncertainty=math.nan,
+        frequencies=(),
+        floquet_exponents=np.zeros(0),
+        simulated_exponents=np.zeros(0),
+        exudyn_version="x",
+        solver="trapezoidal",
+        step=1e-3,
+        duration=1.0,
+        sample_interval=0.1,
+        fit_residual=0.0,
+        perturbation={},
+        labels=(),
+        time=np.zeros(0),
+        response=np.zeros((0, 0)),
+    )
     data = json.loads(json.dumps(result.to_dict()))
     assert data["simulated_growth"] is None and data["uncertainty"] is None

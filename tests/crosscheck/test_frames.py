@@ -4,8 +4,17 @@ analytic values (numpy only)."""
 import numpy as np
 import pytest
 
-from crosscheck.frames import (axis_permutation, gimbal_margin, rot_x, rot_y, rot_z,
-                               rotation_matrix, spin_base, tait_bryan, tait_bryan_rates)
+from crosscheck.frames import (
+    axis_permutation,
+    gimbal_margin,
+    rot_x,
+    rot_y,
+    rot_z,
+    rotation_matrix,
+    spin_base,
+    tait_bryan,
+    tait_bryan_rates,
+)
 from fem.rotations import axis_rotation, rotation_vector
 from tests.helpers import random_rotation
 

@@ -24,11 +24,11 @@ from crosscheck.compare import run_crosscheck
 from whirlmb.model import parse_model
 
 MODEL = "studies/models/ground-resonance-fe.toml"
-FLOQUET_34 = 0.5548       # 1/s, 8 elements, Newmark 200 steps (studies/ground_resonance.py)
+FLOQUET_34 = 0.5548  # 1/s, 8 elements, Newmark 200 steps (studies/ground_resonance.py)
 # The damped variant Exudyn represents: the study's hub dampers without its 0.01 % modal
 # damping. FE Floquet, 8 elements, Newmark 200 steps per revolution (docs/crosscheck.md:
 # 0.18256 1/s; 24 s to compute, so cited here).
-HUB_DAMPERS = (51078.7, 25539.3)          # N s/m, as studies/ground_resonance.HUB_DAMPERS
+HUB_DAMPERS = (51078.7, 25539.3)  # N s/m, as studies/ground_resonance.HUB_DAMPERS
 FLOQUET_34_DAMPED = 0.18256
 
 
@@ -44,8 +44,14 @@ def flexible_model(elements, damped=False):
 def simulated(elements, speed, revolutions=12, damped=False, nodes=2):
     """Growth identified from the in-plane motion (hub x, y; lag displacements of two nodes
     per blade: a small snapshot, well determined by the T/4 samples of the record)."""
-    return run_crosscheck(flexible_model(elements, damped), speed, revolutions=revolutions,
-                          blade_dofs=("y",), blade_nodes=nodes, reference="none")
+    return run_crosscheck(
+        flexible_model(elements, damped),
+        speed,
+        revolutions=revolutions,
+        blade_dofs=("y",),
+        blade_nodes=nodes,
+        reference="none",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -77,6 +83,7 @@ def test_hub_damped_variant_at_34():
     the same variant (measured −3.4 %, 0.1764 ± 0.010 against 0.1826 1/s; four lag nodes per
     blade — with two the half-record spread was 0.44 1/s)."""
     from studies.ground_resonance import HUB_DAMPERS as study_dampers
+
     assert tuple(study_dampers) == HUB_DAMPERS
     result = simulated(16, 34.0, damped=True, nodes=4)
     assert result.uncertainty < 0.02

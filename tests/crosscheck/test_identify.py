@@ -4,8 +4,15 @@ records with known exponents (numpy only)."""
 import numpy as np
 import pytest
 
-from crosscheck.identify import (Identification, blade_relabelling, dmd, envelope_growth,
-                                 fold_frequency, lifted_snapshots, stroboscopic_growth)
+from crosscheck.identify import (
+    Identification,
+    blade_relabelling,
+    dmd,
+    envelope_growth,
+    fold_frequency,
+    lifted_snapshots,
+    stroboscopic_growth,
+)
 
 
 def two_modes(time, g1=0.5, w1=3.0, g2=-0.2, w2=7.0):
@@ -19,7 +26,7 @@ def test_dmd_finds_the_exponents():
     """Exact DMD of a noise-free record of two modes: the four exponents to 1e-8."""
     interval = 0.05
     time = np.arange(200) * interval
-    snapshots = lifted_snapshots(two_modes(time), 2, 2)          # (x(t_k), x(t_k + Δ/2))
+    snapshots = lifted_snapshots(two_modes(time), 2, 2)  # (x(t_k), x(t_k + Δ/2))
     ident = dmd(snapshots, 2 * interval)
     expected = np.array([0.5 + 3j, 0.5 - 3j, -0.2 + 7j, -0.2 - 7j])
     found = ident.exponents[ident.significant(1e-6)]
@@ -31,17 +38,23 @@ def test_dmd_finds_the_exponents():
 
 
 def test_significant_and_dominant_follow_the_amplitudes():
-    ident = Identification(np.array([1.0, 3.0, -1.0, 2.0 + 1j]), np.array([1.0, 1e-4, 0.5, 0.2]),
-                           np.zeros((1, 4)), 0.1, 0.0, 4)
+    ident = Identification(
+        np.array([1.0, 3.0, -1.0, 2.0 + 1j]),
+        np.array([1.0, 1e-4, 0.5, 0.2]),
+        np.zeros((1, 4)),
+        0.1,
+        0.0,
+        4,
+    )
     assert ident.significant(1e-3).tolist() == [0, 2, 3]
-    assert ident.dominant(1e-3) == 3                    # 3.0 is below the threshold
+    assert ident.dominant(1e-3) == 3  # 3.0 is below the threshold
 
 
 def test_lifted_snapshots_stack_phases():
     values = np.arange(20.0)[:, None]
     snapshots = lifted_snapshots(values, 4, 2)
     np.testing.assert_array_equal(snapshots[:3], [[0, 2], [4, 6], [8, 10]])
-    assert len(snapshots) == 5                           # rows 16, 18 are the last pair
+    assert len(snapshots) == 5  # rows 16, 18 are the last pair
     with pytest.raises(ValueError, match="do not divide"):
         lifted_snapshots(values, 3, 2)
 

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from crosscheck.builder import build
-from crosscheck.initial_state import (blade_handle, centrifugal_deflection, parse_label,
-                                      steady_state)
+from crosscheck.initial_state import blade_handle, centrifugal_deflection, parse_label, steady_state
 from tests.crosscheck.models import BLADE, hung_mass
 from whirlmb.model import load_model
 
@@ -38,7 +37,7 @@ def test_steady_state_is_the_rigid_rotation(thesis_model):
 
 
 def test_a_hub_velocity_moves_the_rotor_with_it(thesis_model):
-    """"hub.x" = 0.01 m/s is the hub's initial velocity and adds to every blade node's
+    """ "hub.x" = 0.01 m/s is the hub's initial velocity and adds to every blade node's
     (partial coupling: the rotor frame translates with the hub, it does not tilt)."""
     plain = build(thesis_model, 26.0)
     kicked = build(thesis_model, 26.0, perturbation={"hub.x": 0.01})
@@ -54,11 +53,14 @@ def test_a_hub_velocity_moves_the_rotor_with_it(thesis_model):
         np.testing.assert_allclose(difference, [0.01, 0, 0, 0, 0, 0], atol=1e-15)
 
 
-@pytest.mark.parametrize("label, message", [
-    ("hub.z", "not a free stationary DOF"),
-    ("main[1].hinge.rx", "not a released hinge rotation"),
-    ("main[1].tip.rz", "no such blade node"),
-])
+@pytest.mark.parametrize(
+    "label, message",
+    [
+        ("hub.z", "not a free stationary DOF"),
+        ("main[1].hinge.rx", "not a released hinge rotation"),
+        ("main[1].tip.rz", "no such blade node"),
+    ],
+)
 def test_perturbations_of_held_coordinates_are_refused(thesis_model, label, message):
     with pytest.raises(ValueError, match=message):
         build(thesis_model, 26.0, perturbation={label: 1e-3})
@@ -77,5 +79,5 @@ def test_centrifugal_deflection_is_the_rotating_rods_stretch():
     assert not any(centrifugal_deflection(model, 0, 0, 0.0).values())
     q0 = centrifugal_deflection(model, 0, 0, 10.0)
     rho, E, L = 7800.0, 210.0e9, 1.5525
-    assert q0["tip.x"] == pytest.approx(rho * 10.0 ** 2 * L ** 3 / (3.0 * E), rel=1e-3)
+    assert q0["tip.x"] == pytest.approx(rho * 10.0**2 * L**3 / (3.0 * E), rel=1e-3)
     assert max(abs(q0[f"tip.{c}"]) for c in ("y", "z", "rx", "ry", "rz")) < 1e-12

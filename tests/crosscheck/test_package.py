@@ -25,4 +25,4 @@ def test_every_export_resolves(name):
 
 def test_unknown_names_raise_attribute_error():
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
-        crosscheck.nothing
+        _ = crosscheck.nothing

@@ -3,9 +3,13 @@
 import numpy as np
 import pytest
 
-from crosscheck.perturbation import (DEFAULT_AMPLITUDE, blade_directions,
-                                     blade_pattern_perturbation, cantilever_perturbation,
-                                     default_perturbation)
+from crosscheck.perturbation import (
+    DEFAULT_AMPLITUDE,
+    blade_directions,
+    blade_pattern_perturbation,
+    cantilever_perturbation,
+    default_perturbation,
+)
 from tests.crosscheck.models import BLADE
 from tests.test_coupling import pivot_rotor
 from whirlmb.model import load_model
@@ -16,8 +20,10 @@ pytestmark = pytest.mark.filterwarnings("error::DeprecationWarning")
 def test_default_perturbation_kicks_every_free_coordinate(thesis_model):
     """Each free stationary coordinate and each released hinge of blade 1, at 1e-3."""
     assert default_perturbation(thesis_model) == {
-        "hub.x": DEFAULT_AMPLITUDE, "hub.y": DEFAULT_AMPLITUDE,
-        "main[1].hinge.rz": DEFAULT_AMPLITUDE}
+        "hub.x": DEFAULT_AMPLITUDE,
+        "hub.y": DEFAULT_AMPLITUDE,
+        "main[1].hinge.rz": DEFAULT_AMPLITUDE,
+    }
     assert default_perturbation(pivot_rotor(), 0.1) == {"pivot.rx": 0.1, "pivot.ry": 0.1}
 
 
@@ -48,7 +54,7 @@ def test_blade_pattern_weights_each_blade():
     pattern = blade_pattern_perturbation(model, [1.0, 0.0, 2.0, 0.5])
     prefix = f"{rotor.name}[1]."
     for label, value in base.items():
-        tail = label[len(prefix):]
+        tail = label[len(prefix) :]
         assert pattern[f"{rotor.name}[1].{tail}"] == value
         assert f"{rotor.name}[2].{tail}" not in pattern
         assert pattern[f"{rotor.name}[3].{tail}"] == 2.0 * value

@@ -9,20 +9,37 @@ import pytest
 
 from crosscheck.builder import build
 from crosscheck.compare import BladeFrequencies, CrosscheckResult
-from crosscheck.record import (SimulationRecord, finite_or_none, identification_channels,
-                               identify_halves, simulate_record)
+from crosscheck.record import (
+    SimulationRecord,
+    finite_or_none,
+    identification_channels,
+    identify_halves,
+    simulate_record,
+)
 from crosscheck.whirl import MultiBladeModes, WhirlFrequencies
 from tests.crosscheck.models import BLADE
 from whirlmb.model import load_model
 
 pytestmark = pytest.mark.filterwarnings("error::DeprecationWarning")
 
-RECORD = ("model", "speed", "exudyn_version", "solver", "step", "duration", "perturbation",
-          "labels", "time", "response", "wall_time")
+RECORD = (
+    "model",
+    "speed",
+    "exudyn_version",
+    "solver",
+    "step",
+    "duration",
+    "perturbation",
+    "labels",
+    "time",
+    "response",
+    "wall_time",
+)
 
 
-@pytest.mark.parametrize("result", [CrosscheckResult, BladeFrequencies, WhirlFrequencies,
-                                    MultiBladeModes])
+@pytest.mark.parametrize(
+    "result", [CrosscheckResult, BladeFrequencies, WhirlFrequencies, MultiBladeModes]
+)
 def test_every_result_is_a_simulation_record(result):
     assert issubclass(result, SimulationRecord)
     names = [f.name for f in dataclasses.fields(result)]
@@ -34,8 +51,9 @@ def test_simulate_record_builds_simulates_and_reads(thesis_model):
     """Hammond at 26 rad/s for 0.05 s at 1 ms: the default solver (trapezoidal, no beams),
     51 samples from 0 to the duration, the response on the FE's labels, and the record's
     fields taken from the run."""
-    run = simulate_record(thesis_model, 26.0, perturbation={"hub.x": 1e-3}, step=1e-3,
-                          duration=0.05)
+    run = simulate_record(
+        thesis_model, 26.0, perturbation={"hub.x": 1e-3}, step=1e-3, duration=0.05
+    )
     assert run.history.solver == "trapezoidal"
     assert len(run.history.time) == 51
     assert run.history.time[-1] == pytest.approx(0.05)
@@ -54,13 +72,31 @@ def test_simulate_record_builds_simulates_and_reads(thesis_model):
 
 
 def test_record_json_and_finite_values():
-    record = SimulationRecord(model="m", speed=2.0, exudyn_version="1.0", solver="trapezoidal",
-                              step=1e-3, duration=1.0, perturbation={}, labels=(),
-                              time=np.zeros(0), response=np.zeros((0, 0)))
-    assert record.record_json() == {"exudyn_version": "1.0", "solver": "trapezoidal",
-                                    "step": 1e-3, "duration": 1.0}
-    assert [finite_or_none(x) for x in (1, math.nan, math.inf, None, np.float64(2.5))] == \
-        [1.0, None, None, None, 2.5]
+    record = SimulationRecord(
+        model="m",
+        speed=2.0,
+        exudyn_version="1.0",
+        solver="trapezoidal",
+        step=1e-3,
+        duration=1.0,
+        perturbation={},
+        labels=(),
+        time=np.zeros(0),
+        response=np.zeros((0, 0)),
+    )
+    assert record.record_json() == {
+        "exudyn_version": "1.0",
+        "solver": "trapezoidal",
+        "step": 1e-3,
+        "duration": 1.0,
+    }
+    assert [finite_or_none(x) for x in (1, math.nan, math.inf, None, np.float64(2.5))] == [
+        1.0,
+        None,
+        None,
+        None,
+        2.5,
+    ]
 
 
 def test_identify_halves_splits_the_record_in_two():
@@ -73,8 +109,11 @@ def test_identification_channels_of_a_flexible_blade():
     """The rotating rod (16 elements, no stationary coordinates): the translations of four
     nodes, the tip among them, or one direction of them with ``blade_dofs``."""
     system = build(load_model(BLADE), 20.0)
-    labels = [f"blade[1].{name}.{dof}" for name in system.flexible_blades[0].names
-              for dof in ("x", "y", "z", "rx", "ry", "rz")]
+    labels = [
+        f"blade[1].{name}.{dof}"
+        for name in system.flexible_blades[0].names
+        for dof in ("x", "y", "z", "rx", "ry", "rz")
+    ]
     columns = identification_channels(system, labels)
     chosen = [labels[i] for i in columns]
     assert len(chosen) == 12 and "blade[1].tip.z" in chosen

@@ -71,12 +71,15 @@ def test_drive_turns_at_the_prescribed_speed(thesis_model):
 
 
 # --- solver ---------------------------------------------------------------------------------
-@pytest.mark.parametrize("path, solver", [
-    ("studies/models/hammond-rigid.toml", "trapezoidal"),            # rigid blades
-    (BLADE, "generalized-alpha"),                                   # flexible blade
-    ("studies/models/rotating-shaft.toml", "generalized-alpha"),    # shaft and blades
-    ("studies/models/cantilever.toml", "generalized-alpha"),        # a stationary beam
-])
+@pytest.mark.parametrize(
+    "path, solver",
+    [
+        ("studies/models/hammond-rigid.toml", "trapezoidal"),  # rigid blades
+        (BLADE, "generalized-alpha"),  # flexible blade
+        ("studies/models/rotating-shaft.toml", "generalized-alpha"),  # shaft and blades
+        ("studies/models/cantilever.toml", "generalized-alpha"),  # a stationary beam
+    ],
+)
 def test_default_solver_is_generalized_alpha_with_beams(path, solver):
     """One rule: generalized-α when the model has a beam (stationary or blade), else the
     non-dissipative trapezoidal rule."""

@@ -27,7 +27,7 @@ def test_hammond_record(thesis_model):
     system = build(thesis_model, 26.0)
     assert isinstance(system, ExudynSystem)
     assert system.speed == 26.0 and system.exudyn_version
-    np.testing.assert_array_equal(system.P, np.eye(3))          # spin axis z already
+    np.testing.assert_array_equal(system.P, np.eye(3))  # spin axis z already
     hub = system.stationary["hub"]
     assert not hub.rigid and hub.free == (0, 1) and hub.rotations == ()
     np.testing.assert_allclose(hub.mass, [8026.6, 3283.6, 0.0])
@@ -38,8 +38,9 @@ def test_hammond_record(thesis_model):
     assert system.rotor_nodes(0) == [b.node for b in system.rigid_blades]
     for b in system.rigid_blades:
         assert b.azimuth == pytest.approx(np.pi / 2 * b.blade)
-        np.testing.assert_allclose(system.blade_frame(0, b.blade),
-                                   axis_rotation([0.0, 0.0, 1.0], b.azimuth), atol=1e-15)
+        np.testing.assert_allclose(
+            system.blade_frame(0, b.blade), axis_rotation([0.0, 0.0, 1.0], b.azimuth), atol=1e-15
+        )
     assert len(system.springs) == 1 and system.hinge_springs == []
 
 
@@ -62,5 +63,8 @@ def test_flexible_blade_record():
     assert isinstance(blade, FlexibleBlade) and blade.root in blade.names
     assert len(blade.nodes) == len(blade.names) == len(blade.positions)
     assert system.rotor_nodes(0) == list(blade.nodes)
-    np.testing.assert_allclose(np.einsum("nij,nkj->nik", blade.frames, blade.frames),
-                               np.broadcast_to(np.eye(3), blade.frames.shape), atol=1e-12)
+    np.testing.assert_allclose(
+        np.einsum("nij,nkj->nik", blade.frames, blade.frames),
+        np.broadcast_to(np.eye(3), blade.frames.shape),
+        atol=1e-12,
+    )

@@ -20,8 +20,8 @@ from tests.test_coupling import pivot_rotor
 from whirlmb.stability.floquet import floquet
 
 BLADES, MASS, RADIUS, HEIGHT, K = 4, 2.0, 0.5, 0.3, 5000.0
-I_P = BLADES * MASS * RADIUS ** 2
-I_D = BLADES * MASS * RADIUS ** 2 / 2 + BLADES * MASS * HEIGHT ** 2
+I_P = BLADES * MASS * RADIUS**2
+I_D = BLADES * MASS * RADIUS**2 / 2 + BLADES * MASS * HEIGHT**2
 
 
 def analytic(speed, I_d=I_D):
@@ -42,10 +42,15 @@ def whirl(request):
 def test_whirl_frequencies_match_the_analytic_solution(whirl):
     exact = analytic(whirl.speed)
     np.testing.assert_allclose(whirl.fe, exact, rtol=1e-9, err_msg="FE against analytic")
-    np.testing.assert_allclose(whirl.simulated, exact, rtol=1e-2,
-                               err_msg="Exudyn against REFERENCE_VALUES.md (issue: 1 %)")
-    np.testing.assert_allclose(whirl.simulated, trapezoidal(exact, whirl.step), rtol=1e-5,
-                               err_msg="Exudyn against the trapezoidal rule's period error")
+    np.testing.assert_allclose(
+        whirl.simulated, exact, rtol=1e-2, err_msg="Exudyn against REFERENCE_VALUES.md (issue: 1 %)"
+    )
+    np.testing.assert_allclose(
+        whirl.simulated,
+        trapezoidal(exact, whirl.step),
+        rtol=1e-5,
+        err_msg="Exudyn against the trapezoidal rule's period error",
+    )
     assert max(whirl.uncertainty) < 1e-6 * max(exact)
 
 
@@ -103,15 +108,28 @@ def test_multiblade_coordinates_invert_the_coleman_basis(thesis_model):
     come back as those coordinates; stationary ones pass through unchanged."""
     speed, t = 26.0, np.linspace(0.0, 0.5, 11)
     psi = speed * t[:, None] + 2.0 * np.pi * np.arange(4)[None, :] / 4
-    y = {"collective": 0.1 + 0 * t, "cos1": np.sin(t), "sin1": t ** 2,
-         "differential": 0.3 * np.cos(3 * t)}
-    q = (y["collective"][:, None] + y["cos1"][:, None] * np.cos(psi)
-         + y["sin1"][:, None] * np.sin(psi) + y["differential"][:, None] * (-1.0) ** np.arange(4))
+    y = {
+        "collective": 0.1 + 0 * t,
+        "cos1": np.sin(t),
+        "sin1": t**2,
+        "differential": 0.3 * np.cos(3 * t),
+    }
+    q = (
+        y["collective"][:, None]
+        + y["cos1"][:, None] * np.cos(psi)
+        + y["sin1"][:, None] * np.sin(psi)
+        + y["differential"][:, None] * (-1.0) ** np.arange(4)
+    )
     labels = ("hub.x",) + tuple(f"main[{k + 1}].hinge.rz" for k in range(4))
     response = np.column_stack([np.cos(t), q])
     out_labels, values = to_multiblade(labels, response, t, thesis_model, speed)
-    assert out_labels == ("hub.x", "main{collective}.hinge.rz", "main{cos1}.hinge.rz",
-                          "main{sin1}.hinge.rz", "main{differential2}.hinge.rz")
+    assert out_labels == (
+        "hub.x",
+        "main{collective}.hinge.rz",
+        "main{cos1}.hinge.rz",
+        "main{sin1}.hinge.rz",
+        "main{differential2}.hinge.rz",
+    )
     np.testing.assert_array_equal(values[:, 0], np.cos(t))
     for j, kind in enumerate(("collective", "cos1", "sin1", "differential")):
         np.testing.assert_allclose(values[:, j + 1], y[kind], atol=1e-12)

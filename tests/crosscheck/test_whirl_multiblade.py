@@ -36,8 +36,9 @@ def shaft_model(elements=BLADE_ELEMENTS):
 
 @pytest.fixture(scope="module", params=[50.0, 100.0, 200.0])
 def modes(request):
-    return multiblade_modes(shaft_model(), request.param, step=5e-4, duration=0.5,
-                            max_frequency=500.0)
+    return multiblade_modes(
+        shaft_model(), request.param, step=5e-4, duration=0.5, max_frequency=500.0
+    )
 
 
 def strong(result, share=0.3):

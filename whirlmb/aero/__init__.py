@@ -22,6 +22,9 @@ def aero_terms(model, velocity: float, speed: float):
         extra = propeller_matrices(model, velocity, speed)
         total = list(extra) if total is None else [a + b for a, b in zip(total, extra)]
     if total is None:
-        raise ModelError(model.path, "aero", "no [[aero.strips]] and no [[aero.propellers]]: "
-                                             "no aerodynamic terms")
+        raise ModelError(
+            model.path,
+            "aero",
+            "no [[aero.strips]] and no [[aero.propellers]]: no aerodynamic terms",
+        )
     return tuple(total)

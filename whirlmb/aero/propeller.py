@@ -41,9 +41,9 @@ from fem.rotations import skew
 from fem.system import stationary_component
 from whirlmb.errors import ModelError
 
-RADIAL_POINTS = 24          # Gauss–Legendre points over the blade radius
-AZIMUTH_SAMPLES = 4         # the loads hold azimuth harmonics 0–2 only: 4 samples average exactly
-_S = np.array([[0.0, 1.0], [-1.0, 0.0]])     # (ẏ, ż) → (ż, −ẏ): θ̄ − θ = ż/V, ψ̄ − ψ = −ẏ/V
+RADIAL_POINTS = 24  # Gauss–Legendre points over the blade radius
+AZIMUTH_SAMPLES = 4  # the loads hold azimuth harmonics 0–2 only: 4 samples average exactly
+_S = np.array([[0.0, 1.0], [-1.0, 0.0]])  # (ẏ, ż) → (ż, −ẏ): θ̄ − θ = ż/V, ψ̄ − ψ = −ẏ/V
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,7 @@ class PropellerDerivatives:
     """Quasi-steady derivatives in the Rodden–Rose form (see the module docstring); the
     rest follow by the disc's symmetry. ``theta``/``psi``: per rad; ``q``/``r``: per unit
     ``rate · R / V``. Spin right-handed about the forward axis."""
+
     C_ztheta: float
     C_zpsi: float
     C_zq: float
@@ -61,14 +62,22 @@ class PropellerDerivatives:
     C_mr: float
 
     @classmethod
-    def from_table(cls, table) -> "PropellerDerivatives":
+    def from_table(cls, table) -> PropellerDerivatives:
         """From a model's ``derivatives`` table (missing entries are 0)."""
         return cls(**{name: float(table.get(name, 0.0)) for name in cls.__dataclass_fields__})
 
-    def mirrored(self) -> "PropellerDerivatives":
+    def mirrored(self) -> PropellerDerivatives:
         """The same propeller spinning the other way: the cross derivatives change sign."""
-        return PropellerDerivatives(self.C_ztheta, -self.C_zpsi, self.C_zq, -self.C_zr,
-                                    self.C_mtheta, -self.C_mpsi, self.C_mq, -self.C_mr)
+        return PropellerDerivatives(
+            self.C_ztheta,
+            -self.C_zpsi,
+            self.C_zq,
+            -self.C_zr,
+            self.C_mtheta,
+            -self.C_mpsi,
+            self.C_mq,
+            -self.C_mr,
+        )
 
     def blocks(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """2×2 blocks on disc components ``(y, z)`` of forces / ``(θ, ψ)`` of moments:
@@ -88,6 +97,7 @@ class DiscLoads:
     """Linear hub loads of a propeller in disc components: forces ``(F_y, F_z)`` (N) and
     moments ``(M_y, M_z)`` (N m) per tilt ``(θ, ψ)`` (rad), per tilt rate ``(q, r)``
     (rad/s) and per hub velocity ``(ẏ, ż)`` (m/s); each a 2×2 array ``[load, input]``."""
+
     force_angle: np.ndarray
     force_rate: np.ndarray
     force_velocity: np.ndarray
@@ -96,15 +106,22 @@ class DiscLoads:
     moment_velocity: np.ndarray
 
 
-def table_loads(derivatives: PropellerDerivatives, radius: float, density: float,
-                velocity: float) -> DiscLoads:
+def table_loads(
+    derivatives: PropellerDerivatives, radius: float, density: float, velocity: float
+) -> DiscLoads:
     """The dimensional loads of a derivative table at airspeed ``velocity`` (m/s); written
     without dividing by V, so V = 0 gives zero loads."""
     A_F, B_F, A_M, B_M = derivatives.blocks()
-    force, moment = 0.5 * density * math.pi * radius ** 2, density * math.pi * radius ** 3
+    force, moment = 0.5 * density * math.pi * radius**2, density * math.pi * radius**3
     V = velocity
-    return DiscLoads(force * V ** 2 * A_F, force * V * radius * B_F, force * V * A_F @ _S,
-                     moment * V ** 2 * A_M, moment * V * radius * B_M, moment * V * A_M @ _S)
+    return DiscLoads(
+        force * V**2 * A_F,
+        force * V * radius * B_F,
+        force * V * A_F @ _S,
+        moment * V**2 * A_M,
+        moment * V * radius * B_M,
+        moment * V * A_M @ _S,
+    )
 
 
 @dataclass(frozen=True)
@@ -112,6 +129,7 @@ class BladeGeometry:
     """Blade-element data of a propeller: ``blades`` N, tip ``radius`` R (m), ``chord`` c (m,
     constant), blade angle ``pitch_075`` (rad) at 0.75 R with constant geometric pitch
     (``tan β(r) = 0.75 R tan β₀.₇₅ / r``), section ``lift_slope`` (1/rad)."""
+
     blades: int
     radius: float
     chord: float
@@ -123,8 +141,7 @@ class BladeGeometry:
         """σ = N c / (π R)."""
         return self.blades * self.chord / (math.pi * self.radius)
 
-    def loads(self, density: float, velocity: float, speed: float,
-              sense: float = 1.0) -> DiscLoads:
+    def loads(self, density: float, velocity: float, speed: float, sense: float = 1.0) -> DiscLoads:
         """Strip-theory hub loads at airspeed ``velocity`` (m/s) and rotor speed ``speed``
         (rad/s ≥ 0), spinning right-handed (``sense`` +1) or left-handed (−1) about the
         forward axis."""
@@ -136,14 +153,19 @@ class BladeGeometry:
         if velocity <= 0.0:
             raise ValueError("derivatives are normalised by the airspeed: need velocity > 0")
         loads = self.loads(1.0, velocity, speed)
-        force = 0.5 * math.pi * self.radius ** 2 * velocity ** 2
+        force = 0.5 * math.pi * self.radius**2 * velocity**2
         moment = 2.0 * force * self.radius
         rate = self.radius / velocity
         return PropellerDerivatives(
-            C_ztheta=loads.force_angle[1, 0] / force, C_zpsi=loads.force_angle[1, 1] / force,
-            C_zq=loads.force_rate[1, 0] / (force * rate), C_zr=loads.force_rate[1, 1] / (force * rate),
-            C_mtheta=loads.moment_angle[0, 0] / moment, C_mpsi=loads.moment_angle[0, 1] / moment,
-            C_mq=loads.moment_rate[0, 0] / (moment * rate), C_mr=loads.moment_rate[0, 1] / (moment * rate))
+            C_ztheta=loads.force_angle[1, 0] / force,
+            C_zpsi=loads.force_angle[1, 1] / force,
+            C_zq=loads.force_rate[1, 0] / (force * rate),
+            C_zr=loads.force_rate[1, 1] / (force * rate),
+            C_mtheta=loads.moment_angle[0, 0] / moment,
+            C_mpsi=loads.moment_angle[0, 1] / moment,
+            C_mq=loads.moment_rate[0, 0] / (moment * rate),
+            C_mr=loads.moment_rate[0, 1] / (moment * rate),
+        )
 
 
 def windmilling_advance_ratio(pitch_075: float) -> float:
@@ -153,8 +175,9 @@ def windmilling_advance_ratio(pitch_075: float) -> float:
     return 0.75 * math.tan(pitch_075)
 
 
-def _strip_loads(blade: BladeGeometry, density: float, velocity: float, speed: float,
-                 sense: float) -> DiscLoads:
+def _strip_loads(
+    blade: BladeGeometry, density: float, velocity: float, speed: float, sense: float
+) -> DiscLoads:
     """First-order blade-element theory (Houbolt & Reed 1962) in body axes e1 = forward.
 
     A section at radius r, azimuth φ (radial e_r, motion e_t = ±e1 × e_r) sees the inflow
@@ -184,24 +207,30 @@ def _strip_loads(blade: BladeGeometry, density: float, velocity: float, speed: f
     # rows: ΔU over the inputs s = [ρ (3), ρ̇ (3), u̇ (3)]
     dUn = np.concatenate([zeros, r[..., None] * np.cross(e_r, n), n], axis=-1)
     dUt = np.concatenate([V * np.cross(e_t, n), r[..., None] * np.cross(e_r, e_t), e_t], axis=-1)
-    Wphi = (Omega * r[..., None] * dUn - V * dUt) / W[..., None]        # W Δφ
+    Wphi = (Omega * r[..., None] * dUn - V * dUt) / W[..., None]  # W Δφ
     dW = (V * dUn + Omega * r[..., None] * dUt) / W[..., None]
-    lift_dir = Omega * r[..., None] * n - V * e_t                          # W l₀
+    lift_dir = Omega * r[..., None] * n - V * e_t  # W l₀
     df = (alpha0[..., None] * dW - Wphi)[..., None, :] * lift_dir[..., :, None]
-    turn = np.zeros(r.shape + (3, 9))                                    # Δ(U_t n' − U_n e_t')
+    turn = np.zeros(r.shape + (3, 9))  # Δ(U_t n' − U_n e_t')
     turn += n[..., :, None] * dUt[..., None, :] - e_t[..., :, None] * dUn[..., None, :]
     turn[..., :, 0:3] += -Omega * r[..., None, None] * skew(n) + V * skew(e_t)
     df += (alpha0 * W)[..., None, None] * turn
     df *= k
-    f0 = k * alpha0[..., None] * lift_dir                         # steady section force
+    f0 = k * alpha0[..., None] * lift_dir  # steady section force
     dm = r[..., None, None] * (skew(e_r) @ df)
     dm[..., :, 0:3] += r[..., None, None] * (skew(f0) @ skew(e_r))
     force = np.einsum("ij,ijab->ab", weight, df)
     moment = np.einsum("ij,ijab->ab", weight, dm)
     disc = slice(1, 3)
-    pick = lambda block, cols: block[disc][:, cols][:, disc]            # noqa: E731
-    return DiscLoads(pick(force, slice(0, 3)), pick(force, slice(3, 6)), pick(force, slice(6, 9)),
-                     pick(moment, slice(0, 3)), pick(moment, slice(3, 6)), pick(moment, slice(6, 9)))
+    pick = lambda block, cols: block[disc][:, cols][:, disc]  # noqa: E731
+    return DiscLoads(
+        pick(force, slice(0, 3)),
+        pick(force, slice(3, 6)),
+        pick(force, slice(6, 9)),
+        pick(moment, slice(0, 3)),
+        pick(moment, slice(3, 6)),
+        pick(moment, slice(6, 9)),
+    )
 
 
 # --- at the hub of a model's rotor ------------------------------------------------------
@@ -232,17 +261,25 @@ def disc_loads(model, index: int, velocity: float, speed: float) -> tuple[DiscLo
     axes = body_axes(aero.flow)
     along = float(np.dot(rotor.axis, axes[0]))
     if abs(abs(along) - 1.0) > 1e-9:
-        raise ModelError(model.path, f"{key}.rotor", f"rotor '{rotor.name}' must spin about "
-                         "the flow direction (axis parallel to aero.flow) for propeller loads")
+        raise ModelError(
+            model.path,
+            f"{key}.rotor",
+            f"rotor '{rotor.name}' must spin about "
+            "the flow direction (axis parallel to aero.flow) for propeller loads",
+        )
     sense = math.copysign(1.0, along) * (1.0 if speed >= 0 else -1.0)
     if prop.derivatives is not None:
         radius = prop.radius if prop.radius is not None else rotor_radius(model, rotor)
         if radius <= 0.0:
-            raise ModelError(model.path, f"{key}.derivatives",
-                             "the rotor has no radial extent: give radius, chord and pitch_075")
+            raise ModelError(
+                model.path,
+                f"{key}.derivatives",
+                "the rotor has no radial extent: give radius, chord and pitch_075",
+            )
         table = PropellerDerivatives.from_table(prop.derivatives)
-        return table_loads(table if sense > 0 else table.mirrored(), radius, aero.density,
-                           velocity), axes
+        return table_loads(
+            table if sense > 0 else table.mirrored(), radius, aero.density, velocity
+        ), axes
     blade = BladeGeometry(rotor.blades, prop.radius, prop.chord, prop.pitch_075, prop.lift_slope)
     loads = blade.loads(aero.density, velocity, abs(speed), sense)
     return loads, axes
@@ -261,7 +298,7 @@ def propeller_matrices(model, velocity: float, speed: float):
     names = list(model.nodes)
     for index, prop in enumerate(model.aero.propellers):
         loads, axes = disc_loads(model, index, velocity, speed)
-        E = axes[1:]                                  # 2×3: global → disc (y, z)
+        E = axes[1:]  # 2×3: global → disc (y, z)
         hub = DOFS_PER_NODE * names.index(model.rotor(prop.rotor).hub)
         u, rho = slice(hub, hub + 3), slice(hub + 3, hub + 6)
         K_a[u, rho] -= E.T @ loads.force_angle @ E

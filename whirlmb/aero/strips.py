@@ -43,8 +43,8 @@ from fem.system import stationary_component
 from whirlmb.aero.theodorsen import theodorsen
 from whirlmb.errors import ModelError
 
-AERODYNAMIC_CENTRE = -0.5      # a_c, semi-chords aft of mid-chord: the quarter chord
-STRIP_POINTS = 6               # Gauss points per element (cubic × cubic = degree 6 is exact
+AERODYNAMIC_CENTRE = -0.5  # a_c, semi-chords aft of mid-chord: the quarter chord
+STRIP_POINTS = 6  # Gauss points per element (cubic × cubic = degree 6 is exact
 #                                with 4; the elliptic √ needs more)
 PERPENDICULAR_TOLERANCE = 1e-6
 
@@ -59,6 +59,7 @@ class StripParts:
     * ``circulatory`` — per strip ``(semichord, D, K)``: the circulatory damping per unit
       V (×V C(k)) and stiffness per unit V² (×V² C(k)), k the strip's reduced frequency.
     """
+
     mass: np.ndarray
     damping: np.ndarray
     circulatory: tuple
@@ -73,19 +74,27 @@ class StripParts:
         if reduced_frequency is not None:
             damping, stiffness = damping.astype(complex), stiffness.astype(complex)
         for semichord, D, K in self.circulatory:
-            c = 1.0 if reduced_frequency is None else \
-                theodorsen(reduced_frequency * semichord / self.reference_semichord)
+            c = (
+                1.0
+                if reduced_frequency is None
+                else theodorsen(reduced_frequency * semichord / self.reference_semichord)
+            )
             damping = damping + c * velocity * D
-            stiffness = stiffness + c * velocity ** 2 * K
+            stiffness = stiffness + c * velocity**2 * K
         return self.mass, damping, stiffness
 
-    def projected(self, basis: np.ndarray) -> "StripParts":
+    def projected(self, basis: np.ndarray) -> StripParts:
         """The same parts on the coordinates ``q_full = basis @ q`` (``basisᵀ A basis``)."""
+
         def on(A):
             return basis.T @ A @ basis
-        return StripParts(on(self.mass), on(self.damping),
-                          tuple((b, on(D), on(K)) for b, D, K in self.circulatory),
-                          self.reference_semichord)
+
+        return StripParts(
+            on(self.mass),
+            on(self.damping),
+            tuple((b, on(D), on(K)) for b, D, K in self.circulatory),
+            self.reference_semichord,
+        )
 
 
 def strip_parts(model) -> StripParts:
@@ -99,14 +108,20 @@ def strip_parts(model) -> StripParts:
     slopes = _lift_slopes(model, component, first)
     for i, strip in enumerate(aero.strips):
         beam_index = next(j for j, b in enumerate(model.beams) if b.name == strip.beam)
-        elements = np.arange(first[beam_index], first[beam_index] + model.beams[beam_index].elements)
+        elements = np.arange(
+            first[beam_index], first[beam_index] + model.beams[beam_index].elements
+        )
         maps, weights, span_axis = _section_maps(component, elements, aero.flow, model, i)
         semichord = 0.5 * strip.chord
         a = 2.0 * strip.elastic_axis - 1.0
         parts = _section_matrices(aero.density, semichord, a, slopes[i])
         dofs = component.elements.dofs()[elements]
-        M, D, Dc, Kc = (scatter(np.einsum('pn,pnki,pnkl,pnlj->nij', weights, maps, p, maps),
-                                dofs, size).toarray() for p in parts)
+        M, D, Dc, Kc = (
+            scatter(
+                np.einsum("pn,pnki,pnkl,pnlj->nij", weights, maps, p, maps), dofs, size
+            ).toarray()
+            for p in parts
+        )
         mass += M
         damping += D
         circulatory.append((semichord, Dc, Kc))
@@ -137,8 +152,11 @@ def quasi_steady_matrices(model, velocity: float):
 # --- internals ---------------------------------------------------------------------------
 def _require_strips(model):
     if model.aero is None:
-        raise ModelError(model.path, "aero", "the model has no [aero] table: nothing to "
-                                             "compute aerodynamics from")
+        raise ModelError(
+            model.path,
+            "aero",
+            "the model has no [aero] table: nothing to compute aerodynamics from",
+        )
     if not model.aero.strips:
         raise ModelError(model.path, "aero.strips", "the model has no [[aero.strips]]")
     return model.aero
@@ -157,17 +175,20 @@ def _section_maps(component, elements, flow, model, strip_index):
     span_axes = R[:, 0, :]
     flow = np.asarray(flow, dtype=float)
     if np.any(np.abs(span_axes @ flow) > PERPENDICULAR_TOLERANCE):
-        raise ModelError(model.path, f"aero.strips[{strip_index + 1}].beam",
-                         f"beam '{model.aero.strips[strip_index].beam}' is not perpendicular "
-                         "to the flow; strip theory here needs an unswept beam")
-    lift = np.cross(flow, span_axes)                          # n = f × s, (nel, 3)
+        raise ModelError(
+            model.path,
+            f"aero.strips[{strip_index + 1}].beam",
+            f"beam '{model.aero.strips[strip_index].beam}' is not perpendicular "
+            "to the flow; strip theory here needs an unswept beam",
+        )
+    lift = np.cross(flow, span_axes)  # n = f × s, (nel, 3)
     xi, weights = beam.gauss_points(STRIP_POINTS)
     translations, rotations = beam.shape_functions(el.length[elements], xi)
-    T = beam.transformation(R)                                # q_local = T q_global
+    T = beam.transformation(R)  # q_local = T q_global
     # global translation = Rᵀ N_t T q: h = −n·u, α = s·θ
-    h = -np.einsum('nc,nlc,pnlk,nkj->pnj', lift, R, translations, T)
-    alpha = np.einsum('nc,nlc,pnlk,nkj->pnj', span_axes, R, rotations, T)
-    maps = np.stack([h, alpha], axis=2)                       # (npts, nel, 2, 12)
+    h = -np.einsum("nc,nlc,pnlk,nkj->pnj", lift, R, translations, T)
+    alpha = np.einsum("nc,nlc,pnlk,nkj->pnj", span_axes, R, rotations, T)
+    maps = np.stack([h, alpha], axis=2)  # (npts, nel, 2, 12)
     scaled = weights[:, None] * el.length[elements][None, :]
     return maps, scaled, span_axes
 
@@ -179,19 +200,18 @@ def _section_matrices(density, b, a, slope):
     slope = np.asarray(slope, dtype=float)
     shape = slope.shape + (2, 2)
     e = slope / (2.0 * math.pi) + AERODYNAMIC_CENTRE - a
-    arm = -b * (a - AERODYNAMIC_CENTRE)                 # −M/L of the circulatory part
-    nc = math.pi * density * b ** 2
-    mass = np.broadcast_to(nc * np.array([[1.0, -b * a], [-b * a, b ** 2 * (0.125 + a ** 2)]]),
-                           shape)
+    arm = -b * (a - AERODYNAMIC_CENTRE)  # −M/L of the circulatory part
+    nc = math.pi * density * b**2
+    mass = np.broadcast_to(nc * np.array([[1.0, -b * a], [-b * a, b**2 * (0.125 + a**2)]]), shape)
     damping = np.zeros(shape)
     damping[..., 0, 1] = nc
     damping[..., 1, 1] = nc * b * e
-    force = slope * density * b                         # c_lα ρ b (× V C(k) w)
-    load = np.stack([np.ones_like(slope), arm * np.ones_like(slope)], -1)   # rows (h, α)
-    rate = np.stack([np.ones_like(slope), b * e], -1)    # w per (ḣ, α̇)
+    force = slope * density * b  # c_lα ρ b (× V C(k) w)
+    load = np.stack([np.ones_like(slope), arm * np.ones_like(slope)], -1)  # rows (h, α)
+    rate = np.stack([np.ones_like(slope), b * e], -1)  # w per (ḣ, α̇)
     circ_damping = force[..., None, None] * load[..., :, None] * rate[..., None, :]
     circ_stiffness = np.zeros(shape)
-    circ_stiffness[..., :, 1] = force[..., None] * load      # w per α: V (× V from outside)
+    circ_stiffness[..., :, 1] = force[..., None] * load  # w per α: V (× V from outside)
     return mass, damping, circ_damping, circ_stiffness
 
 
@@ -206,11 +226,11 @@ def _lift_slopes(model, component, first):
         if strip.lift_slope != "elliptic":
             slopes.append(np.full((len(xi), count), float(strip.lift_slope)))
             continue
-        lengths = component.elements.length[first[beam_index]:first[beam_index] + count]
+        lengths = component.elements.length[first[beam_index] : first[beam_index] + count]
         starts = chain_start[i] + np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
         y = starts[None, :] + xi[:, None] * lengths[None, :]
         ratio = np.clip(y / chain_length[i], 0.0, 1.0)
-        slopes.append(2.0 * math.pi * np.sqrt(1.0 - ratio ** 2))
+        slopes.append(2.0 * math.pi * np.sqrt(1.0 - ratio**2))
     return slopes
 
 
@@ -230,9 +250,12 @@ def _elliptic_chains(model):
         while True:
             offsets.append(sum(length(beams[strips[m].beam]) for m in range(i, j)))
             nxt = j + 1
-            if (strips[j].lift_slope == "elliptic" and nxt < len(strips)
-                    and strips[nxt].lift_slope == "elliptic"
-                    and beams[strips[nxt].beam].start == beams[strips[j].beam].end):
+            if (
+                strips[j].lift_slope == "elliptic"
+                and nxt < len(strips)
+                and strips[nxt].lift_slope == "elliptic"
+                and beams[strips[nxt].beam].start == beams[strips[j].beam].end
+            ):
                 j = nxt
                 continue
             break
@@ -243,5 +266,11 @@ def _elliptic_chains(model):
     return start, total
 
 
-__all__ = ["AERODYNAMIC_CENTRE", "StripParts", "strip_parts",
-           "strip_matrices", "quasi_steady_matrices", "reference_semichord"]
+__all__ = [
+    "AERODYNAMIC_CENTRE",
+    "StripParts",
+    "strip_parts",
+    "strip_matrices",
+    "quasi_steady_matrices",
+    "reference_semichord",
+]

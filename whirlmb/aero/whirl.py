@@ -29,20 +29,40 @@ from scipy.optimize import brentq
 from fem import modal
 from whirlmb.aero.propeller import BladeGeometry, PropellerDerivatives, table_loads
 
-SLUG_FT2 = 1.3558179483314       # kg m² per slug ft²
-FOOT = 0.3048                    # m
-SEA_LEVEL_DENSITY = 1.225        # kg/m³
+SLUG_FT2 = 1.3558179483314  # kg m² per slug ft²
+FOOT = 0.3048  # m
+SEA_LEVEL_DENSITY = 1.225  # kg/m³
 
 # REFERENCE_VALUES.md, Reed & Bland Fig. 5 (quasi-steady, windmilling), blade angle at 0.75R;
 # C_mθ, C_zq, C_mr are zero in that theory (and in the strip theory of propeller.py).
 REED_BLAND_DERIVATIVES = {
-    34: PropellerDerivatives(C_ztheta=-0.38, C_zpsi=0.08, C_zq=0.0, C_zr=-0.23,
-                             C_mtheta=0.0, C_mpsi=0.12, C_mq=-0.11, C_mr=0.0),
-    58: PropellerDerivatives(C_ztheta=-0.55, C_zpsi=0.09, C_zq=0.0, C_zr=-0.15,
-                             C_mtheta=0.0, C_mpsi=0.08, C_mq=-0.03, C_mr=0.0),
+    34: PropellerDerivatives(
+        C_ztheta=-0.38,
+        C_zpsi=0.08,
+        C_zq=0.0,
+        C_zr=-0.23,
+        C_mtheta=0.0,
+        C_mpsi=0.12,
+        C_mq=-0.11,
+        C_mr=0.0,
+    ),
+    58: PropellerDerivatives(
+        C_ztheta=-0.55,
+        C_zpsi=0.09,
+        C_zq=0.0,
+        C_zr=-0.15,
+        C_mtheta=0.0,
+        C_mpsi=0.08,
+        C_mq=-0.03,
+        C_mr=0.0,
+    ),
 }
-REED_BLAND = dict(pitch_inertia=1375.0 * SLUG_FT2, polar_inertia=175.0 * SLUG_FT2,
-                  radius=6.75 * FOOT, pivot_offset=0.3778 * 6.75 * FOOT)
+REED_BLAND = dict(
+    pitch_inertia=1375.0 * SLUG_FT2,
+    polar_inertia=175.0 * SLUG_FT2,
+    radius=6.75 * FOOT,
+    pivot_offset=0.3778 * 6.75 * FOOT,
+)
 
 
 @dataclass(frozen=True)
@@ -51,6 +71,7 @@ class RigidPropeller:
     I_x (kg m²), ``radius`` R and ``pivot_offset`` a (m, hub ahead of the pivot),
     ``stiffness`` (k_θ, k_ψ) (N m/rad), ``damping`` (c_θ, c_ψ) (N m s/rad), ``aero`` a
     derivative table or a blade geometry (derivatives at each V, Ω), ``density`` (kg/m³)."""
+
     pitch_inertia: float
     polar_inertia: float
     radius: float
@@ -69,7 +90,7 @@ class RigidPropeller:
         """Non-rotating, wind-off pitch and yaw frequencies sqrt(k/I_y) (rad/s)."""
         return np.sqrt(np.asarray(self.stiffness, dtype=float) / self.pitch_inertia)
 
-    def with_damping_ratio(self, ratio: float) -> "RigidPropeller":
+    def with_damping_ratio(self, ratio: float) -> RigidPropeller:
         """Viscous dampers c = 2 ζ sqrt(k I_y) in both axes."""
         c = tuple(2.0 * ratio * math.sqrt(k * self.pitch_inertia) for k in self.stiffness)
         return replace(self, damping=c)
@@ -82,16 +103,19 @@ class RigidPropeller:
         K = np.diag(np.asarray(self.stiffness, dtype=float))
         if self.aero is None:
             return M, C, K
-        if isinstance(self.aero, BladeGeometry):      # strip loads: exact plunge columns too
+        if isinstance(self.aero, BladeGeometry):  # strip loads: exact plunge columns too
             loads = self.aero.loads(self.density, velocity, speed)
         else:
             loads = table_loads(self.aero, self.radius, self.density, velocity)
         a = self.pivot_offset
-        hub_velocity = a * S                      # (ẏ, ż) = a (ψ', −θ') = a S (θ', ψ')
-        arm = -a * S                              # pivot moments: M_d − a S F_d
+        hub_velocity = a * S  # (ẏ, ż) = a (ψ', −θ') = a S (θ', ψ')
+        arm = -a * S  # pivot moments: M_d − a S F_d
         K_aero = loads.moment_angle + arm @ loads.force_angle
-        C_aero = (loads.moment_rate + loads.moment_velocity @ hub_velocity
-                  + arm @ (loads.force_rate + loads.force_velocity @ hub_velocity))
+        C_aero = (
+            loads.moment_rate
+            + loads.moment_velocity @ hub_velocity
+            + arm @ (loads.force_rate + loads.force_velocity @ hub_velocity)
+        )
         return M, C - C_aero, K - K_aero
 
     def poles(self, velocity: float, speed: float) -> modal.Poles:
@@ -112,8 +136,11 @@ def critical_mode(poles: modal.Poles, pitch: int = 0, yaw: int = 1, sense: float
     return float(poles.values.real[i]), float(poles.values.imag[i]), whirl
 
 
-WHIRL_NAMES = {modal.FORWARD: "forward", modal.BACKWARD: "backward",
-               modal.UNDETERMINED: "undetermined"}
+WHIRL_NAMES = {
+    modal.FORWARD: "forward",
+    modal.BACKWARD: "backward",
+    modal.UNDETERMINED: "undetermined",
+}
 
 
 @dataclass(frozen=True)
@@ -121,23 +148,33 @@ class WhirlOnset:
     """Where the growth rate of the rigid propeller's critical mode crosses zero: airspeed
     ``velocity`` (m/s), ``rotor_speed`` (rad/s; JSON key ``speed``), ``frequency`` (rad/s)
     and ``whirl`` direction (:func:`fem.modal.whirl_sense`: +1 forward, −1 backward, 0 none)."""
+
     velocity: float
     rotor_speed: float
     frequency: float
     whirl: int
 
     def to_dict(self) -> dict:
-        return dict(velocity=self.velocity, speed=self.rotor_speed, frequency=self.frequency,
-                    whirl=WHIRL_NAMES[int(self.whirl)])
+        return dict(
+            velocity=self.velocity,
+            speed=self.rotor_speed,
+            frequency=self.frequency,
+            whirl=WHIRL_NAMES[int(self.whirl)],
+        )
 
 
-def flutter_speed(propeller: RigidPropeller, advance_ratio: float, velocity_max: float,
-                  points: int = 60, xtol: float = 1e-6) -> WhirlOnset | None:
+def flutter_speed(
+    propeller: RigidPropeller,
+    advance_ratio: float,
+    velocity_max: float,
+    points: int = 60,
+    xtol: float = 1e-6,
+) -> WhirlOnset | None:
     """Lowest airspeed in (0, velocity_max] where the windmilling propeller (Ω = V/(J R),
     ``advance_ratio`` J = V/(ΩR)) goes unstable: scan ``points`` airspeeds, then brentq to
     ``xtol`` m/s. ``None`` when stable over the range."""
-    speed_of = lambda v: v / (advance_ratio * propeller.radius)    # noqa: E731
-    growth = lambda v: propeller.poles(v, speed_of(v)).max_growth   # noqa: E731
+    speed_of = lambda v: v / (advance_ratio * propeller.radius)  # noqa: E731
+    growth = lambda v: propeller.poles(v, speed_of(v)).max_growth  # noqa: E731
     grid = np.linspace(velocity_max / points, velocity_max, points)
     values = [growth(v) for v in grid]
     for (v0, g0), (v1, g1) in zip(zip(grid, values), zip(grid[1:], values[1:])):
@@ -150,8 +187,13 @@ def flutter_speed(propeller: RigidPropeller, advance_ratio: float, velocity_max:
     return None
 
 
-def required_damping(propeller: RigidPropeller, velocity: float, speed: float,
-                     ratio_max: float = 1.0, xtol: float = 1e-8) -> float:
+def required_damping(
+    propeller: RigidPropeller,
+    velocity: float,
+    speed: float,
+    ratio_max: float = 1.0,
+    xtol: float = 1e-8,
+) -> float:
     """Smallest damping ratio ζ (c = 2ζ sqrt(k I_y), both axes) that keeps the propeller
     stable at (``velocity``, ``speed``); 0 if it is stable undamped."""
     growth = lambda z: propeller.with_damping_ratio(z).poles(velocity, speed).max_growth  # noqa: E731
@@ -168,6 +210,7 @@ class StabilityMap:
     """Growth rate (1/s) of the least stable mode on a grid ``[speed, velocity]``, its
     frequency (rad/s) and whirl direction (+1 forward, −1 backward, 0 unknown);
     ``radius`` (m) for the advance ratio V/(ΩR)."""
+
     velocities: np.ndarray
     speeds: np.ndarray
     growth: np.ndarray
@@ -197,50 +240,69 @@ class StabilityMap:
         return out
 
     def to_dict(self) -> dict:
-        return dict(velocities=self.velocities.tolist(), speeds=self.speeds.tolist(),
-                    growth=self.growth.tolist(), frequency=self.frequency.tolist(),
-                    whirl=self.whirl.tolist(), radius=self.radius, method=self.method,
-                    tolerance=self.tolerance,
-                    flutter_velocity=[None if np.isnan(v) else float(v)
-                                      for v in self.flutter_velocity()])
+        return dict(
+            velocities=self.velocities.tolist(),
+            speeds=self.speeds.tolist(),
+            growth=self.growth.tolist(),
+            frequency=self.frequency.tolist(),
+            whirl=self.whirl.tolist(),
+            radius=self.radius,
+            method=self.method,
+            tolerance=self.tolerance,
+            flutter_velocity=[None if np.isnan(v) else float(v) for v in self.flutter_velocity()],
+        )
 
 
-def stability_map(critical, velocities, speeds, radius: float, method: str = "lti",
-                  tolerance: float = 0.0) -> StabilityMap:
+def stability_map(
+    critical, velocities, speeds, radius: float, method: str = "lti", tolerance: float = 0.0
+) -> StabilityMap:
     """Evaluate ``critical(velocity, speed) → (growth, frequency, whirl)`` on the grid."""
     velocities, speeds = np.asarray(velocities, float), np.asarray(speeds, float)
     growth, frequency, whirl = (np.zeros((len(speeds), len(velocities))) for _ in range(3))
     for i, speed in enumerate(speeds):
         for j, velocity in enumerate(velocities):
             growth[i, j], frequency[i, j], whirl[i, j] = critical(velocity, speed)
-    return StabilityMap(velocities, speeds, growth, frequency, whirl.astype(int), radius, method,
-                        tolerance)
+    return StabilityMap(
+        velocities, speeds, growth, frequency, whirl.astype(int), radius, method, tolerance
+    )
 
 
 def rigid_map(propeller: RigidPropeller, velocities, speeds) -> StabilityMap:
     """:func:`stability_map` of the equations-level model."""
-    return stability_map(lambda v, s: critical_mode(propeller.poles(v, s)), velocities, speeds,
-                         propeller.radius)
+    return stability_map(
+        lambda v, s: critical_mode(propeller.poles(v, s)), velocities, speeds, propeller.radius
+    )
 
 
-def plot_stability_map(result: StabilityMap, path, title: str = "", advance_ratios=(),
-                       points=()):
+def plot_stability_map(result: StabilityMap, path, title: str = "", advance_ratios=(), points=()):
     """Growth-rate contours over airspeed × rotor speed, unstable region shaded, the
     boundary drawn, lines of constant advance ratio V/(ΩR) for ``advance_ratios`` and
     refined boundary ``points`` (airspeed, rotor speed) as markers."""
     import matplotlib
+
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=(7.0, 5.0))
     ax = fig.add_subplot(1, 1, 1)
-    if len(result.speeds) < 2:            # one rotor speed: growth against airspeed
+    if len(result.speeds) < 2:  # one rotor speed: growth against airspeed
         row = result.growth[0]
         ax.plot(result.velocities, row, "o-", label=f"Ω = {result.speeds[0]:g} rad/s")
         ax.axhline(0.0, color="0.4", lw=0.8)
-        ax.fill_between(result.velocities, 0, row, where=row > result.tolerance, color="tab:red", alpha=0.2,
-                        label="unstable")
-        ax.set(xlabel="airspeed V (m/s)", ylabel="growth rate of the least stable mode (1/s)",
-               title=title or f"whirl stability ({result.method})")
+        ax.fill_between(
+            result.velocities,
+            0,
+            row,
+            where=row > result.tolerance,
+            color="tab:red",
+            alpha=0.2,
+            label="unstable",
+        )
+        ax.set(
+            xlabel="airspeed V (m/s)",
+            ylabel="growth rate of the least stable mode (1/s)",
+            title=title or f"whirl stability ({result.method})",
+        )
         ax.legend(fontsize=8)
         fig.tight_layout()
         fig.savefig(path, dpi=120)
@@ -251,13 +313,18 @@ def plot_stability_map(result: StabilityMap, path, title: str = "", advance_rati
     filled = ax.contourf(V, W, result.growth, levels=levels, cmap="coolwarm")
     fig.colorbar(filled, ax=ax, label="growth rate of the least stable mode (1/s)")
     if np.any(result.growth > result.tolerance):
-        ax.contourf(V, W, result.growth, levels=[result.tolerance, np.inf], colors="none",
-                    hatches=["//"])
+        ax.contourf(
+            V, W, result.growth, levels=[result.tolerance, np.inf], colors="none", hatches=["//"]
+        )
         ax.contour(V, W, result.growth, levels=[result.tolerance], colors="k", linewidths=1.5)
     for J in advance_ratios:
         ax.plot(result.velocities, result.velocities / (J * result.radius), "k--", lw=0.8)
-        ax.annotate(f"V/ΩR = {J:.2f}", (result.velocities[-1], result.velocities[-1] / (J * result.radius)),
-                    fontsize=7, ha="right")
+        ax.annotate(
+            f"V/ΩR = {J:.2f}",
+            (result.velocities[-1], result.velocities[-1] / (J * result.radius)),
+            fontsize=7,
+            ha="right",
+        )
     ax.plot([], [], color="k", lw=1.5, label="stability boundary (hatched: unstable)")
     if len(points):
         pts = np.asarray(points, dtype=float)
@@ -290,33 +357,55 @@ def rigid_propeller_data(propeller: RigidPropeller, blades: int = 4, speed: floa
     if not isinstance(propeller.aero, PropellerDerivatives):
         raise ValueError("the FE twin needs a derivative table")
     R, a, N = propeller.radius, propeller.pivot_offset, blades
-    m = propeller.polar_inertia / (N * R ** 2)
-    rest = propeller.pitch_inertia - N * m * a ** 2 - propeller.polar_inertia / 2.0
+    m = propeller.polar_inertia / (N * R**2)
+    rest = propeller.pitch_inertia - N * m * a**2 - propeller.polar_inertia / 2.0
     if rest < 0.0:
         raise ValueError("pitch inertia smaller than the rotor's own about the pivot")
-    table = {k: v for k, v in propeller.aero.to_dict().items()
-             if k in ("C_mq", "C_zr", "C_zpsi", "C_ztheta", "C_mpsi")}
+    table = {
+        k: v
+        for k, v in propeller.aero.to_dict().items()
+        if k in ("C_mq", "C_zr", "C_zpsi", "C_ztheta", "C_mpsi")
+    }
     if any(propeller.aero.to_dict()[k] for k in ("C_zq", "C_mtheta", "C_mr")):
-        raise ValueError("the model's derivative table holds C_mq, C_zr, C_zpsi, C_ztheta, C_mpsi only")
+        raise ValueError(
+            "the model's derivative table holds C_mq, C_zr, C_zpsi, C_ztheta, C_mpsi only"
+        )
     return {
         "model": {"name": "rigid-propeller", "description": "Reed's rigid propeller on a pivot"},
         "nodes": {"pivot": [0.0, 0.0, 0.0], "hub": [a, 0.0, 0.0]},
         "supports": [{"node": "pivot", "fix": ["x", "y", "z", "rx"]}],
-        "springs": [{"node": "pivot", "k": [0, 0, 0, 0, *map(float, propeller.stiffness)],
-                     "c": [0, 0, 0, 0, *map(float, propeller.damping)]}],
+        "springs": [
+            {
+                "node": "pivot",
+                "k": [0, 0, 0, 0, *map(float, propeller.stiffness)],
+                "c": [0, 0, 0, 0, *map(float, propeller.damping)],
+            }
+        ],
         "masses": [{"node": "pivot", "m": 0.0, "inertia": [0.0, rest, rest]}],
         "rigid": [{"from": "pivot", "to": "hub"}],
-        "rotors": [{"name": "propeller", "hub": "hub", "axis": [1.0, 0.0, 0.0], "blades": N,
-                    "coupling": "full", "speed": float(speed),
-                    "nodes": {"root": [0.0, 0.0, 0.0], "mass": [0.0, 0.0, R]},
-                    "rigid": [{"from": "root", "to": "mass"}],
-                    "masses": [{"node": "mass", "m": m}],
-                    "roots": [{"node": "root"}]}],
-        "aero": {"density": propeller.density, "flow": [-1.0, 0.0, 0.0],
-                 "propellers": [{"rotor": "propeller", "derivatives": table}]},
+        "rotors": [
+            {
+                "name": "propeller",
+                "hub": "hub",
+                "axis": [1.0, 0.0, 0.0],
+                "blades": N,
+                "coupling": "full",
+                "speed": float(speed),
+                "nodes": {"root": [0.0, 0.0, 0.0], "mass": [0.0, 0.0, R]},
+                "rigid": [{"from": "root", "to": "mass"}],
+                "masses": [{"node": "mass", "m": m}],
+                "roots": [{"node": "root"}],
+            }
+        ],
+        "aero": {
+            "density": propeller.density,
+            "flow": [-1.0, 0.0, 0.0],
+            "propellers": [{"rotor": "propeller", "derivatives": table}],
+        },
     }
 
 
 def rigid_propeller_model(propeller: RigidPropeller, blades: int = 4, speed: float = 0.0):
     from whirlmb.model import parse_model
+
     return parse_model(rigid_propeller_data(propeller, blades, speed), "rigid-propeller")

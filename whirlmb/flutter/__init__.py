@@ -26,17 +26,24 @@ import numpy as np
 
 from whirlmb.errors import ModelError
 from whirlmb.flutter import k, periodic, pk, rotor
-from whirlmb.flutter.results import (DEFAULT_MODES, FlutterPoint, FlutterResult,
-                                     modal_aeroelastic)
+from whirlmb.flutter.results import DEFAULT_MODES, FlutterPoint, FlutterResult, modal_aeroelastic
 
 __all__ = ["METHODS", "run_flutter", "FlutterResult", "FlutterPoint", "DEFAULT_MODES"]
 
 METHODS = ("pk", "k", "floquet")
 
 
-def run_flutter(model, velocities, speed: float | None = None, method: str | None = None,
-                modes: int = DEFAULT_MODES, refine: bool = True, progress=None,
-                integrator: str | None = None, **options) -> FlutterResult:
+def run_flutter(
+    model,
+    velocities,
+    speed: float | None = None,
+    method: str | None = None,
+    modes: int = DEFAULT_MODES,
+    refine: bool = True,
+    progress=None,
+    integrator: str | None = None,
+    **options,
+) -> FlutterResult:
     """Flutter sweep over ``velocities`` (m/s).
 
     Without rotors: ``method`` "pk" (default) or "k" on ``modes`` structural modes;
@@ -53,20 +60,24 @@ def run_flutter(model, velocities, speed: float | None = None, method: str | Non
       is the linearly interpolated zero crossing of the largest growth rate.
     """
     if model.aero is None:
-        raise ModelError(model.path, "aero", "the model has no [aero] table: flutter needs "
-                                             "density, flow and strips")
+        raise ModelError(
+            model.path,
+            "aero",
+            "the model has no [aero] table: flutter needs density, flow and strips",
+        )
     if method is not None and method not in METHODS:
-        raise ModelError(model.path, "", f"unknown flutter method '{method}' "
-                                         f"({', '.join(METHODS)})")
+        raise ModelError(
+            model.path, "", f"unknown flutter method '{method}' ({', '.join(METHODS)})"
+        )
     velocities = np.asarray(velocities, dtype=float)
     progress = progress or (lambda iterable: iterable)
     if model.rotors:
-        return _rotor_flutter(model, velocities, speed, method, modes, refine, progress,
-                              integrator, options)
+        return _rotor_flutter(
+            model, velocities, speed, method, modes, refine, progress, integrator, options
+        )
     method = method or "pk"
     if method == "floquet":
-        raise ModelError(model.path, "", "method 'floquet' is for models with rotors "
-                                         "(use pk or k)")
+        raise ModelError(model.path, "", "method 'floquet' is for models with rotors (use pk or k)")
     ae = modal_aeroelastic(model, modes)
     if method == "pk":
         roots = pk.pk_sweep(ae, velocities)
@@ -76,28 +87,42 @@ def run_flutter(model, velocities, speed: float | None = None, method: str | Non
         ks, omega, g, velocity = k.k_sweep(ae, velocities)
         points = k.k_points(velocities, omega, g, velocity)
         flutter_speed, frequency = k.k_crossing(ae, ks, omega, g)
-        if flutter_speed is not None and not (velocities.min() <= flutter_speed <= velocities.max()):
+        if flutter_speed is not None and not (
+            velocities.min() <= flutter_speed <= velocities.max()
+        ):
             flutter_speed = frequency = None
-    return FlutterResult(model.name, method, points, flutter_speed, frequency, speed,
-                         ae.mass.shape[0], tracked=(method == "pk"))
+    return FlutterResult(
+        model.name,
+        method,
+        points,
+        flutter_speed,
+        frequency,
+        speed,
+        ae.mass.shape[0],
+        tracked=(method == "pk"),
+    )
 
 
-def _rotor_flutter(model, velocities, speed, method, modes, refine, progress, integrator,
-                   options) -> FlutterResult:
+def _rotor_flutter(
+    model, velocities, speed, method, modes, refine, progress, integrator, options
+) -> FlutterResult:
     """:func:`run_flutter` of a model with rotors: p-k on the Coleman system or the periodic
     path. The periodic system at ``speed`` is built once, for the choice and the p-k."""
     speed = float(model.rotors[0].speed if speed is None else speed)
     if method == "k":
-        raise ModelError(model.path, "", "method 'k' is not available with rotors "
-                                         "(pk on the Coleman system, or floquet)")
+        raise ModelError(
+            model.path,
+            "",
+            "method 'k' is not available with rotors (pk on the Coleman system, or floquet)",
+        )
     structure = None
     if method is None:
         structure = rotor.periodic_at(model, speed)
         method = "pk" if rotor.pk_applies(structure) else "floquet"
     if method == "pk":
         return rotor.run_rotor_pk(model, velocities, speed, modes, refine, periodic=structure)
-    points, used = periodic.periodic_points(model, velocities, speed, progress, integrator,
-                                            options)
+    points, used = periodic.periodic_points(model, velocities, speed, progress, integrator, options)
     flutter_speed, frequency = periodic.linear_crossing(points)
-    return FlutterResult(model.name, used, points, flutter_speed, frequency, speed,
-                         aerodynamics="quasi-steady")
+    return FlutterResult(
+        model.name, used, points, flutter_speed, frequency, speed, aerodynamics="quasi-steady"
+    )

@@ -17,7 +17,7 @@ from scipy.optimize import brentq
 from fem import modal
 from whirlmb.flutter.results import FlutterPoint, ModalAeroelastic
 
-K_POINTS = 400               # reduced frequencies of the k-method sweep
+K_POINTS = 400  # reduced frequencies of the k-method sweep
 
 
 def k_roots(ae: ModalAeroelastic, reduced_frequency: float):
@@ -27,8 +27,8 @@ def k_roots(ae: ModalAeroelastic, reduced_frequency: float):
     # Â = −M_a + i (b/k) C_a(V=1) + (b/k)² K_a(V=1), C(k) the same for every ω.
     Ma, Ca, Ka = ae.aero(1.0, reduced_frequency / b)
     A_hat = -Ma + 1j * (b / reduced_frequency) * Ca + (b / reduced_frequency) ** 2 * Ka
-    values, shapes = la.eig(ae.mass - A_hat, ae.stiffness)      # λ = (1 + ig)/ω²
-    with np.errstate(invalid="ignore", divide="ignore"):      # Re λ <= 0: no real ω (NaN)
+    values, shapes = la.eig(ae.mass - A_hat, ae.stiffness)  # λ = (1 + ig)/ω²
+    with np.errstate(invalid="ignore", divide="ignore"):  # Re λ <= 0: no real ω (NaN)
         omega = 1.0 / np.sqrt(np.where(values.real > 0, values.real, np.nan))
     g = values.imag / values.real
     return omega, g, omega * b / reduced_frequency, shapes
@@ -63,8 +63,9 @@ def k_crossing(ae: ModalAeroelastic, ks, omega, g):
     for j in range(g.shape[1]):
         for i in range(len(ks) - 1):
             if g[i, j] <= modal.UNSTABLE_TOLERANCE < g[i + 1, j]:
-                k = brentq(lambda kk: _k_branch_g(ae, kk, omega[i, j]), ks[i + 1], ks[i],
-                           xtol=1e-12)
+                k = brentq(
+                    lambda kk, w0=omega[i, j]: _k_branch_g(ae, kk, w0), ks[i + 1], ks[i], xtol=1e-12
+                )
                 w, _, v = _k_branch(ae, k, omega[i, j])
                 if best is None or v < best[0]:
                     best = (float(v), float(w))

@@ -20,7 +20,7 @@ from whirlmb.errors import ModelError
 from whirlmb.flutter.results import FlutterPoint
 from whirlmb.stability.floquet import floquet
 
-PERIODIC_INTEGRATOR = "magnus"   # Floquet with rotors: exponential integrator, copes with
+PERIODIC_INTEGRATOR = "magnus"  # Floquet with rotors: exponential integrator, copes with
 #                                  the stiff axial and chordwise modes of a wing
 
 

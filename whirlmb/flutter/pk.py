@@ -18,9 +18,9 @@ from scipy.optimize import brentq
 from fem import modal
 from whirlmb.flutter.results import ModalAeroelastic
 
-PK_TOLERANCE = 1e-8          # relative change of ω that ends the p-k iteration
+PK_TOLERANCE = 1e-8  # relative change of ω that ends the p-k iteration
 PK_ITERATIONS = 200
-MAC_TIE = 0.02               # MAC this close to the best: choose by the root's distance
+MAC_TIE = 0.02  # MAC this close to the best: choose by the root's distance
 
 
 def _pk_system(ae: ModalAeroelastic, velocity: float, frequency: float):
@@ -82,8 +82,9 @@ def pk_track(ae: ModalAeroelastic, velocities, ae_at=None):
     for i, velocity in enumerate(velocities):
         system_at = ae_at(float(velocity))
         for j in range(len(references)):
-            p, shape = _pk_mode(system_at, float(velocity), frequencies[j], references[j],
-                                previous[j])
+            p, shape = _pk_mode(
+                system_at, float(velocity), frequencies[j], references[j], previous[j]
+            )
             roots[i, j], shapes[i, :, j] = p, shape
             frequencies[j], references[j], previous[j] = abs(p.imag), shape, p
     return roots, shapes
@@ -95,8 +96,9 @@ def _branch_shape(ae_at, velocity, root):
     return shapes[:, int(np.argmin(np.abs(values - root)))]
 
 
-def first_crossing(ae_at, velocities, roots, refine: bool,
-                   tolerance: float = modal.UNSTABLE_TOLERANCE):
+def first_crossing(
+    ae_at, velocities, roots, refine: bool, tolerance: float = modal.UNSTABLE_TOLERANCE
+):
     """(speed, frequency) of the lowest zero up-crossing of any branch's growth, a growth
     below ``tolerance`` × max(|p|, 1) counting as neutral (:func:`fem.modal.growth_threshold`
     of each root; default the library's round-off band); ``ae_at(velocity)`` the p-k system
@@ -110,8 +112,9 @@ def first_crossing(ae_at, velocities, roots, refine: bool,
                 v0, v1 = velocities[i], velocities[i + 1]
                 t = -growth[i, j] / (growth[i + 1, j] - growth[i, j])
                 speed = v0 + t * (v1 - v0)
-                frequency = abs(roots[i, j].imag) + t * (abs(roots[i + 1, j].imag)
-                                                         - abs(roots[i, j].imag))
+                frequency = abs(roots[i, j].imag) + t * (
+                    abs(roots[i + 1, j].imag) - abs(roots[i, j].imag)
+                )
                 if refine:
                     speed, frequency = _refined(ae_at, v0, v1, roots[i, j], (speed, frequency))
                 if best is None or speed < best[0]:
@@ -125,8 +128,9 @@ def _refined(ae_at, v0, v1, root, linear):
     does not change sign there when followed from v0 (a mode jump)."""
     reference = _branch_shape(ae_at, v0, root)
 
-    def growth(v):                      # the branch through ``root``, started at v0
+    def growth(v):  # the branch through ``root``, started at v0
         return _pk_mode(ae_at(v), v, abs(root.imag), reference)[0].real
+
     try:
         speed = brentq(growth, v0, v1, xtol=1e-6)
     except ValueError:

@@ -20,7 +20,7 @@ from fem.assembly import StructureError
 from whirlmb.aero.strips import StripParts, strip_parts
 from whirlmb.errors import ModelError
 
-DEFAULT_MODES = 10           # structural modes kept in the p-k / k bases
+DEFAULT_MODES = 10  # structural modes kept in the p-k / k bases
 PERIODIC_TOLERANCE = 1e-6
 """Neutral band of flutter exponents: a growth below this × ``max(max |γ|, 1)`` is neutral.
 Wider than :data:`fem.modal.UNSTABLE_TOLERANCE` because these exponents carry more than the
@@ -33,14 +33,17 @@ the Coleman p-k path the round-off of the still-air eigenvectors of the stiff co
 class FlutterPoint(modal.ExponentSummary):
     """Exponents (1/s, rad/s) of the aeroelastic system at airspeed ``velocity`` (m/s).
     ``unstable``: the largest growth above the neutral band :data:`PERIODIC_TOLERANCE`."""
+
     velocity: float
     exponents: np.ndarray
     unstable_tolerance = PERIODIC_TOLERANCE
 
     def to_dict(self) -> dict:
-        return {"velocity": float(self.velocity),
-                "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
-                "max_growth": self.max_growth}
+        return {
+            "velocity": float(self.velocity),
+            "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
+            "max_growth": self.max_growth,
+        }
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,7 @@ class FlutterResult:
     speed ``rotor_speed`` (rad/s; None without rotors; JSON key ``speed``).
     ``tracked``: the exponents of every point are in the same branch order (p-k: one per
     structural mode, in the order of the modes at rest)."""
+
     model: str
     method: str
     points: tuple[FlutterPoint, ...]
@@ -58,8 +62,8 @@ class FlutterResult:
     rotor_speed: float | None = None
     modes: int | None = None
     tracked: bool = False
-    transform: str | None = None        # rotors, p-k: "coleman" (multi-blade) or "none" (LTI)
-    aerodynamics: str = "theodorsen"    # or "quasi-steady" (C(k) = 1: the Floquet path)
+    transform: str | None = None  # rotors, p-k: "coleman" (multi-blade) or "none" (LTI)
+    aerodynamics: str = "theodorsen"  # or "quasi-steady" (C(k) = 1: the Floquet path)
 
     @property
     def velocities(self) -> np.ndarray:
@@ -72,16 +76,23 @@ class FlutterResult:
     def plot(self, path=None, **options):
         """Growth rate and frequency against airspeed (:func:`whirlmb.plots.flutter_plot`)."""
         from whirlmb.plots import flutter_plot
+
         return flutter_plot(self, path, **options)
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "command": "flutter", "method": self.method,
-                "speed": self.rotor_speed, "modes": self.modes,
-                "transform": self.transform, "aerodynamics": self.aerodynamics,
-                "velocities": [float(v) for v in self.velocities],
-                "flutter_speed": self.flutter_speed,
-                "flutter_frequency": self.flutter_frequency,
-                "points": [p.to_dict() for p in self.points]}
+        return {
+            "model": self.model,
+            "command": "flutter",
+            "method": self.method,
+            "speed": self.rotor_speed,
+            "modes": self.modes,
+            "transform": self.transform,
+            "aerodynamics": self.aerodynamics,
+            "velocities": [float(v) for v in self.velocities],
+            "flutter_speed": self.flutter_speed,
+            "flutter_frequency": self.flutter_frequency,
+            "points": [p.to_dict() for p in self.points],
+        }
 
 
 # --- the structure in modal coordinates ----------------------------------------------------
@@ -89,14 +100,15 @@ class FlutterResult:
 class ModalAeroelastic:
     """Reduced stationary structure on its first undamped modes (modal mass 1, stiffness
     diag ω²), with the strip parts projected on the same basis."""
+
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
     strips: StripParts
-    frequencies: np.ndarray | None = None   # start of the p-k branches: still-air roots
-    references: np.ndarray | None = None    # (1/s, rad/s) and their shapes (columns);
+    frequencies: np.ndarray | None = None  # start of the p-k branches: still-air roots
+    references: np.ndarray | None = None  # (1/s, rad/s) and their shapes (columns);
     #                                         None: the modal diagonal (undamped modes)
-    quasi_steady: bool = False              # C(k) = 1 instead of Theodorsen's function
+    quasi_steady: bool = False  # C(k) = 1 instead of Theodorsen's function
 
     @property
     def reference_semichord(self) -> float:
@@ -105,8 +117,11 @@ class ModalAeroelastic:
     def start(self):
         """(frequencies (rad/s), reference shapes, roots or None) of the branches at V = 0."""
         if self.frequencies is not None:
-            return (np.abs(np.asarray(self.frequencies).imag), list(np.asarray(self.references).T),
-                    list(np.asarray(self.frequencies, dtype=complex)))
+            return (
+                np.abs(np.asarray(self.frequencies).imag),
+                list(np.asarray(self.references).T),
+                list(np.asarray(self.frequencies, dtype=complex)),
+            )
         frequencies = np.sqrt(np.clip(np.diag(self.stiffness) / np.diag(self.mass), 0.0, None))
         return frequencies, list(np.eye(self.mass.shape[0]).T), [None] * len(frequencies)
 
@@ -129,5 +144,9 @@ def modal_aeroelastic(model, count: int = DEFAULT_MODES) -> ModalAeroelastic:
         raise ModelError(model.path, exc.key, exc.reason) from None
     M, C, K = stationary.mass, stationary.damping, stationary.stiffness
     shapes = modal.undamped_modes(M, K, min(count, M.shape[0])).shapes
-    return ModalAeroelastic(shapes.T @ M @ shapes, shapes.T @ C @ shapes, shapes.T @ K @ shapes,
-                            strip_parts(model).projected(stationary.transform @ shapes))
+    return ModalAeroelastic(
+        shapes.T @ M @ shapes,
+        shapes.T @ C @ shapes,
+        shapes.T @ K @ shapes,
+        strip_parts(model).projected(stationary.transform @ shapes),
+    )

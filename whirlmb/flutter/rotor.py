@@ -33,11 +33,16 @@ from whirlmb.aero.propeller import propeller_matrices
 from whirlmb.aero.strips import StripParts, strip_parts
 from whirlmb.errors import ModelError
 from whirlmb.flutter.pk import first_crossing, pk_track
-from whirlmb.flutter.results import (DEFAULT_MODES, PERIODIC_TOLERANCE, FlutterPoint,
-                                     FlutterResult, ModalAeroelastic)
+from whirlmb.flutter.results import (
+    DEFAULT_MODES,
+    PERIODIC_TOLERANCE,
+    FlutterPoint,
+    FlutterResult,
+    ModalAeroelastic,
+)
 from whirlmb.stability.coleman import TransformedResult, coleman
 
-RANK_TOLERANCE = 1e-10       # singular values of [Re X, Im X] below this × the largest: dropped
+RANK_TOLERANCE = 1e-10  # singular values of [Re X, Im X] below this × the largest: dropped
 
 
 @dataclass(frozen=True)
@@ -49,6 +54,7 @@ class RotorAeroelastic:
     terms at V = 0 included; ``stationary``: unreduced stationary DOFs ← basis coordinates
     (``S U``); ``transform``: "coleman", or "none" when the periodic system is already
     time-invariant (Ω = 0, no blade DOFs)."""
+
     model: object
     rotor_speed: float
     base: ModalAeroelastic
@@ -59,8 +65,11 @@ class RotorAeroelastic:
     def at(self, velocity: float) -> ModalAeroelastic:
         """The p-k system at airspeed ``velocity`` (m/s): the propeller terms at V."""
         C, K = propeller_terms(self.model, velocity, self.rotor_speed, self.stationary)
-        return replace(self.base, damping=self.base.damping + C - self.propeller_rest[0],
-                       stiffness=self.base.stiffness + K - self.propeller_rest[1])
+        return replace(
+            self.base,
+            damping=self.base.damping + C - self.propeller_rest[0],
+            stiffness=self.base.stiffness + K - self.propeller_rest[1],
+        )
 
 
 def propeller_terms(model, velocity, speed, basis):
@@ -95,8 +104,9 @@ def pk_applies(periodic: PeriodicSystem) -> bool:
     """True when the p-k path is exact for the periodic system ``periodic``
     (:func:`periodic_at`): it is time-invariant, or it has N >= 3 identical blades (Coleman
     exact)."""
-    return periodic.is_time_invariant(1e-12) or (periodic.permutation is not None
-                                                 and periodic.blades >= 3)
+    return periodic.is_time_invariant(1e-12) or (
+        periodic.permutation is not None and periodic.blades >= 3
+    )
 
 
 def stationary_basis(model, ps) -> np.ndarray:
@@ -126,6 +136,7 @@ class TransformedSystem:
     (:func:`stationary_basis`; the Coleman basis leaves stationary coordinates as they
     are); ``periodic`` — the periodic system transformed; ``coleman`` — the transform's
     result (exponents, periodicity), None for "none"."""
+
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
@@ -140,8 +151,9 @@ class TransformedSystem:
         return self.mass, self.damping, self.stiffness
 
 
-def transformed_system(model, speed: float, periodic: PeriodicSystem | None = None
-                       ) -> TransformedSystem:
+def transformed_system(
+    model, speed: float, periodic: PeriodicSystem | None = None
+) -> TransformedSystem:
     """:class:`TransformedSystem` of the rotor–wing system at rotor speed ``speed`` (rad/s)
     in multi-blade coordinates; ``periodic`` the system :func:`periodic_at` built for it
     (built here when None). ModelError when Coleman is not exact for the model."""
@@ -150,16 +162,25 @@ def transformed_system(model, speed: float, periodic: PeriodicSystem | None = No
     if ps.is_time_invariant(1e-12):
         return TransformedSystem(*ps.averaged(), S, "none", ps)
     if ps.permutation is None or ps.blades < 3:
-        raise ModelError(model.path, "rotors", "p-k with rotors needs N >= 3 identical blades "
-                                               "(exact multi-blade coordinates); use "
-                                               "method 'floquet' (quasi-steady)")
+        raise ModelError(
+            model.path,
+            "rotors",
+            "p-k with rotors needs N >= 3 identical blades "
+            "(exact multi-blade coordinates); use "
+            "method 'floquet' (quasi-steady)",
+        )
     transformed = coleman(ps)
     if not transformed.exact:
-        raise ModelError(model.path, "rotors", "the multi-blade transform leaves the system "
-                         f"periodic (residual {transformed.periodicity:.2g}); use method "
-                         "'floquet' (quasi-steady)")
-    return TransformedSystem(transformed.mass, transformed.damping, transformed.stiffness, S,
-                             "coleman", ps, transformed)
+        raise ModelError(
+            model.path,
+            "rotors",
+            "the multi-blade transform leaves the system "
+            f"periodic (residual {transformed.periodicity:.2g}); use method "
+            "'floquet' (quasi-steady)",
+        )
+    return TransformedSystem(
+        transformed.mass, transformed.damping, transformed.stiffness, S, "coleman", ps, transformed
+    )
 
 
 def add_stationary(transformed, basis: np.ndarray, added) -> tuple[np.ndarray, ...]:
@@ -186,15 +207,23 @@ def complex_mode_basis(M, C, K, count: int, span: int | None = None):
     chosen = ordered[:count]
     if span == "full":
         return np.eye(M.shape[0]), poles.values[chosen], poles.shapes[:, chosen]
-    X = poles.shapes[:, ordered[:max(span or count, count)]]
+    X = poles.shapes[:, ordered[: max(span or count, count)]]
     U, singular, _ = la.svd(np.hstack([X.real, X.imag]), full_matrices=False)
-    return (U[:, singular > RANK_TOLERANCE * singular[0]], poles.values[chosen],
-            poles.shapes[:, chosen])
+    return (
+        U[:, singular > RANK_TOLERANCE * singular[0]],
+        poles.values[chosen],
+        poles.shapes[:, chosen],
+    )
 
 
-def rotor_aeroelastic(model, speed: float, modes: int = DEFAULT_MODES,
-                      quasi_steady: bool = False, span=None,
-                      periodic: PeriodicSystem | None = None) -> RotorAeroelastic:
+def rotor_aeroelastic(
+    model,
+    speed: float,
+    modes: int = DEFAULT_MODES,
+    quasi_steady: bool = False,
+    span=None,
+    periodic: PeriodicSystem | None = None,
+) -> RotorAeroelastic:
     """:class:`RotorAeroelastic` at rotor speed ``speed`` (rad/s): ``modes`` branches, on
     the basis of the lowest ``span`` still-air modes (default ``modes``; "full": every
     coordinate, no reduction — for checks); ``periodic``: see :func:`transformed_system`."""
@@ -204,12 +233,25 @@ def rotor_aeroelastic(model, speed: float, modes: int = DEFAULT_MODES,
     rest = propeller_terms(model, 0.0, speed, S)
     M0, C0, K0 = M + strips.mass, C + rest[0], K + rest[1]
     U, values, X = complex_mode_basis(M0, C0, K0, modes, span)
-    on = (lambda A: U.T @ A @ U)
-    base = ModalAeroelastic(on(M), on(C0), on(K0), strips.projected(U),   # + apparent mass
-                            values, U.T @ X, quasi_steady)
+    on = lambda A: U.T @ A @ U
+    base = ModalAeroelastic(
+        on(M),
+        on(C0),
+        on(K0),
+        strips.projected(U),  # + apparent mass
+        values,
+        U.T @ X,
+        quasi_steady,
+    )
     stationary = S @ U
-    return RotorAeroelastic(model, float(speed), base, stationary, transform,
-                            propeller_terms(model, 0.0, speed, stationary))
+    return RotorAeroelastic(
+        model,
+        float(speed),
+        base,
+        stationary,
+        transform,
+        propeller_terms(model, 0.0, speed, stationary),
+    )
 
 
 def coleman_poles(model, velocity: float, speed: float) -> np.ndarray:
@@ -228,6 +270,7 @@ def coleman_poles(model, velocity: float, speed: float) -> np.ndarray:
 class RotorSweep:
     """p-k branches over airspeed at one rotor speed: roots (V, branch), the stationary
     shapes of the roots (unreduced stationary DOFs, V, branch) and the crossing."""
+
     system: RotorAeroelastic
     velocities: np.ndarray
     roots: np.ndarray
@@ -236,9 +279,16 @@ class RotorSweep:
     flutter_frequency: float | None
 
 
-def rotor_sweep(model, velocities, speed: float, modes: int = DEFAULT_MODES,
-                refine: bool = True, quasi_steady: bool = False, span=None,
-                periodic: PeriodicSystem | None = None) -> RotorSweep:
+def rotor_sweep(
+    model,
+    velocities,
+    speed: float,
+    modes: int = DEFAULT_MODES,
+    refine: bool = True,
+    quasi_steady: bool = False,
+    span=None,
+    periodic: PeriodicSystem | None = None,
+) -> RotorSweep:
     """p-k over ``velocities`` (m/s) at rotor speed ``speed`` (rad/s), ``modes`` branches
     (see :func:`rotor_aeroelastic` for ``span`` and ``periodic``)."""
     rae = rotor_aeroelastic(model, speed, modes, quasi_steady, span, periodic)
@@ -251,15 +301,30 @@ def rotor_sweep(model, velocities, speed: float, modes: int = DEFAULT_MODES,
     return RotorSweep(rae, velocities, roots, stationary, *crossing)
 
 
-def run_rotor_pk(model, velocities, speed: float, modes: int = DEFAULT_MODES,
-                 refine: bool = True, periodic: PeriodicSystem | None = None) -> FlutterResult:
+def run_rotor_pk(
+    model,
+    velocities,
+    speed: float,
+    modes: int = DEFAULT_MODES,
+    refine: bool = True,
+    periodic: PeriodicSystem | None = None,
+) -> FlutterResult:
     """p-k with Theodorsen strips on the Coleman system (see the module docstring);
     ``periodic``: the periodic system at ``speed`` when the caller has built it."""
     sweep = rotor_sweep(model, velocities, speed, modes, refine, periodic=periodic)
     points = tuple(FlutterPoint(float(v), r) for v, r in zip(sweep.velocities, sweep.roots))
-    return FlutterResult(model.name, "pk", points, sweep.flutter_speed, sweep.flutter_frequency,
-                         float(speed), sweep.roots.shape[1], tracked=True,
-                         transform=sweep.system.transform, aerodynamics="theodorsen")
+    return FlutterResult(
+        model.name,
+        "pk",
+        points,
+        sweep.flutter_speed,
+        sweep.flutter_frequency,
+        float(speed),
+        sweep.roots.shape[1],
+        tracked=True,
+        transform=sweep.system.transform,
+        aerodynamics="theodorsen",
+    )
 
 
 # --- whirl direction -------------------------------------------------------------------------
@@ -271,13 +336,13 @@ def tilt_whirl(model, shapes, speed: float, roots=None, node: str | None = None)
     ``roots`` (e^{pt}, one per column): a real root has no orbit (0)."""
     rotor = model.rotors[0]
     first = DOFS_PER_NODE * list(model.nodes).index(rotor.hub if node is None else node)
-    tilt = np.asarray(shapes)[first + 3:first + 6]
+    tilt = np.asarray(shapes)[first + 3 : first + 6]
     spin = np.asarray(rotor.axis, dtype=float) * (1.0 if speed >= 0 else -1.0)
     return np.atleast_1d(modal.whirl_sense(tilt[None], spin, roots))
 
 
 def hub_whirl(model, shapes, speed: float, roots) -> list[str]:
-    """"FW"/"BW"/"" (:func:`fem.modal.whirl_label`) per column of ``shapes`` (unreduced
+    """ "FW"/"BW"/"" (:func:`fem.modal.whirl_label`) per column of ``shapes`` (unreduced
     stationary DOFs) of the roots ``roots`` (e^{pt}, Im p >= 0): the sense of the orbit of
     the first rotor's hub tilt relative to the spin (:func:`tilt_whirl`); "" when the hub
     does not tilt, tilts in a plane, or the root is real (no orbit: divergence)."""
@@ -291,6 +356,7 @@ class FlutterMap:
     ``frequency`` (rad/s), ``whirl`` of its hub tilt ("FW", "BW", ""), and per rotor speed
     the flutter boundary ``flutter_speed`` (m/s; NaN: none in the range) and its frequency
     (first zero crossing of a tracked branch, refined by brentq)."""
+
     model: str
     method: str
     velocities: np.ndarray
@@ -307,30 +373,47 @@ class FlutterMap:
         """Growth over V × Ω, unstable region shaded, boundary drawn
         (:func:`whirlmb.plots.flutter_map_plot`)."""
         from whirlmb.plots import flutter_map_plot
+
         return flutter_map_plot(self, path, **options)
 
     def to_dict(self) -> dict:
         def listed(a):
             return [None if not np.isfinite(x) else float(x) for x in a]
-        return {"model": self.model, "command": "flutter-map", "method": self.method,
-                "transform": self.transform, "aerodynamics": self.aerodynamics,
-                "velocities": listed(self.velocities), "speeds": listed(self.speeds),
-                "growth": [listed(row) for row in self.growth],
-                "frequency": [listed(row) for row in self.frequency],
-                "whirl": [list(row) for row in self.whirl],
-                "flutter_speed": listed(self.flutter_speed),
-                "flutter_frequency": listed(self.flutter_frequency)}
+
+        return {
+            "model": self.model,
+            "command": "flutter-map",
+            "method": self.method,
+            "transform": self.transform,
+            "aerodynamics": self.aerodynamics,
+            "velocities": listed(self.velocities),
+            "speeds": listed(self.speeds),
+            "growth": [listed(row) for row in self.growth],
+            "frequency": [listed(row) for row in self.frequency],
+            "whirl": [list(row) for row in self.whirl],
+            "flutter_speed": listed(self.flutter_speed),
+            "flutter_frequency": listed(self.flutter_frequency),
+        }
 
 
-def run_flutter_map(model, velocities, speeds, method: str = "pk",
-                    modes: int = DEFAULT_MODES, refine: bool = True,
-                    progress=None) -> FlutterMap:
+def run_flutter_map(
+    model,
+    velocities,
+    speeds,
+    method: str = "pk",
+    modes: int = DEFAULT_MODES,
+    refine: bool = True,
+    progress=None,
+) -> FlutterMap:
     """p-k flutter of a rotor model over airspeeds ``velocities`` (m/s) × rotor speeds
     ``speeds`` (rad/s), on the Coleman system with Theodorsen strips (``method`` "pk",
     the only one: the Floquet path is too slow for a map)."""
     if method != "pk":
-        raise ModelError(model.path, "", f"flutter map: method '{method}' is not available "
-                                         "(pk on the Coleman system only)")
+        raise ModelError(
+            model.path,
+            "",
+            f"flutter map: method '{method}' is not available (pk on the Coleman system only)",
+        )
     if not model.rotors:
         raise ModelError(model.path, "rotors", "a V–Ω flutter map needs a model with rotors")
     if model.aero is None:
@@ -346,11 +429,26 @@ def run_flutter_map(model, velocities, speeds, method: str = "pk",
         rows = np.arange(len(velocities))
         growth[i] = sweep.roots.real[rows, critical]
         frequency[i] = np.abs(sweep.roots.imag[rows, critical])
-        whirl.append(tuple(hub_whirl(model, sweep.shapes[rows, :, critical].T, speed,
-                                     sweep.roots[rows, critical])))
+        whirl.append(
+            tuple(
+                hub_whirl(
+                    model, sweep.shapes[rows, :, critical].T, speed, sweep.roots[rows, critical]
+                )
+            )
+        )
         boundary.append(np.nan if sweep.flutter_speed is None else sweep.flutter_speed)
-        boundary_frequency.append(np.nan if sweep.flutter_frequency is None
-                                  else sweep.flutter_frequency)
-    return FlutterMap(model.name, method, velocities, speeds, growth, frequency, tuple(whirl),
-                      np.array(boundary), np.array(boundary_frequency), transform)
-
+        boundary_frequency.append(
+            np.nan if sweep.flutter_frequency is None else sweep.flutter_frequency
+        )
+    return FlutterMap(
+        model.name,
+        method,
+        velocities,
+        speeds,
+        growth,
+        frequency,
+        tuple(whirl),
+        np.array(boundary),
+        np.array(boundary_frequency),
+        transform,
+    )

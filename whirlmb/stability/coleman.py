@@ -42,13 +42,14 @@ class TransformedResult(modal.ExponentSummary):
     average over a period, relative to their size: 0 (to round-off) means the transform
     made the system time-invariant and the exponents are exact (``exact``).
     """
+
     method: str
     exponents: np.ndarray
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
     periodicity: float
-    state_basis: np.ndarray | None = None   # S(0): y-state [y, ẏ] → x-state [x, ẋ] at t = 0
+    state_basis: np.ndarray | None = None  # S(0): y-state [y, ẏ] → x-state [x, ẋ] at t = 0
 
     @property
     def exact(self) -> bool:
@@ -63,11 +64,13 @@ def _transform(system: PeriodicSystem, basis, max_harmonic: int, method: str) ->
     for phase in 2 * np.pi * np.arange(count) / count:
         M, C, K = system.matrices(phase / speed if speed > 0 else 0.0)
         B, dB, ddB = basis(phase)
-        dB, ddB = speed * dB, speed ** 2 * ddB
+        dB, ddB = speed * dB, speed**2 * ddB
         samples.append((B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)))
     averaged = [np.mean(s, axis=0) for s in zip(*samples)]
-    periodicity = max(np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
-                      for s, a in zip(zip(*samples), averaged))
+    periodicity = max(
+        np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
+        for s, a in zip(zip(*samples), averaged)
+    )
     poles = modal.poles(*averaged)
     B, dB, _ = basis(0.0)
     n = B.shape[0]
@@ -118,15 +121,16 @@ def coleman(system: PeriodicSystem) -> TransformedResult:
                 psi = phase + 2 * np.pi * k / N
                 for j, (harmonic, kind) in enumerate(slots):
                     w, dw, ddw = _weight(harmonic, kind, psi, k)
-                    cols = blades[j]            # reuse blade j's indices for slot j
+                    cols = blades[j]  # reuse blade j's indices for slot j
                     B[rows, cols], dB[rows, cols], ddB[rows, cols] = w, dw, ddw
         return B, dB, ddB
 
     return _transform(system, basis, max_harmonic, "coleman")
 
 
-def floquet_residual(system: PeriodicSystem, result, modes: int = 16,
-                     transformed: TransformedResult | None = None) -> float:
+def floquet_residual(
+    system: PeriodicSystem, result, modes: int = 16, transformed: TransformedResult | None = None
+) -> float:
     """Check a Floquet result against the Coleman eigenpairs of the same system.
 
     Largest relative residual ``|Φ(T) x − e^{λT} x| / |x|`` of the ``modes`` lowest Coleman
@@ -147,7 +151,9 @@ def floquet_residual(system: PeriodicSystem, result, modes: int = 16,
         y = x
         for _ in range(result.monodromy.reduction):
             y = base @ y
-        worst = max(worst, float(np.linalg.norm(y - np.exp(lam * system.period) * x) / np.linalg.norm(x)))
+        worst = max(
+            worst, float(np.linalg.norm(y - np.exp(lam * system.period) * x) / np.linalg.norm(x))
+        )
     return worst
 
 

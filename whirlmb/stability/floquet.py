@@ -44,14 +44,20 @@ from scipy.optimize import linear_sum_assignment
 
 from fem.modal import ExponentSummary
 from fem.periodic import PeriodicSystem
-from whirlmb.stability.integrators import (DEFAULT_ATOL, DEFAULT_RTOL, DEFAULT_STEPS,
-                                           MonodromyIntegrator, get_integrator, state_matrix)
+from whirlmb.stability.integrators import (
+    DEFAULT_ATOL,
+    DEFAULT_RTOL,
+    DEFAULT_STEPS,
+    MonodromyIntegrator,
+    get_integrator,
+    state_matrix,
+)
 
-DEFAULT_SAMPLES = 32        # samples of the periodic eigenvector over one period
-LIOUVILLE_POINTS = 64       # Gauss–Legendre points for ∫₀ᵀ tr A dt (tr A: ratio of trig polys)
-CHECK_TOLERANCE = 1e-5      # converged: estimated error / max(|γ|, Ω) below this, per mode
-LOOSE_FACTOR = 100.0        # adaptive self-check: rerun with rtol, atol × this
-SYMMETRY_TOLERANCE = 1e-9   # relative residual of A(t + T/N) = P A(t) Pᵀ accepted
+DEFAULT_SAMPLES = 32  # samples of the periodic eigenvector over one period
+LIOUVILLE_POINTS = 64  # Gauss–Legendre points for ∫₀ᵀ tr A dt (tr A: ratio of trig polys)
+CHECK_TOLERANCE = 1e-5  # converged: estimated error / max(|γ|, Ω) below this, per mode
+LOOSE_FACTOR = 100.0  # adaptive self-check: rerun with rtol, atol × this
+SYMMETRY_TOLERANCE = 1e-9  # relative residual of A(t + T/N) = P A(t) Pᵀ accepted
 
 
 @dataclass(frozen=True)
@@ -86,6 +92,7 @@ class MonodromyResult:
     reduced_matrix : ndarray (2n, 2n) or None
         ``Ψ = Pᵀ Φ(T/N)`` (``Φ(T) = Ψᴺ``), ``None`` without the reduction.
     """
+
     matrix: np.ndarray
     period: float
     nfev: int
@@ -155,6 +162,7 @@ class FloquetResult(ExponentSummary):
     check_nfev : int
         Evaluations spent by the step-error rerun.
     """
+
     exponents: np.ndarray
     multipliers: np.ndarray | None
     eigenvectors: np.ndarray
@@ -171,7 +179,7 @@ class FloquetResult(ExponentSummary):
     warnings: tuple[str, ...] = field(default_factory=tuple)
     check_nfev: int = 0
 
-    damping_at_zero = np.nan      # damping_ratio: NaN where γ = 0 (ExponentSummary)
+    damping_at_zero = np.nan  # damping_ratio: NaN where γ = 0 (ExponentSummary)
 
     @property
     def nfev(self) -> int:
@@ -181,12 +189,14 @@ class FloquetResult(ExponentSummary):
 
 # --------------------------------------------------------------------------- symmetry
 
+
 def _require_periodic(system: PeriodicSystem) -> float:
     """The finite period T (s), or ValueError for a time-invariant (Ω ≤ 0) system."""
     if not system.speed > 0:
         raise ValueError(
             f"speed = {system.speed!r} rad/s: the system is time-invariant (infinite period); "
-            "use the LTI analysis (floquet() falls back to it at speed 0)")
+            "use the LTI analysis (floquet() falls back to it at speed 0)"
+        )
     return system.period
 
 
@@ -222,17 +232,28 @@ def _reduction(system: PeriodicSystem, reduced: bool) -> tuple[int, np.ndarray |
         return 1, None, f"T/N reduction skipped: the permutation has no period {N}"
     residual = symmetry_residual(system, P)
     if residual > SYMMETRY_TOLERANCE:
-        return 1, None, (f"T/N reduction skipped: A(t + T/N) ≠ P A(t) Pᵀ "
-                         f"(relative residual {residual:.1e})")
+        return (
+            1,
+            None,
+            (f"T/N reduction skipped: A(t + T/N) ≠ P A(t) Pᵀ (relative residual {residual:.1e})"),
+        )
     return N, P, ""
 
 
 # --------------------------------------------------------------------------- monodromy
 
-def monodromy(system: PeriodicSystem, *, integrator: str | MonodromyIntegrator | None = None,
-              steps: int | None = None, rtol: float | None = None, atol: float | None = None,
-              method: str | None = None, samples: int = DEFAULT_SAMPLES,
-              reduced: bool = True) -> MonodromyResult:
+
+def monodromy(
+    system: PeriodicSystem,
+    *,
+    integrator: str | MonodromyIntegrator | None = None,
+    steps: int | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    method: str | None = None,
+    samples: int = DEFAULT_SAMPLES,
+    reduced: bool = True,
+) -> MonodromyResult:
     """Integrate ``Φ' = A(t) Φ``, ``Φ(0) = I`` over one period T = 2π/Ω.
 
     Parameters
@@ -272,8 +293,9 @@ def _monodromy(system, integrator, steps, rtol, atol, method, samples, reduced):
     offsets = np.maximum(sample_times - sector * tau, 0.0)
     unique, where = np.unique(np.round(offsets / tau, 12), return_inverse=True)
     if scheme.adaptive:
-        options = dict(rtol=DEFAULT_RTOL if rtol is None else rtol,
-                       atol=DEFAULT_ATOL if atol is None else atol)
+        options = dict(
+            rtol=DEFAULT_RTOL if rtol is None else rtol, atol=DEFAULT_ATOL if atol is None else atol
+        )
         per_period = None
     else:
         per_sector = max(1, -(-int(DEFAULT_STEPS if steps is None else steps) // N))
@@ -290,18 +312,29 @@ def _monodromy(system, integrator, steps, rtol, atol, method, samples, reduced):
             powers.append(reduced_matrix @ powers[-1])
         matrix = powers[N]
         perm_powers = [np.linalg.matrix_power(P, k) for k in range(N)]
-        values = np.array([perm_powers[k] @ transition.samples[w] @ powers[k]
-                           for k, w in zip(sector, where)]).reshape(
-                               samples, *matrix.shape)
-    result = MonodromyResult(matrix=matrix, period=period, nfev=transition.nfev,
-                             method=scheme.label or scheme.name, sample_times=sample_times,
-                             samples=values, integrator=scheme.name, nsteps=transition.nsteps,
-                             steps=per_period, rtol=transition.rtol, atol=transition.atol,
-                             reduction=N, reduced_matrix=reduced_matrix)
+        values = np.array(
+            [perm_powers[k] @ transition.samples[w] @ powers[k] for k, w in zip(sector, where)]
+        ).reshape(samples, *matrix.shape)
+    result = MonodromyResult(
+        matrix=matrix,
+        period=period,
+        nfev=transition.nfev,
+        method=scheme.label or scheme.name,
+        sample_times=sample_times,
+        samples=values,
+        integrator=scheme.name,
+        nsteps=transition.nsteps,
+        steps=per_period,
+        rtol=transition.rtol,
+        atol=transition.atol,
+        reduction=N,
+        reduced_matrix=reduced_matrix,
+    )
     return result, scheme, note
 
 
 # --------------------------------------------------------------------------- checks
+
 
 def trace_integral(system: PeriodicSystem, points: int = LIOUVILLE_POINTS) -> float:
     """∫₀ᵀ tr A(t) dt by ``points``-point Gauss–Legendre quadrature (dimensionless).
@@ -349,11 +382,13 @@ def exponent_differences(fine: np.ndarray, coarse: np.ndarray, interval: float) 
 
 # --------------------------------------------------------------------------- harmonics
 
-def periodic_parts(result: MonodromyResult, vectors: np.ndarray,
-                   exponents: np.ndarray) -> np.ndarray:
+
+def periodic_parts(
+    result: MonodromyResult, vectors: np.ndarray, exponents: np.ndarray
+) -> np.ndarray:
     """``p_k(t_j) = Φ(t_j) v_k e^{−γ_k t_j}`` at the sample times, shape (m, 2n, modes)."""
-    decay = np.exp(-np.outer(result.sample_times, exponents))            # (m, modes)
-    m, k, _ = result.samples.shape      # one 2-D product: numpy's stacked complex matmul is slow
+    decay = np.exp(-np.outer(result.sample_times, exponents))  # (m, modes)
+    m, k, _ = result.samples.shape  # one 2-D product: numpy's stacked complex matmul is slow
     return (result.samples.reshape(m * k, k) @ vectors).reshape(m, k, -1) * decay[:, None, :]
 
 
@@ -366,30 +401,36 @@ def harmonic_participation(parts: np.ndarray, dofs: int) -> tuple[np.ndarray, np
     (modes, m) of shares summing to 1 per mode.
     """
     count = parts.shape[0]
-    coefficients = np.fft.fft(parts[:, :dofs, :], axis=0) / count          # (m, n, modes)
-    energy = np.sum(np.abs(coefficients) ** 2, axis=1).T                   # (modes, m)
+    coefficients = np.fft.fft(parts[:, :dofs, :], axis=0) / count  # (m, n, modes)
+    energy = np.sum(np.abs(coefficients) ** 2, axis=1).T  # (modes, m)
     energy = np.fft.fftshift(energy, axes=1)
     harmonics = np.fft.fftshift(np.fft.fftfreq(count, 1.0 / count)).astype(int)
     total = energy.sum(axis=1, keepdims=True)
     return harmonics, energy / np.where(total > 0, total, 1.0)
 
 
-def principal_harmonic_shift(exponents: np.ndarray, speed: float, harmonics: np.ndarray,
-                             participation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def principal_harmonic_shift(
+    exponents: np.ndarray, speed: float, harmonics: np.ndarray, participation: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Shift ``Im γ`` by ``kΩ`` so the most participating harmonic ``k`` becomes 0.
 
     Returns the shifted exponents and the participation re-indexed so that column ``j``
     still refers to harmonic ``harmonics[j]``, now relative to the shifted exponent.
     """
-    principal = harmonics[np.argmax(participation, axis=1)]                 # (modes,)
+    principal = harmonics[np.argmax(participation, axis=1)]  # (modes,)
     shifted = exponents + 1j * principal * speed
     zero = int(np.flatnonzero(harmonics == 0)[0])
-    rolled = np.array([np.roll(row, zero - int(np.flatnonzero(harmonics == k)[0]))
-                       for row, k in zip(participation, principal)])
+    rolled = np.array(
+        [
+            np.roll(row, zero - int(np.flatnonzero(harmonics == k)[0]))
+            for row, k in zip(participation, principal)
+        ]
+    )
     return shifted, rolled.reshape(participation.shape)
 
 
 # --------------------------------------------------------------------------- analyses
+
 
 def lti_fallback(system: PeriodicSystem) -> FloquetResult:
     """Eigen-analysis of the time-invariant ``A`` (used at ``speed == 0``)."""
@@ -397,17 +438,34 @@ def lti_fallback(system: PeriodicSystem) -> FloquetResult:
     eigenvalues, vectors = la.eig(matrix)
     modes = eigenvalues.size
     return FloquetResult(
-        exponents=eigenvalues, multipliers=None, eigenvectors=vectors, period=np.inf,
-        speed=float(system.speed), harmonics=np.zeros(1, dtype=int),
+        exponents=eigenvalues,
+        multipliers=None,
+        eigenvectors=vectors,
+        period=np.inf,
+        speed=float(system.speed),
+        harmonics=np.zeros(1, dtype=int),
         participation=np.ones((modes, 1)),
         liouville_error=float(abs(eigenvalues.sum() - np.trace(matrix))),
-        method="lti-fallback", monodromy=None, step_error=0.0, growth_error=0.0)
+        method="lti-fallback",
+        monodromy=None,
+        step_error=0.0,
+        growth_error=0.0,
+    )
 
 
-def floquet(system: PeriodicSystem, integrator: str | MonodromyIntegrator | None = None,
-            steps: int | None = None, rtol: float | None = None, atol: float | None = None,
-            *, reduced: bool = True, samples: int = DEFAULT_SAMPLES, check: bool = True,
-            tolerance: float = CHECK_TOLERANCE, method: str | None = None) -> FloquetResult:
+def floquet(
+    system: PeriodicSystem,
+    integrator: str | MonodromyIntegrator | None = None,
+    steps: int | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    *,
+    reduced: bool = True,
+    samples: int = DEFAULT_SAMPLES,
+    check: bool = True,
+    tolerance: float = CHECK_TOLERANCE,
+    method: str | None = None,
+) -> FloquetResult:
     """Floquet multipliers and exponents of ``system`` (see module docstring).
 
     ``integrator``, ``steps``, ``rtol``, ``atol``, ``samples``, ``reduced``, ``method`` as
@@ -418,16 +476,18 @@ def floquet(system: PeriodicSystem, integrator: str | MonodromyIntegrator | None
     """
     if system.speed == 0:
         return lti_fallback(system)
-    result, scheme, note = _monodromy(system, integrator, steps, rtol, atol, method, samples,
-                                      reduced)
+    result, scheme, note = _monodromy(
+        system, integrator, steps, rtol, atol, method, samples, reduced
+    )
     interval = result.base_period
     base, vectors = _base_eigenvalues(result)
-    multipliers = base ** result.reduction
+    multipliers = base**result.reduction
     exponents = np.log(base) / interval
     parts = periodic_parts(result, vectors, exponents)
     harmonics, participation = harmonic_participation(parts, system.size)
-    shifted, participation = principal_harmonic_shift(exponents, system.speed, harmonics,
-                                                      participation)
+    shifted, participation = principal_harmonic_shift(
+        exponents, system.speed, harmonics, participation
+    )
     liouville = liouville_error(result, system)
     warnings = [note] if note else []
 
@@ -436,7 +496,9 @@ def floquet(system: PeriodicSystem, integrator: str | MonodromyIntegrator | None
     check_nfev = 0
     converged = liouville <= tolerance * scale.sum()
     if not converged:
-        warnings.append(f"Liouville error {liouville:.1e} 1/s exceeds {tolerance:g} × Σ max(|γ|, Ω)")
+        warnings.append(
+            f"Liouville error {liouville:.1e} 1/s exceeds {tolerance:g} × Σ max(|γ|, Ω)"
+        )
     if check and not scheme.adaptive and result.steps // result.reduction < 2:
         converged = False
         step_error = growth_error = float("inf")
@@ -444,16 +506,18 @@ def floquet(system: PeriodicSystem, integrator: str | MonodromyIntegrator | None
     elif check:
         if scheme.adaptive:
             loose = dict(rtol=result.rtol * LOOSE_FACTOR, atol=result.atol * LOOSE_FACTOR)
-            coarse, _, _ = _monodromy(system, scheme, None, loose["rtol"], loose["atol"],
-                                      None, 0, reduced)
+            coarse, _, _ = _monodromy(
+                system, scheme, None, loose["rtol"], loose["atol"], None, 0, reduced
+            )
             factor = 1.0
         else:
             per_sector = result.steps // result.reduction
             coarse_sector = max(1, per_sector // 2)
-            coarse, _, _ = _monodromy(system, scheme, coarse_sector * result.reduction, None,
-                                      None, None, 0, reduced)
+            coarse, _, _ = _monodromy(
+                system, scheme, coarse_sector * result.reduction, None, None, None, 0, reduced
+            )
             ratio = per_sector / coarse_sector
-            factor = 1.0 / (ratio ** scheme.order - 1.0) if ratio > 1 else 1.0
+            factor = 1.0 / (ratio**scheme.order - 1.0) if ratio > 1 else 1.0
         check_nfev = coarse.nfev
         coarse_base, _ = _base_eigenvalues(coarse)
         per_mode = factor * exponent_differences(base, coarse_base, interval)
@@ -463,12 +527,25 @@ def floquet(system: PeriodicSystem, integrator: str | MonodromyIntegrator | None
         worst = float(np.max(per_mode / scale))
         if not worst <= tolerance:
             converged = False
-            advice = ("increase steps" if not scheme.adaptive else "tighten rtol/atol")
-            warnings.append(f"estimated exponent error {step_error:.1e} 1/s is {worst:.1e} of "
-                            f"max(|γ|, Ω) (tolerance {tolerance:g}): {advice}")
+            advice = "increase steps" if not scheme.adaptive else "tighten rtol/atol"
+            warnings.append(
+                f"estimated exponent error {step_error:.1e} 1/s is {worst:.1e} of "
+                f"max(|γ|, Ω) (tolerance {tolerance:g}): {advice}"
+            )
     return FloquetResult(
-        exponents=shifted, multipliers=multipliers, eigenvectors=vectors,
-        period=result.period, speed=float(system.speed), harmonics=harmonics,
-        participation=participation, liouville_error=liouville, method="floquet",
-        monodromy=result, step_error=step_error, growth_error=growth_error,
-        converged=bool(converged), warnings=tuple(warnings), check_nfev=check_nfev)
+        exponents=shifted,
+        multipliers=multipliers,
+        eigenvectors=vectors,
+        period=result.period,
+        speed=float(system.speed),
+        harmonics=harmonics,
+        participation=participation,
+        liouville_error=liouville,
+        method="floquet",
+        monodromy=result,
+        step_error=step_error,
+        growth_error=growth_error,
+        converged=bool(converged),
+        warnings=tuple(warnings),
+        check_nfev=check_nfev,
+    )

@@ -64,6 +64,7 @@ class HillResult(ExponentSummary):
     samples : int
         Samples of A(t) per period used for the FFT.
     """
+
     exponents: np.ndarray
     harmonics: int
     speed: float
@@ -72,7 +73,6 @@ class HillResult(ExponentSummary):
     coefficient_tail: float
     eigenvalues: np.ndarray
     samples: int
-
 
     @property
     def exponents_modulo(self) -> np.ndarray:
@@ -107,13 +107,16 @@ def hill_matrix(coefficients: np.ndarray, harmonics: int, speed: float) -> np.nd
     orders = np.arange(-harmonics, harmonics + 1)
     for i, m in enumerate(orders):
         for j, l in enumerate(orders):
-            out[i * size:(i + 1) * size, j * size:(j + 1) * size] = coefficients[(m - l) % samples]
-        out[i * size:(i + 1) * size, i * size:(i + 1) * size] -= 1j * m * speed * np.eye(size)
+            out[i * size : (i + 1) * size, j * size : (j + 1) * size] = coefficients[
+                (m - l) % samples
+            ]
+        out[i * size : (i + 1) * size, i * size : (i + 1) * size] -= 1j * m * speed * np.eye(size)
     return out
 
 
-def hill(system: PeriodicSystem, harmonics: int = DEFAULT_HARMONICS,
-         samples: int | None = None) -> HillResult:
+def hill(
+    system: PeriodicSystem, harmonics: int = DEFAULT_HARMONICS, samples: int | None = None
+) -> HillResult:
     """Floquet exponents of ``system`` by Hill's method (see the module docstring).
 
     Parameters
@@ -145,8 +148,8 @@ def hill(system: PeriodicSystem, harmonics: int = DEFAULT_HARMONICS,
     dofs = size // 2
     count = 2 * harmonics + 1
     eigenvalues, vectors = np.linalg.eig(hill_matrix(coefficients, harmonics, speed))
-    blocks = vectors.reshape(count, size, -1)                         # (harmonic, state, mode)
-    energy = np.sum(np.abs(blocks[:, :dofs, :]) ** 2, axis=1)         # (harmonic, mode)
+    blocks = vectors.reshape(count, size, -1)  # (harmonic, state, mode)
+    energy = np.sum(np.abs(blocks[:, :dofs, :]) ** 2, axis=1)  # (harmonic, mode)
     energy = energy / np.where(energy.sum(axis=0) > 0, energy.sum(axis=0), 1.0)
     central = energy[harmonics]
     edge = energy[0] + energy[-1] if harmonics > 0 else np.zeros_like(central)
@@ -159,8 +162,11 @@ def hill(system: PeriodicSystem, harmonics: int = DEFAULT_HARMONICS,
         for other in chosen:
             difference = value - eigenvalues[other]
             shift = np.round(difference.imag / speed)
-            if (shift != 0 and abs(difference.real) < tolerance
-                    and abs(difference.imag - shift * speed) < tolerance):
+            if (
+                shift != 0
+                and abs(difference.real) < tolerance
+                and abs(difference.imag - shift * speed) < tolerance
+            ):
                 duplicate = True
                 break
         if not duplicate:
@@ -168,7 +174,13 @@ def hill(system: PeriodicSystem, harmonics: int = DEFAULT_HARMONICS,
         if len(chosen) == size:
             break
     chosen_array = np.array(chosen)
-    return HillResult(exponents=eigenvalues[chosen_array], harmonics=int(harmonics),
-                      speed=speed, central_share=central[chosen_array],
-                      edge_share=edge[chosen_array], coefficient_tail=float(tail),
-                      eigenvalues=eigenvalues, samples=int(samples))
+    return HillResult(
+        exponents=eigenvalues[chosen_array],
+        harmonics=int(harmonics),
+        speed=speed,
+        central_share=central[chosen_array],
+        edge_share=edge[chosen_array],
+        coefficient_tail=float(tail),
+        eigenvalues=eigenvalues,
+        samples=int(samples),
+    )

@@ -35,8 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.integrate
 
-DEFAULT_STEPS = 200          # fixed-step schemes: steps over [t0, t1] when not given
-DEFAULT_RTOL = 1e-10         # adaptive schemes
+DEFAULT_STEPS = 200  # fixed-step schemes: steps over [t0, t1] when not given
+DEFAULT_RTOL = 1e-10  # adaptive schemes
 DEFAULT_ATOL = 1e-12
 
 
@@ -67,6 +67,7 @@ class Transition:
     rtol, atol : float or None
         The tolerances (``None`` for fixed-step schemes).
     """
+
     matrix: np.ndarray
     t0: float
     t1: float
@@ -99,14 +100,23 @@ class MonodromyIntegrator:
     the state ``[q, q']``, samples at the requested times, and honest counters. A fixed-step
     integrator ignores ``rtol``/``atol`` and an adaptive one ignores ``steps``.
     """
+
     name: str = ""
     order: int = 0
     adaptive: bool = False
     label: str = ""
 
-    def monodromy(self, system, t0: float, t1: float, *, steps: int | None = None,
-                  rtol: float | None = None, atol: float | None = None,
-                  sample_times=()) -> Transition:
+    def monodromy(
+        self,
+        system,
+        t0: float,
+        t1: float,
+        *,
+        steps: int | None = None,
+        rtol: float | None = None,
+        atol: float | None = None,
+        sample_times=(),
+    ) -> Transition:
         raise NotImplementedError
 
     def __repr__(self) -> str:
@@ -127,6 +137,7 @@ def _checked_times(sample_times, t0: float, t1: float) -> np.ndarray:
 # OpenBLAS threads made a 12×12 ``scipy.linalg.lu_solve`` or ``expm`` take ~10 ms instead
 # of ~20 µs (numpy's build was unaffected). Same LAPACK algorithms, same results.
 
+
 def state_matrix(system, t: float) -> np.ndarray:
     """``A(t)`` of ``x = [q, q']`` — :meth:`PeriodicSystem.state_matrix` with numpy's solver."""
     M, C, K = system.matrices(t)
@@ -140,17 +151,44 @@ def state_matrix(system, t: float) -> np.ndarray:
 
 # Higham, "The scaling and squaring method for the matrix exponential revisited",
 # SIAM J. Matrix Anal. Appl. 26 (2005), Algorithm 2.3 — the algorithm of scipy.linalg.expm.
-_PADE_THETA = ((3, 1.495585217958292e-2), (5, 2.539398330063230e-1),
-               (7, 9.504178996162932e-1), (9, 2.097847961257068e0))
+_PADE_THETA = (
+    (3, 1.495585217958292e-2),
+    (5, 2.539398330063230e-1),
+    (7, 9.504178996162932e-1),
+    (9, 2.097847961257068e0),
+)
 _PADE = {
-    3: (120., 60., 12., 1.),
-    5: (30240., 15120., 3360., 420., 30., 1.),
-    7: (17297280., 8648640., 1995840., 277200., 25200., 1512., 56., 1.),
-    9: (17643225600., 8821612800., 2075673600., 302702400., 30270240., 2162160., 110880.,
-        3960., 90., 1.),
-    13: (64764752532480000., 32382376266240000., 7771770303897600., 1187353796428800.,
-         129060195264000., 10559470521600., 670442572800., 33522128640., 1323241920.,
-         40840800., 960960., 16380., 182., 1.),
+    3: (120.0, 60.0, 12.0, 1.0),
+    5: (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0),
+    7: (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0),
+    9: (
+        17643225600.0,
+        8821612800.0,
+        2075673600.0,
+        302702400.0,
+        30270240.0,
+        2162160.0,
+        110880.0,
+        3960.0,
+        90.0,
+        1.0,
+    ),
+    13: (
+        64764752532480000.0,
+        32382376266240000.0,
+        7771770303897600.0,
+        1187353796428800.0,
+        129060195264000.0,
+        10559470521600.0,
+        670442572800.0,
+        33522128640.0,
+        1323241920.0,
+        40840800.0,
+        960960.0,
+        16380.0,
+        182.0,
+        1.0,
+    ),
 }
 _THETA_13 = 5.371920351148152
 
@@ -171,13 +209,14 @@ def expm(A: np.ndarray) -> np.ndarray:
             V = sum(b[2 * k] * powers[k] for k in range(len(powers)))
             return np.linalg.solve(V - U, V + U)
     s = max(0, int(np.ceil(np.log2(norm / _THETA_13))))
-    A = A / 2.0 ** s
+    A = A / 2.0**s
     b = _PADE[13]
     A2 = A @ A
     A4 = A2 @ A2
     A6 = A4 @ A2
-    U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2)
-             + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * eye)
+    U = A @ (
+        A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * eye
+    )
     V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * eye
     R = np.linalg.solve(V - U, V + U)
     for _ in range(s):
@@ -186,6 +225,7 @@ def expm(A: np.ndarray) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- fixed step
+
 
 class FixedStepIntegrator(MonodromyIntegrator):
     """A one-step scheme with ``steps`` equal steps ``h = (t₁ − t₀)/steps``.
@@ -211,8 +251,9 @@ class FixedStepIntegrator(MonodromyIntegrator):
         """(Φ'(t), nfev) from the internal state at t."""
         return state_matrix(system, t) @ self.matrix(state), 1
 
-    def monodromy(self, system, t0, t1, *, steps=None, rtol=None, atol=None,
-                  sample_times=()) -> Transition:
+    def monodromy(
+        self, system, t0, t1, *, steps=None, rtol=None, atol=None, sample_times=()
+    ) -> Transition:
         steps = DEFAULT_STEPS if steps is None else int(steps)
         if steps < 1:
             raise ValueError(f"steps = {steps}: need at least 1")
@@ -223,7 +264,7 @@ class FixedStepIntegrator(MonodromyIntegrator):
         nearest = np.rint(position)
         on_grid = np.abs(position - nearest) < 1e-9
         bracket = np.clip(np.floor(position), 0, steps - 1).astype(int)
-        want = {}                                   # step k -> list of sample indices
+        want = {}  # step k -> list of sample indices
         for j, k in enumerate(bracket):
             if on_grid[j]:
                 continue
@@ -237,7 +278,7 @@ class FixedStepIntegrator(MonodromyIntegrator):
         samples = np.empty((times.size, size, size))
         for j in grid_wanted.get(0, []):
             samples[j] = self.matrix(state)
-        cached = None                                # (k, Φ'(t_k)) from the previous step
+        cached = None  # (k, Φ'(t_k)) from the previous step
         for k in range(steps):
             t = t0 + k * h
             new, used = self.step(system, t, h, state)
@@ -251,27 +292,37 @@ class FixedStepIntegrator(MonodromyIntegrator):
                 cached = (k + 1, d1)
                 nfev += e0 + e1
                 for j in want[k]:
-                    samples[j] = _hermite((times[j] - t) / h, h, self.matrix(state), d0,
-                                          self.matrix(new), d1)
+                    samples[j] = _hermite(
+                        (times[j] - t) / h, h, self.matrix(state), d0, self.matrix(new), d1
+                    )
             state = new
             for j in grid_wanted.get(k + 1, []):
                 samples[j] = self.matrix(state)
-        return Transition(matrix=self.matrix(state), t0=float(t0), t1=float(t1),
-                          sample_times=times, samples=samples, nfev=int(nfev), nsteps=steps,
-                          integrator=self.name, steps=steps)
+        return Transition(
+            matrix=self.matrix(state),
+            t0=float(t0),
+            t1=float(t1),
+            sample_times=times,
+            samples=samples,
+            nfev=int(nfev),
+            nsteps=steps,
+            integrator=self.name,
+            steps=steps,
+        )
 
 
 def _hermite(s: float, h: float, y0, d0, y1, d1) -> np.ndarray:
     """Cubic Hermite interpolation at ``t₀ + s h`` from values and derivatives at both ends."""
-    h00 = 2 * s ** 3 - 3 * s ** 2 + 1
-    h10 = s ** 3 - 2 * s ** 2 + s
-    h01 = -2 * s ** 3 + 3 * s ** 2
-    h11 = s ** 3 - s ** 2
+    h00 = 2 * s**3 - 3 * s**2 + 1
+    h10 = s**3 - 2 * s**2 + s
+    h01 = -2 * s**3 + 3 * s**2
+    h11 = s**3 - s**2
     return h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1
 
 
 class SecondOrderState:
     """Internal state of the second-order schemes: Q = Φ_q (n × 2n), V = Φ_q' , A (acc)."""
+
     __slots__ = ("q", "v", "a")
 
     def __init__(self, q, v, a):
@@ -305,6 +356,7 @@ class Newmark(FixedStepIntegrator):
     kinematic updates hold no M. For β = ¼, γ = ½ this is the trapezoidal rule on ``[q, q']``;
     second order, A-stable, no numerical damping.
     """
+
     name = "newmark"
     order = 2
     beta = 0.25
@@ -346,6 +398,7 @@ class NewmarkPremultiplied(Newmark):
     the same map in exact arithmetic (they differ by rounding only). Note the order
     ``M⁻¹K`` (the thesis prints ``K M⁻¹``). Second order.
     """
+
     name = "newmark-premultiplied"
 
     def start(self, system, t0, h):
@@ -393,6 +446,7 @@ class GeneralizedAlpha(FixedStepIntegrator):
     default); ρ∞ = 1 gives the trapezoidal rule with mid-step matrices. With ρ∞ < 1 an
     undamped stable system shows |ρ| slightly below 1, by O((ωh)³) per step.
     """
+
     name = "generalized-alpha"
     order = 2
 
@@ -420,8 +474,11 @@ class GeneralizedAlpha(FixedStepIntegrator):
         q_pred = state.q + h * state.v + h * h * (0.5 - b) * state.a
         v_pred = state.v + h * (1 - g) * state.a
         S = (1 - am) * M + (1 - af) * (g * h * C + b * h * h * K)
-        rhs = (am * (M @ state.a) + C @ ((1 - af) * v_pred + af * state.v)
-               + K @ ((1 - af) * q_pred + af * state.q))
+        rhs = (
+            am * (M @ state.a)
+            + C @ ((1 - af) * v_pred + af * state.v)
+            + K @ ((1 - af) * q_pred + af * state.q)
+        )
         a = -np.linalg.solve(S, rhs)
         return SecondOrderState(q_pred + b * h * h * a, v_pred + g * h * a, a), 1
 
@@ -437,6 +494,7 @@ class Magnus4(FixedStepIntegrator):
     of ``A`` and one matrix exponential (:func:`expm`, the algorithm of
     ``scipy.linalg.expm``) per step.
     """
+
     name = "magnus"
     order = 4
     _nodes = (0.5 - np.sqrt(3) / 6, 0.5 + np.sqrt(3) / 6)
@@ -453,6 +511,7 @@ class Magnus4(FixedStepIntegrator):
 
 # --------------------------------------------------------------------------- adaptive
 
+
 class SolveIvpIntegrator(MonodromyIntegrator):
     """An explicit (or any) ``scipy.integrate`` Runge–Kutta solver on ``vec(Φ)' = vec(AΦ)``.
 
@@ -460,6 +519,7 @@ class SolveIvpIntegrator(MonodromyIntegrator):
     (same steps, same error control), stepped here directly so that accepted steps are
     counted and the dense output of each step is sampled without being stored.
     """
+
     adaptive = True
 
     def __init__(self, method: str, name: str | None = None, order: int = 0):
@@ -469,8 +529,9 @@ class SolveIvpIntegrator(MonodromyIntegrator):
         self.label = method
         self.order = order
 
-    def monodromy(self, system, t0, t1, *, steps=None, rtol=None, atol=None,
-                  sample_times=()) -> Transition:
+    def monodromy(
+        self, system, t0, t1, *, steps=None, rtol=None, atol=None, sample_times=()
+    ) -> Transition:
         rtol = DEFAULT_RTOL if rtol is None else float(rtol)
         atol = DEFAULT_ATOL if atol is None else float(atol)
         times = _checked_times(sample_times, t0, t1)
@@ -498,10 +559,18 @@ class SolveIvpIntegrator(MonodromyIntegrator):
                 values = dense(np.clip(times[inside], t_old, solver.t))
                 samples[inside] = values.T.reshape(-1, size, size)
                 done |= inside
-        return Transition(matrix=solver.y.reshape(size, size).copy(), t0=float(t0),
-                          t1=float(t1), sample_times=times, samples=samples,
-                          nfev=int(solver.nfev), nsteps=nsteps, integrator=self.name,
-                          rtol=rtol, atol=atol)
+        return Transition(
+            matrix=solver.y.reshape(size, size).copy(),
+            t0=float(t0),
+            t1=float(t1),
+            sample_times=times,
+            samples=samples,
+            nfev=int(solver.nfev),
+            nsteps=nsteps,
+            integrator=self.name,
+            rtol=rtol,
+            atol=atol,
+        )
 
 
 # --------------------------------------------------------------------------- registry
@@ -524,10 +593,14 @@ def register(integrator: MonodromyIntegrator, aliases=()) -> MonodromyIntegrator
     return integrator
 
 
-for _integrator, _aliases in ((Newmark(), ()), (NewmarkPremultiplied(), ("newmark-v2",)),
-                              (GeneralizedAlpha(), ()),
-                              (SolveIvpIntegrator("RK45", "rk45", 5), ()),
-                              (SolveIvpIntegrator("DOP853", "dop853", 8), ()), (Magnus4(), ())):
+for _integrator, _aliases in (
+    (Newmark(), ()),
+    (NewmarkPremultiplied(), ("newmark-v2",)),
+    (GeneralizedAlpha(), ()),
+    (SolveIvpIntegrator("RK45", "rk45", 5), ()),
+    (SolveIvpIntegrator("DOP853", "dop853", 8), ()),
+    (Magnus4(), ()),
+):
     register(_integrator, _aliases)
 del _integrator, _aliases
 
@@ -551,5 +624,6 @@ def get_integrator(integrator) -> MonodromyIntegrator:
     solver = getattr(scipy.integrate, key, None)
     if isinstance(solver, type) and issubclass(solver, scipy.integrate.OdeSolver):
         return SolveIvpIntegrator(key)
-    raise ValueError(f"unknown integrator {integrator!r}; choose one of "
-                     + ", ".join(sorted(INTEGRATORS)))
+    raise ValueError(
+        f"unknown integrator {integrator!r}; choose one of " + ", ".join(sorted(INTEGRATORS))
+    )
