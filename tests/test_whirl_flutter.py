@@ -216,6 +216,7 @@ def test_wing_propeller_whirl_converges_to_the_rigid_propeller():
         model = clamped_mount(factor)
         route = transformed_system(model, speed)
         assert route.coleman.exact
+
         def growth(v, model=model, route=route):
             matrices = propeller_matrices(model, v, speed)
             return critical(model, route, matrices, 300.0)[0] - NEUTRAL_BAND
