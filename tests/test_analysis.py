@@ -184,10 +184,10 @@ def test_coleman_campbell_matches_floquet_frequencies():
     assert "damping ratio −Re γ/|γ| (%)" in [ax.get_ylabel() for ax in fig.axes]
 
 
-def test_rayleigh_frequency_of_floquet_modes_is_the_undamped_frequency():
+def test_frequency_estimate_of_floquet_modes_is_the_undamped_frequency():
     """A structure without rotors is time-invariant: each Floquet mode is an undamped mode,
-    whose Rayleigh quotient sqrt(qᴴKq/qᴴMq) is its frequency exactly (the estimate the
-    periodic Campbell diagram uses to pick a frequency band)."""
+    whose velocity quotient |qᴴMq̇ / qᴴMq| is its frequency exactly (the estimate that places
+    parasitic exponents and that the periodic Campbell diagram uses to pick a band)."""
     from studies import MODELS
     from whirlmb.analysis import run_stability
     from whirlmb.model import load_model
@@ -197,9 +197,9 @@ def test_rayleigh_frequency_of_floquet_modes_is_the_undamped_frequency():
     point = run_stability(
         model, [500.0], "floquet", integrator="newmark", steps=4000, check=False
     ).points[0]
-    low = np.flatnonzero(point.rayleigh < 2000.0)
+    low = np.flatnonzero(point.estimates < 2000.0)
     assert low.size >= 4
-    np.testing.assert_allclose(point.rayleigh[low], np.abs(point.exponents.imag[low]), rtol=1e-5)
+    np.testing.assert_allclose(point.estimates[low], np.abs(point.exponents.imag[low]), rtol=1e-5)
 
 
 def test_plots_read_unstable_from_the_results():

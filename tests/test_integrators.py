@@ -242,10 +242,11 @@ MATHIEU = [
 def test_mathieu_classification_every_integrator(name):
     """Unstable points: max Re γ > 1e-3 (growth ≈ ε/2 = 0.05 and 0.023); stable ones on
     the unit circle: |ρ| = 1 within 1e-9, or 5e-6 for generalized-α, whose ρ∞ = 0.9 damps
-    by ~1e-6 per period at the default 200 steps (O((ωh)³) per step)."""
+    by ~1e-6 per period at 200 steps (O((ωh)³) per step; the steps are given: without them
+    the default chooses its own from the band)."""
     tolerance = 5e-6 if name == "generalized-alpha" else 1e-9
     for delta, epsilon, unstable in MATHIEU:
-        result = floquet(mathieu(delta, epsilon), name)
+        result = floquet(mathieu(delta, epsilon), name, steps=200)
         if unstable:
             assert result.max_growth > 1e-3, (delta, epsilon)
         else:

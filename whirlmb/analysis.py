@@ -43,10 +43,15 @@ class ModesResult:
 class StabilityPoint(modal.ExponentSummary):
     """Characteristic exponents (1/s, rad/s) at one spin speed (rad/s).
 
-    ``checks`` holds the method's self-checks for the JSON (e.g. ``liouville_error`` of a
-    Floquet result, ``exact`` of an averaged LTI or Coleman result). ``unstable`` (largest
-    growth rate positive beyond round-off) and ``unstable_mask`` (per exponent) are those of
-    :class:`fem.modal.ExponentSummary`.
+    ``exponents`` are those that decide stability: all of them for an eigen-analysis
+    (``lti``, ``coleman``), the in-band ones for Floquet and Hill
+    (:mod:`whirlmb.stability.convergence`); ``parasitic`` holds the others (unresolved stiff
+    modes, placed on their frequency estimate). ``method`` is the method that ran (with
+    ``--method auto`` the one chosen, ``reason`` why); ``converged`` the method's verdict on
+    its own accuracy (``None``: exact by construction) and ``growth_error`` its estimated
+    error of ``max_growth`` (1/s). ``checks`` holds the method's other self-checks for the
+    JSON (e.g. ``liouville_error``, ``exact`` of an averaged result). ``verdict`` reads them
+    together; ``unstable`` is ``verdict == "unstable"``.
     """
 
     speed: float
@@ -55,17 +60,73 @@ class StabilityPoint(modal.ExponentSummary):
     multipliers: np.ndarray | None = None  # Floquet only, aligned with exponents
     harmonics: np.ndarray | None = None  # Floquet only: harmonic numbers k
     participation: np.ndarray | None = None  # Floquet only: (exponents, harmonics)
-    rayleigh: np.ndarray | None = None  # Floquet only: mode frequency estimate (rad/s)
+    estimates: np.ndarray | None = None  # Floquet only: frequency estimate |s_v| (rad/s)
+    parasitic: np.ndarray | None = None  # Floquet/Hill: exponents outside the band
+    method: str = ""
+    reason: str = ""
+    converged: bool | None = None
+    growth_error: float | None = None
+    band: float | None = None  # rad/s
+
+    @property
+    def neutral_band(self) -> float:
+        """Growth rates within ± this (1/s) are neutral: round-off of the spectrum
+        (:func:`fem.modal.growth_threshold`) or the method's estimated error."""
+        return max(modal.growth_threshold(self.exponents), self.growth_error or 0.0)
+
+    @property
+    def verdict(self) -> str:
+        """``"unstable"``, ``"stable"``, ``"neutral"`` (within :attr:`neutral_band`) or
+        ``"not converged"`` (the method's check failed: no growth rate is an answer)."""
+        if self.converged is False:
+            return "not converged"
+        if not self.exponents.size:
+            return "not converged"
+        if self.max_growth > self.neutral_band:
+            return "unstable"
+        return "stable" if self.max_growth < -self.neutral_band else "neutral"
+
+    @property
+    def unstable(self) -> bool:
+        """The verdict is "unstable" (beyond round-off and the estimated error)."""
+        return self.verdict == "unstable"
 
     def to_dict(self) -> dict:
-        return {
+        out = {
             "speed": self.speed,
             "exponents": [[float(g.real), float(g.imag)] for g in self.exponents],
             "frequency_hz": [float(f) for f in self.frequency_hz],
             "damping_ratio": [float(z) for z in self.damping_ratio],
             "max_growth": self.max_growth,
-            **dict(self.checks),
+            "method": self.method,
+            "verdict": self.verdict,
         }
+        if self.reason:
+            out["method_reason"] = self.reason
+        if self.converged is not None:
+            out["converged"] = bool(self.converged)
+        if self.growth_error is not None:
+            out["growth_error"] = float(self.growth_error)
+        if self.band is not None:
+            out["band_rad_s"] = float(self.band)
+        if self.estimates is not None:
+            out["frequency_estimate"] = [float(w) for w in self.estimates]
+        if self.parasitic is not None and self.parasitic.size:
+            out["parasitic"] = parasitic_summary(self.parasitic)
+        out.update(dict(self.checks))
+        return out
+
+
+def parasitic_summary(values: np.ndarray) -> dict:
+    """JSON of the exponents outside the band: count, frequency range (rad/s), largest
+    growth rate (1/s, not an answer: unresolved) and the exponents themselves."""
+    magnitude = np.abs(values)
+    return {
+        "count": int(values.size),
+        "frequency_range_rad_s": [float(magnitude.min()), float(magnitude.max())],
+        "max_growth": float(np.max(values.real)),
+        "exponents": [[float(g.real), float(g.imag)] for g in values],
+    }
 
 
 @dataclass(frozen=True)
@@ -116,14 +177,14 @@ def run_modes(model: Model, count: int | None = None) -> ModesResult:
     return ModesResult(model.name, modes.frequency_hz, modes.shapes, rest.labels)
 
 
-METHODS = ("floquet", "lti", "coleman")
+METHODS = ("auto", "floquet", "coleman", "lti", "hill")
 
 
 @single_blas_thread()
 def run_stability(
     model: Model,
     speeds,
-    method: str = "floquet",
+    method: str = "auto",
     integrator: str | None = None,
     progress=None,
     *,
@@ -132,19 +193,31 @@ def run_stability(
     journal=None,
     resume: bool = False,
     reduction=None,
+    band: float | None = None,
     **options,
 ) -> StabilityResult:
     """Stability over ``speeds`` (rad/s) by ``method``:
 
+    * ``auto`` (default) — per speed, the exact method the system allows
+      (:func:`whirlmb.stability.auto.choose_method`): its eigen-analysis when it is
+      time-invariant, ``coleman`` when N ≥ 3 identical blades make the multi-blade system
+      exact, ``floquet`` otherwise; each point says which and why.
     * ``lti`` — a rotor on a fully supported hub: its blades in the rotating frame (exact);
       otherwise the time-averaged coupled system, with ``exact`` false when the system is
       really periodic (a first look, not a verdict).
     * ``coleman`` — multi-blade coordinates, then LTI (exact for identical blades, N ≥ 3;
       averaged and flagged otherwise).
-    * ``floquet`` — monodromy of the coupled periodic system (``integrator`` and its
-      ``options`` passed on), with the Liouville self-check. The result names the
-      integrator by its registry name (an alias such as ``newmark-v2`` is resolved; the
-      sweep journal's signature keeps the name as given, so old journals resume).
+    * ``floquet`` — monodromy of the coupled periodic system. Without ``integrator``,
+      ``steps`` (in ``options``) or ``reduction``: the default path
+      (:func:`whirlmb.stability.auto.default_floquet`: reduction checked against the full
+      model, the scheme and steps from the system, refined until converged); each given
+      option overrides its part. The result names the integrator by its registry name (an
+      alias such as ``newmark-v2`` is resolved; the sweep journal's signature keeps the name
+      as given, so old journals resume).
+    * ``hill`` — Hill's method (:func:`whirlmb.stability.hill.hill`), the integration-free
+      second opinion, with the same band and convergence rule.
+
+    ``band`` (rad/s) overrides the band of :mod:`whirlmb.stability.convergence`.
 
     The speeds of the coupled system are independent points run by :func:`whirlmb.sweep.
     run_sweep`: ``workers`` processes or a Dask ``scheduler``, finished points appended to
@@ -161,7 +234,8 @@ def run_stability(
         if method == "lti" and all(system.hub_is_fixed(model, r) for r in model.rotors):
             points = _fixed_hub_points(model, speeds, progress or (lambda iterable: iterable))
         else:
-            task = partial(stability_point, model, method, integrator, reduction, options)
+            settings = PointSettings(method, integrator, reduction, band, dict(options))
+            task = partial(stability_point, model, settings)
             signature = {
                 "command": "stability",
                 "model": model_digest(model),
@@ -169,6 +243,7 @@ def run_stability(
                 "integrator": integrator,
                 "options": options,
                 "reduction": None if reduction is None else reduction.to_dict(),
+                "band": band,
             }
             with _counter(progress, len(speeds)) as report:
                 points = run_sweep(
@@ -186,7 +261,7 @@ def run_stability(
         model.name,
         method,
         tuple(points),
-        registry_name(integrator) if method == "floquet" else None,
+        registry_name(integrator) if method == "floquet" and integrator is not None else None,
     )
 
 
@@ -197,23 +272,45 @@ def model_digest(model: Model) -> str:
     return f"{model.name}:{hashlib.sha256(content.encode()).hexdigest()[:16]}"
 
 
-def stability_point(
-    model: Model, method: str, integrator, reduction, options, speed: float
-) -> StabilityPoint:
-    """One point of :func:`run_stability` (a picklable task for the sweep executors)."""
-    analyse = {"lti": _averaged_point, "coleman": _coleman_point, "floquet": _floquet_point}[method]
-    ps = system.periodic_system(model, speed)
-    if reduction is None:
-        return analyse(ps, speed, integrator, options)
-    from fem.reduction import reduce_system
+@dataclass(frozen=True)
+class PointSettings:
+    """How :func:`stability_point` analyses one speed: the method asked for, the integrator,
+    reduction and band given (``None``: chosen per point) and the integrator options."""
 
-    reduced = reduce_system(ps, reduction)
-    point = analyse(reduced.system, speed, integrator, options)
-    return replace(
-        point,
-        checks=point.checks
-        + (("reduction_error", reduced.error), ("reduced_size", reduced.system.size)),
-    )
+    method: str
+    integrator: str | None = None
+    reduction: object | None = None
+    band: float | None = None
+    options: dict | None = None
+
+
+def stability_point(model: Model, settings: PointSettings, speed: float) -> StabilityPoint:
+    """One point of :func:`run_stability` (a picklable task for the sweep executors)."""
+    ps = system.periodic_system(model, speed)
+    method, reason, coleman = settings.method, "", None
+    if method == "auto":
+        from whirlmb.stability.auto import choose_method
+
+        choice = choose_method(ps)
+        method, reason, coleman = choice.method, choice.reason, choice.coleman
+    if method == "floquet":
+        point = _floquet_point(ps, speed, settings)
+    elif method == "hill":
+        point = _hill_point(ps, speed, settings)
+    else:
+        target, checks = ps, ()
+        if settings.reduction is not None:
+            from fem.reduction import reduce_system
+
+            reduced = reduce_system(ps, settings.reduction)
+            target = reduced.system
+            checks = (("reduction_error", reduced.error), ("reduced_size", target.size))
+        if method == "coleman":
+            point = _coleman_point(target, speed, coleman if target is ps else None)
+        else:
+            point = _averaged_point(target, speed)
+        point = replace(point, checks=point.checks + checks)
+    return replace(point, method=method, reason=reason)
 
 
 @contextmanager
@@ -249,7 +346,13 @@ def _encode_point(p: StabilityPoint) -> dict:
         "multipliers": pairs(p.multipliers),
         "harmonics": None if p.harmonics is None else [int(k) for k in p.harmonics],
         "participation": None if p.participation is None else p.participation.tolist(),
-        "rayleigh": None if p.rayleigh is None else p.rayleigh.tolist(),
+        "estimates": None if p.estimates is None else p.estimates.tolist(),
+        "parasitic": pairs(p.parasitic),
+        "method": p.method,
+        "reason": p.reason,
+        "converged": p.converged,
+        "growth_error": p.growth_error,
+        "band": p.band,
     }
 
 
@@ -275,7 +378,13 @@ def _decode_point(d: dict) -> StabilityPoint:
         values(d["multipliers"]),
         None if d["harmonics"] is None else np.array(d["harmonics"], dtype=int),
         None if d["participation"] is None else np.array(d["participation"]),
-        None if d.get("rayleigh") is None else np.array(d["rayleigh"]),
+        None if d.get("estimates") is None else np.array(d["estimates"]),
+        values(d.get("parasitic")),
+        d.get("method", ""),
+        d.get("reason", ""),
+        d.get("converged"),
+        d.get("growth_error"),
+        d.get("band"),
     )
 
 
@@ -288,69 +397,108 @@ def _fixed_hub_points(model, speeds, progress):
     if not model.rotors:
         rest = system.rest_system(model)
         return [
-            StabilityPoint(float(s), rest.poles().values, (("exact", True),))
+            StabilityPoint(float(s), rest.poles().values, (("exact", True),), method="lti")
             for s in progress(speeds)
         ]
     blades = [system.fixed_hub_system(model, i, b) for i, b in _distinct_blades(model)]
     return [
-        StabilityPoint(float(s), _all_poles(blades, s), (("exact", True),))
+        StabilityPoint(float(s), _all_poles(blades, s), (("exact", True),), method="lti")
         for s in progress(speeds)
     ]
 
 
-def _averaged_point(ps, speed, integrator, options):
+def _averaged_point(ps, speed):
     poles = modal.poles(*ps.averaged())
-    return StabilityPoint(speed, poles.values, (("exact", bool(ps.is_time_invariant(1e-12))),))
+    exact = bool(ps.is_time_invariant(1e-12))
+    return StabilityPoint(speed, poles.values, (("exact", exact),), method="lti")
 
 
-def _coleman_point(ps, speed, integrator, options):
+def _coleman_point(ps, speed, transformed=None):
     from whirlmb.stability.coleman import coleman
 
-    try:
-        result = coleman(ps)
-    except ValueError as exc:
-        raise StructureError("rotors", str(exc)) from None
-    return StabilityPoint(
-        speed,
-        _sorted(result.exponents),
-        (("exact", result.exact), ("periodicity", result.periodicity)),
+    if transformed is None:
+        try:
+            transformed = coleman(ps)
+        except ValueError as exc:
+            raise StructureError("rotors", str(exc)) from None
+    checks = (("exact", transformed.exact), ("periodicity", transformed.periodicity))
+    return StabilityPoint(speed, _sorted(transformed.exponents), checks, method="coleman")
+
+
+def _floquet_point(ps, speed, settings: PointSettings):
+    from whirlmb.stability.auto import default_floquet
+
+    options = dict(settings.options or {})
+    steps = options.pop("steps", None)
+    run = default_floquet(
+        ps,
+        band=settings.band,
+        integrator=settings.integrator,
+        steps=steps,
+        reduction=settings.reduction,
+        **options,
     )
-
-
-def _floquet_point(ps, speed, integrator, options):
-    from whirlmb.stability.floquet import floquet
-
-    if integrator is not None:
-        options = dict(options, integrator=integrator)
-    result = floquet(ps, **options)
-    checks = [("liouville_error", float(result.liouville_error))]
-    for name in ("step_error", "converged"):
-        if hasattr(result, name) and getattr(result, name) is not None:
-            value = getattr(result, name)
-            checks.append(
-                (name, bool(value) if isinstance(value, (bool, np.bool_)) else float(value))
-            )
-    order = _order(result.exponents)
-    multipliers = None if result.multipliers is None else result.multipliers[order]
+    result = run.result
+    checks = [
+        ("integrator", result.monodromy.integrator if result.monodromy else "eigen-analysis"),
+        ("steps", result.monodromy.steps if result.monodromy else None),
+        ("scheme", result.scheme_note),
+        ("liouville_error", float(result.liouville_error)),
+        ("size", run.size),
+        ("reduction", run.note),
+    ]
+    if run.reduced is not None:
+        checks += [("reduction_error", float(run.reduced.error)), ("reduced_size", run.size)]
+    if result.step_error is not None:
+        checks.append(("step_error", float(result.step_error)))
+    if result.warnings:
+        checks.append(("warnings", list(result.warnings)))
+    resolved = result.resolved
+    order = _order(result.exponents[resolved])
+    index = np.flatnonzero(resolved)[order]
+    ambiguous = result.ambiguous[index] if result.ambiguous is not None else np.zeros(0, bool)
+    if np.any(ambiguous):
+        checks.append(("ambiguous", [int(i) for i in np.flatnonzero(ambiguous)]))
+    estimates = None if result.estimates is None else np.abs(result.estimates[index])
     return StabilityPoint(
         speed,
-        result.exponents[order],
+        result.exponents[index],
         tuple(checks),
-        multipliers,
+        None if result.multipliers is None else result.multipliers[index],
         result.harmonics,
-        result.participation[order],
-        rayleigh_frequencies(ps, result.eigenvectors[: ps.size, order]),
+        result.participation[index],
+        estimates,
+        result.parasitic_exponents,
+        method="floquet",
+        converged=bool(result.converged),
+        growth_error=result.growth_error,
+        band=float(result.band),
     )
 
 
-def rayleigh_frequencies(ps, shapes) -> np.ndarray:
-    """``sqrt(|qᴴ K̄ q| / |qᴴ M̄ q|)`` (rad/s) of each column of ``shapes`` with the
-    period-averaged M̄, K̄: a mode's frequency magnitude that, unlike ``Im γ``, is not
-    ambiguous modulo Ω (used to keep the modes of a frequency band in plots)."""
-    M, _, K = ps.averaged()
-    kinetic = np.abs(np.einsum("ij,ik,kj->j", shapes.conj(), M, shapes))
-    strain = np.abs(np.einsum("ij,ik,kj->j", shapes.conj(), K, shapes))
-    return np.sqrt(strain / np.where(kinetic > 0, kinetic, np.inf))
+def _hill_point(ps, speed, settings: PointSettings):
+    from whirlmb.stability.hill import hill
+
+    result = hill(ps, band=settings.band)
+    resolved = getattr(result, "in_band", None)
+    resolved = np.ones(result.exponents.size, bool) if resolved is None else resolved
+    checks = [
+        ("harmonics", int(result.harmonics)),
+        ("edge_share", float(np.max(result.edge_share))),
+    ]
+    warnings = getattr(result, "warnings", ())
+    if warnings:
+        checks.append(("warnings", list(warnings)))
+    return StabilityPoint(
+        speed,
+        _sorted(result.exponents[resolved]),
+        tuple(checks),
+        parasitic=result.exponents[~resolved],
+        method="hill",
+        converged=getattr(result, "converged", None),
+        growth_error=getattr(result, "growth_error", None),
+        band=getattr(result, "band", None),
+    )
 
 
 def _order(values: np.ndarray) -> np.ndarray:

@@ -36,6 +36,7 @@ class CampbellResult:
     damping_ratio: np.ndarray
     whirl: tuple
     unstable: np.ndarray | None = None  # speeds × modes: growth beyond round-off
+    reason: str = ""  # with method auto: why this method
 
     def __post_init__(self):
         if self.unstable is None:  # not given: judged on the tracked modes alone,
@@ -50,6 +51,7 @@ class CampbellResult:
             "model": self.model,
             "command": "campbell",
             "method": self.method,
+            **({"method_reason": self.reason} if self.reason else {}),
             "speeds": [float(s) for s in self.speeds],
             "modes": [
                 {
@@ -94,15 +96,15 @@ def _modes_at(model: Model, speed: float, method: str):
         p = modal.poles(*ps.averaged())
         values, shapes, labels = p.values, p.shapes, _stationary_labels(ps)
     elif method == "floquet":
-        from whirlmb.stability.floquet import floquet
+        from whirlmb.stability.auto import default_floquet
 
         ps = system.periodic_system(model, speed)
-        result = floquet(ps)
-        values, shapes, labels = (
-            result.exponents,
-            result.eigenvectors[: ps.size],
-            _stationary_labels(ps),
-        )
+        run = default_floquet(ps)
+        result, resolved = run.result, run.result.resolved
+        shapes = result.eigenvectors[: result.eigenvectors.shape[0] // 2, resolved]
+        if run.reduced is not None:  # back to the coordinates of ps: q = V η
+            shapes = run.reduced.basis @ shapes
+        values, labels = result.exponents[resolved], _stationary_labels(ps)
     elif method == "coleman":
         from whirlmb.stability.coleman import coleman
 
@@ -162,7 +164,7 @@ def _whirl(shapes, labels, axis) -> list[str]:
 def run_campbell(
     model: Model,
     speeds,
-    method: str = "lti",
+    method: str = "auto",
     count: int | None = None,
     progress=None,
     *,
@@ -171,11 +173,18 @@ def run_campbell(
     journal=None,
     resume: bool = False,
 ) -> CampbellResult:
-    """Track the lowest ``count`` modes (default 8) over ``speeds`` (rad/s).
+    """Track the lowest ``count`` modes (default 8) over ``speeds`` (rad/s) by ``method``:
+    ``lti``, ``coleman``, ``floquet`` (the in-band modes of the default Floquet path) or
+    ``auto`` (default): one method for the whole diagram, so that shapes are tracked in one
+    set of coordinates — the one :func:`whirlmb.stability.auto.choose_method` picks at the
+    highest speed (``reason`` says why).
 
     The modes at each speed are independent points (:func:`whirlmb.sweep.run_sweep`:
     ``workers``, ``scheduler``, ``journal``, ``resume``); the tracking runs afterwards.
     """
+    reason = ""
+    if method == "auto":
+        method, reason = campbell_method(model, max(float(s) for s in speeds))
     count = count or 8
     axis = model.rotors[0].axis if model.rotors else (0.0, 0.0, 1.0)
     frequency, growth, damping, whirl, unstable = [], [], [], [], []
@@ -218,7 +227,21 @@ def run_campbell(
         np.array(damping),
         tuple(whirl),
         np.array(unstable),
+        reason,
     )
+
+
+def campbell_method(model: Model, speed: float) -> tuple[str, str]:
+    """(method, why) for a Campbell diagram up to ``speed`` (rad/s): a rotor on a fixed hub
+    or no rotor, ``lti`` (exact); else the choice of
+    :func:`whirlmb.stability.auto.choose_method` for the system at ``speed``."""
+    from whirlmb.stability.auto import choose_method
+
+    if all(system.hub_is_fixed(model, r) for r in model.rotors):
+        return "lti", "rotors on fixed hubs (or none): the rotating-frame system is exact"
+    with model_errors(model):
+        choice = choose_method(system.periodic_system(model, speed))
+    return choice.method, choice.reason
 
 
 def modes_at(model: Model, method: str, keep: int, speed: float):

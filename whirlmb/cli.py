@@ -103,6 +103,8 @@ def cmd_stability(args) -> dict:
     options = {} if args.steps is None else {"steps": args.steps}
     if args.steps is not None and args.steps < 1:
         raise UsageError("--steps", "", f"must be at least 1, got {args.steps}")
+    if args.band is not None and not (math.isfinite(args.band) and args.band > 0):
+        raise UsageError("--band", "", f"must be a positive frequency in rad/s, got {args.band}")
     if args.integrator is not None:
         from whirlmb.stability.integrators import get_integrator
 
@@ -118,24 +120,56 @@ def cmd_stability(args) -> dict:
         progress=lambda s: progress(s, args.method),
         **_sweep_options(args),
         reduction=_reduction(args.reduce),
+        band=args.band,
         **options,
     )
     if args.plot:
         result.plot(args.plot)
     if not args.quiet:
-        print(f"{result.model}: method {result.method}, {len(speeds)} speeds")
-        print(f"  {'speed rad/s':>12} {'max growth 1/s':>15}  lowest frequencies Hz")
-        for p in result.points:
-            freqs = " ".join(
-                f"{f:9.4f}" for f in sorted(set(round(x, 6) for x in p.frequency_hz))[:4]
-            )
-            print(f"  {p.speed:12.4f} {p.max_growth:15.6g}  {freqs}")
-        unstable = [p.speed for p in result.points if p.unstable]
-        print(
-            f"  unstable at {len(unstable)} of {len(speeds)} speeds"
-            + (f": {unstable[0]:g} … {unstable[-1]:g} rad/s" if unstable else "")
-        )
+        print("\n".join(stability_lines(result)))
     return result.to_dict()
+
+
+def stability_lines(result) -> list[str]:
+    """The terminal report of a stability sweep: which method ran at which speeds and why,
+    one line per speed (largest growth rate ± its estimated error, the verdict — "not
+    converged" instead of a growth rate when the method's check failed), a summary."""
+    points = result.points
+    lines = [f"{result.model}: method {result.method}, {len(points)} speeds"]
+    reasons: dict[tuple, list[float]] = {}
+    for p in points:
+        notes = [p.reason] + [str(v) for k, v in p.checks if k in ("reduction", "scheme")]
+        reasons.setdefault((p.method, *[n for n in notes if n]), []).append(p.speed)
+    for (method, *notes), at in reasons.items():
+        where = f" at {len(at)} speeds" if len(reasons) > 1 else ""
+        lines.append(f"  {method}{where}: " + "; ".join(notes) if notes else f"  {method}{where}")
+    lines.append(
+        f"  {'speed rad/s':>12} {'method':>8} {'max growth 1/s':>24} {'verdict':>14}"
+        "  lowest frequencies Hz"
+    )
+    for p in points:
+        freqs = " ".join(f"{f:9.4f}" for f in sorted({round(x, 6) for x in p.frequency_hz})[:4])
+        if p.verdict == "not converged":
+            growth = "—"
+        elif p.growth_error:
+            growth = f"{p.max_growth:.6g} ± {p.growth_error:.1g}"
+        else:
+            growth = f"{p.max_growth:.6g}"
+        lines.append(f"  {p.speed:12.4f} {p.method:>8} {growth:>24} {p.verdict:>14}  {freqs}")
+    unstable = [p.speed for p in points if p.unstable]
+    lines.append(
+        f"  unstable at {len(unstable)} of {len(points)} speeds"
+        + (f": {unstable[0]:g} … {unstable[-1]:g} rad/s" if unstable else "")
+    )
+    failed = [p for p in points if p.verdict == "not converged"]
+    if failed:
+        lines.append(
+            f"  NOT CONVERGED at {len(failed)} speeds "
+            f"({', '.join(f'{p.speed:g}' for p in failed[:6])}"
+            f"{' …' if len(failed) > 6 else ''}): no verdict there — see the JSON "
+            "'warnings', or give --integrator/--steps/--reduce"
+        )
+    return lines
 
 
 def cmd_campbell(args) -> dict:
@@ -153,7 +187,7 @@ def cmd_campbell(args) -> dict:
         progress=lambda s: progress(s, "campbell"),
         **_sweep_options(args),
     )
-    if args.plot and args.method == "floquet":
+    if args.plot and result.method == "floquet":
         from whirlmb.analysis import run_stability
         from whirlmb.plots import periodic_campbell_plot
 
@@ -175,6 +209,8 @@ def cmd_campbell(args) -> dict:
             f"{result.model}: Campbell diagram ({result.method}), {len(speeds)} speeds, "
             f"{result.frequency_hz.shape[1]} modes tracked"
         )
+        if result.reason:
+            print(f"  method {result.method}: {result.reason}")
         for m in range(result.frequency_hz.shape[1]):
             print(
                 f"  mode {m + 1:2d}: {result.frequency_hz[0, m]:9.4f} → "
@@ -279,6 +315,8 @@ def cmd_flutter(args) -> dict:
             f"{result.model}: flutter ({how}, {result.aerodynamics}), {len(velocities)} "
             f"airspeeds {velocities[0]:g} … {velocities[-1]:g} m/s"
         )
+        if result.reason:
+            print(f"  method {result.method}: {result.reason}")
         if result.flutter_speed is None and result.points and result.points[0].unstable:
             print(
                 f"  already unstable at {velocities[0]:g} m/s (largest growth "
@@ -305,11 +343,25 @@ def _add_stability(sub):
     p = sub.add_parser("stability", help="characteristic exponents over a speed sweep")
     p.add_argument("model")
     p.add_argument("--speeds", required=True, help="START:STOP:COUNT in rad/s, e.g. 2:40:39")
-    p.add_argument("--method", choices=METHODS, default="floquet")
+    p.add_argument(
+        "--method",
+        choices=METHODS,
+        default="auto",
+        help="auto (default: the exact method the system allows — eigen-analysis, coleman "
+        "or floquet — chosen per speed and reported), floquet, coleman, lti or hill",
+    )
     p.add_argument(
         "--integrator",
         default=None,
-        help="Floquet integrator (default dop853; see docs/integrators.md)",
+        help="Floquet integrator (default: chosen from the system; see docs/integrators.md)",
+    )
+    p.add_argument(
+        "--band",
+        type=float,
+        default=None,
+        metavar="RAD_S",
+        help="frequency band (rad/s) of the exponents that decide stability (default "
+        "2·max(N,2)·Ω or 4× the lowest frequency, whichever is larger)",
     )
     p.add_argument(
         "--steps", type=int, default=None, help="steps per period (fixed-step integrators)"
@@ -325,9 +377,10 @@ def _add_campbell(sub):
     p.add_argument("--speeds", required=True)
     p.add_argument(
         "--method",
-        choices=("lti", "coleman", "floquet"),
-        default="lti",
-        help="floquet draws the periodic diagram (every harmonic, sized by participation)",
+        choices=("auto", "lti", "coleman", "floquet"),
+        default="auto",
+        help="auto (default: the exact method the system allows, reported), lti, coleman, "
+        "or floquet (with --plot: the periodic diagram, every harmonic sized by participation)",
     )
     p.add_argument("--count", type=int, default=None, help="modes to track (default 8)")
     p.add_argument("--plot", default=None, metavar="OUT.png")
@@ -349,11 +402,11 @@ def _add_flutter(sub):
     )
     p.add_argument(
         "--method",
-        choices=("pk", "k", "floquet"),
-        default=None,
-        help="pk (default; with rotors on the Coleman system when N >= 3 identical "
-        "blades), k (V-g, no rotors) or floquet (rotors, quasi-steady strips; "
-        "the default when Coleman does not apply)",
+        choices=("auto", "pk", "k", "floquet"),
+        default="auto",
+        help="auto (default: pk; with rotors pk on the Coleman system when N >= 3 identical "
+        "blades make it exact, else floquet), pk, k (V-g, no rotors) or floquet (rotors, "
+        "quasi-steady strips)",
     )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     add_output_options(p, cmd_flutter)

@@ -147,8 +147,8 @@ def periodic_campbell_plot(
     """Periodic Campbell diagram (Riva / Bottasso; thesis Fig. 1.4) of a Floquet sweep:
     every harmonic ``|Im γ + kΩ|/2π`` of every mode, marker area proportional to its
     participation (harmonics below ``min_participation`` left out); red where unstable.
-    ``max_frequency_hz``: only modes whose frequency (the Rayleigh estimate of
-    ``StabilityPoint.rayleigh`` where present, else the principal ``Im γ``) is below it, and
+    ``max_frequency_hz``: only modes whose frequency (the estimate
+    ``StabilityPoint.estimates`` where present, else the principal ``Im γ``) is below it, and
     the frequency axis up to it (a fine FE model has hundreds of modes, most of them far above
     the range of interest and aliased by the fixed-step integration)."""
     plt = _pyplot()
@@ -159,7 +159,7 @@ def periodic_campbell_plot(
             raise ValueError("a periodic Campbell diagram needs a Floquet result")
         upper = point.exponents.imag >= 0
         if max_frequency_hz is not None:
-            band = point.rayleigh if point.rayleigh is not None else point.exponents.imag
+            band = point.estimates if point.estimates is not None else point.exponents.imag
             upper &= band <= 2 * np.pi * max_frequency_hz
         for gamma, weights, unstable in zip(
             point.exponents[upper], point.participation[upper], point.unstable_mask[upper]

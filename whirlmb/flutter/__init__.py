@@ -22,6 +22,8 @@ Units: airspeed ``velocity`` m/s, rotor ``speed`` rad/s, ``frequency`` rad/s, ex
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from whirlmb.errors import ModelError
@@ -30,7 +32,7 @@ from whirlmb.flutter.results import DEFAULT_MODES, FlutterPoint, FlutterResult, 
 
 __all__ = ["METHODS", "run_flutter", "FlutterResult", "FlutterPoint", "DEFAULT_MODES"]
 
-METHODS = ("pk", "k", "floquet")
+METHODS = ("auto", "pk", "k", "floquet")
 
 
 def run_flutter(
@@ -69,6 +71,7 @@ def run_flutter(
         raise ModelError(
             model.path, "", f"unknown flutter method '{method}' ({', '.join(METHODS)})"
         )
+    method = None if method == "auto" else method
     velocities = np.asarray(velocities, dtype=float)
     progress = progress or (lambda iterable: iterable)
     if model.rotors:
@@ -115,14 +118,29 @@ def _rotor_flutter(
             "",
             "method 'k' is not available with rotors (pk on the Coleman system, or floquet)",
         )
-    structure = None
+    structure, reason = None, ""
     if method is None:
         structure = rotor.periodic_at(model, speed)
         method = "pk" if rotor.pk_applies(structure) else "floquet"
+        reason = (
+            "identical blades make the multi-blade system exact: p-k with Theodorsen strips "
+            "on the Coleman system"
+            if method == "pk"
+            else "the system stays periodic in multi-blade coordinates: Floquet with "
+            "quasi-steady strips"
+        )
     if method == "pk":
-        return rotor.run_rotor_pk(model, velocities, speed, modes, refine, periodic=structure)
+        result = rotor.run_rotor_pk(model, velocities, speed, modes, refine, periodic=structure)
+        return replace(result, reason=reason)
     points, used = periodic.periodic_points(model, velocities, speed, progress, integrator, options)
     flutter_speed, frequency = periodic.linear_crossing(points)
     return FlutterResult(
-        model.name, used, points, flutter_speed, frequency, speed, aerodynamics="quasi-steady"
+        model.name,
+        used,
+        points,
+        flutter_speed,
+        frequency,
+        speed,
+        aerodynamics="quasi-steady",
+        reason=reason,
     )

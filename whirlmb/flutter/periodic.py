@@ -18,16 +18,14 @@ from fem.assembly import StructureError
 from whirlmb.aero import aero_terms
 from whirlmb.errors import ModelError
 from whirlmb.flutter.results import FlutterPoint
-from whirlmb.stability.floquet import floquet
-
-PERIODIC_INTEGRATOR = "magnus"  # Floquet with rotors: exponential integrator, copes with
-#                                  the stiff axial and chordwise modes of a wing
+from whirlmb.stability.auto import default_floquet
 
 
 def periodic_points(model, velocities, speed, progress, integrator, options):
     """Exponents of the periodic system at each airspeed (m/s) at rotor speed ``speed``
-    (rad/s): the exact eigenvalues when the system is time-invariant, else Floquet
-    (``integrator``, default ``PERIODIC_INTEGRATOR``, and its ``options``). Returns
+    (rad/s): the exact eigenvalues when the system is time-invariant, else the in-band
+    exponents of the default Floquet path (:func:`whirlmb.stability.auto.default_floquet`;
+    ``integrator`` and its ``options``, e.g. ``steps``, override its choices). Returns
     (points, "lti" or "floquet": the method used)."""
     points, periodic = [], False
     for v in progress(velocities):
@@ -38,7 +36,10 @@ def periodic_points(model, velocities, speed, progress, integrator, options):
         if ps.is_time_invariant(1e-12):
             exponents = modal.poles(*ps.averaged()).values
         else:
-            exponents = floquet(ps, integrator or PERIODIC_INTEGRATOR, **options).exponents
+            options = dict(options)
+            steps = options.pop("steps", None)
+            run = default_floquet(ps, integrator=integrator, steps=steps, **options)
+            exponents = run.result.resolved_exponents
             periodic = True
         points.append(FlutterPoint(float(v), np.sort_complex(exponents)))
     return tuple(points), "floquet" if periodic else "lti"

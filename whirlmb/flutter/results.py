@@ -64,6 +64,7 @@ class FlutterResult:
     tracked: bool = False
     transform: str | None = None  # rotors, p-k: "coleman" (multi-blade) or "none" (LTI)
     aerodynamics: str = "theodorsen"  # or "quasi-steady" (C(k) = 1: the Floquet path)
+    reason: str = ""  # with method auto: why this method
 
     @property
     def velocities(self) -> np.ndarray:
@@ -88,6 +89,7 @@ class FlutterResult:
             "modes": self.modes,
             "transform": self.transform,
             "aerodynamics": self.aerodynamics,
+            **({"method_reason": self.reason} if self.reason else {}),
             "velocities": [float(v) for v in self.velocities],
             "flutter_speed": self.flutter_speed,
             "flutter_frequency": self.flutter_frequency,

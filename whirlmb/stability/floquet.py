@@ -35,15 +35,25 @@ the eigenvalues of ``A`` (``method="lti-fallback"``). Units: s, rad/s, 1/s, Hz.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as la
 from numpy.polynomial.legendre import leggauss
 from scipy.optimize import linear_sum_assignment
 
-from fem.modal import ExponentSummary
+from fem import modal
+from fem.modal import ExponentSummary, growth_threshold
 from fem.periodic import PeriodicSystem
+from whirlmb.stability.convergence import (
+    GROWTH_TOLERANCE,
+    Verdict,
+    band_limit,
+    judge,
+    match,
+    place,
+    velocity_quotients,
+)
 from whirlmb.stability.integrators import (
     DEFAULT_ATOL,
     DEFAULT_RTOL,
@@ -55,7 +65,12 @@ from whirlmb.stability.integrators import (
 
 DEFAULT_SAMPLES = 32  # samples of the periodic eigenvector over one period
 LIOUVILLE_POINTS = 64  # Gauss–Legendre points for ∫₀ᵀ tr A dt (tr A: ratio of trig polys)
-CHECK_TOLERANCE = 1e-5  # converged: estimated error / max(|γ|, Ω) below this, per mode
+CHECK_TOLERANCE = GROWTH_TOLERANCE  # converged: see whirlmb.stability.convergence
+STEPS_PER_CYCLE = 20  # default fixed steps: this many per cycle of the band's top frequency
+MIN_STEPS = 16  # default fixed steps: at least this many per period
+REFINEMENTS = 3  # default runs: step doublings allowed until converged
+TIME_INVARIANT = 1e-12  # harmonics 1-2 below this (relative): exact eigen-analysis
+STIFFNESS_RATIO = 10.0  # |λ|max of A₀ above this × band: stiff, an implicit scheme
 LOOSE_FACTOR = 100.0  # adaptive self-check: rerun with rtol, atol × this
 SYMMETRY_TOLERANCE = 1e-9  # relative residual of A(t + T/N) = P A(t) Pᵀ accepted
 
@@ -127,7 +142,9 @@ class FloquetResult(ExponentSummary):
     exponents : ndarray (2n,) complex
         γ (1/s), with ``Im γ`` shifted to the principal harmonic (see module docstring).
     multipliers : ndarray (2n,) complex or None
-        ρ = eig Φ(T) (``μᴺ`` with the reduction; ``None`` for the LTI fallback).
+        ρ = ``e^{γT}`` of the exponents: eig Φ(T) (``μᴺ`` with the reduction), or its
+        Richardson extrapolation in the band on the default path; ``None`` for the LTI
+        fallback.
     eigenvectors : ndarray (2n, 2n) complex
         Columns: eigenvectors of Φ(T) (of A for the LTI fallback), i.e. the Floquet
         solutions' initial states ``x(0) = p(0)``.
@@ -154,13 +171,32 @@ class FloquetResult(ExponentSummary):
     growth_error : float or None
         The same estimate for ``max Re γ`` alone (1/s).
     converged : bool
-        Every mode's estimated error and the Liouville error are within ``tolerance``
-        relative to ``max(|γ_k|, Ω)`` (summed over modes for Liouville); True for the LTI
-        fallback. Without the step check only the Liouville error is judged.
+        The exponents that decide stability are converged under step halving (the rule
+        of :mod:`whirlmb.stability.convergence`: the largest in-band growth rate, every
+        in-band growth rate, the frequency of an unstable critical mode); True for the LTI
+        fallback. Without the step check: False (nothing was checked).
     warnings : tuple of str
-        Why ``converged`` is False, and notes (e.g. a T/N reduction that was refused).
+        Why ``converged`` is False, and notes (e.g. a T/N reduction that was refused, a
+        Liouville error above its tolerance).
     check_nfev : int
-        Evaluations spent by the step-error rerun.
+        Evaluations spent by the step-error reruns.
+    band : float
+        B (rad/s): exponents with ``|s_v| ≤ B`` decide stability (``in_band``); the others
+        are parasitic (unresolved stiff modes), reported apart.
+    in_band : ndarray (2n,) bool
+        Per exponent: in the band.
+    estimates : ndarray (2n,) complex
+        The velocity quotient ``s_v`` of each mode (1/s, rad/s): exact for a time-invariant
+        mode; the band test and the placement of parasitic exponents use it.
+    ambiguous : ndarray (2n,) bool
+        Per exponent: no dominant harmonic places it (participation below ½ and ``s_v`` more
+        than Ω/4 from the chosen harmonic).
+    errors : ndarray (2n,) complex or None
+        Estimated error of each exponent (Re: growth rate 1/s, Im: frequency rad/s).
+    history : tuple of (steps, max in-band growth, its error)
+        The runs of a refining default (steps per period, 1/s, 1/s).
+    scheme_note : str
+        Why this integrator and these steps (the default chooses them from the system).
     """
 
     exponents: np.ndarray
@@ -178,8 +214,46 @@ class FloquetResult(ExponentSummary):
     converged: bool = True
     warnings: tuple[str, ...] = field(default_factory=tuple)
     check_nfev: int = 0
+    band: float = np.inf
+    in_band: np.ndarray | None = None
+    estimates: np.ndarray | None = None
+    ambiguous: np.ndarray | None = None
+    errors: np.ndarray | None = None
+    history: tuple = ()
+    scheme_note: str = ""
 
     damping_at_zero = np.nan  # damping_ratio: NaN where γ = 0 (ExponentSummary)
+
+    @property
+    def resolved(self) -> np.ndarray:
+        """Per exponent: in the band (all of them when no band was applied)."""
+        return np.ones(self.exponents.size, bool) if self.in_band is None else self.in_band
+
+    @property
+    def resolved_exponents(self) -> np.ndarray:
+        """The in-band exponents (1/s, rad/s): those that decide stability."""
+        return self.exponents[self.resolved]
+
+    @property
+    def parasitic_exponents(self) -> np.ndarray:
+        """The exponents outside the band (1/s, rad/s), placed on their ``s_v``."""
+        return self.exponents[~self.resolved]
+
+    @property
+    def max_growth(self) -> float:
+        """The largest in-band growth rate (1/s)."""
+        values = self.resolved_exponents
+        return float(np.max(values.real)) if values.size else float("-inf")
+
+    @property
+    def unstable(self) -> bool:
+        """The largest in-band growth rate is positive beyond round-off (of the in-band
+        exponents) and beyond its estimated error."""
+        values = self.resolved_exponents
+        if not values.size:
+            return False
+        margin = max(growth_threshold(values), self.growth_error or 0.0)
+        return self.max_growth > margin
 
     @property
     def nfev(self) -> int:
@@ -262,7 +336,8 @@ def monodromy(
         Must have ``speed > 0``; at ``speed == 0`` (time-invariant, infinite period) a
         ValueError is raised — use the LTI analysis instead.
     integrator : str or MonodromyIntegrator
-        A registry name (``"dop853"`` default, ``"rk45"``, ``"newmark"``,
+        Default: chosen from the system (:func:`integrating_scheme`). A registry name
+        (``"dop853"``, ``"rk45"``, ``"newmark"``,
         ``"newmark-premultiplied"`` (alias ``"newmark-v2"``), ``"generalized-alpha"``,
         ``"magnus"``), another ``scipy.integrate`` solver name, or an instance. ``method`` is an older alias (``method="DOP853"``).
     steps : int
@@ -285,7 +360,11 @@ def _monodromy(system, integrator, steps, rtol, atol, method, samples, reduced):
     period = _require_periodic(system)
     if samples < 0:
         raise ValueError(f"samples = {samples}: cannot be negative")
-    scheme = get_integrator(integrator if integrator is not None else (method or "dop853"))
+    requested = integrator if integrator is not None else method
+    if requested is not None:
+        scheme = get_integrator(requested)
+    else:
+        scheme = integrating_scheme(system, band_limit(system))[0]
     N, P, note = _reduction(system, reduced)
     tau = period / N
     sample_times = period * np.arange(samples) / samples
@@ -453,6 +532,187 @@ def lti_fallback(system: PeriodicSystem) -> FloquetResult:
     )
 
 
+def time_invariant(system: PeriodicSystem, band: float, note: str = "") -> FloquetResult:
+    """The Floquet result of a time-invariant ``system`` (Ω > 0) without integration: the
+    monodromy is ``e^{AT}``, so the multipliers are ``e^{λT}`` and the exponents the poles
+    λ of ``(M₀, C₀, K₀)`` themselves (:func:`fem.modal.poles`, balanced LAPACK geev), each on
+    its own harmonic (the periodic parts are constant: participation 1 at harmonic 0)."""
+    M, C, K = system.averaged()
+    poles = modal.poles(M, C, K)
+    values, shapes = poles.values, poles.shapes
+    vectors = np.vstack([shapes, shapes * values])
+    estimates = velocity_quotients(M, vectors)
+    in_band = np.abs(values) <= band
+    trace = -float(np.trace(np.linalg.solve(M, C))) if M.size else 0.0
+    return FloquetResult(
+        exponents=values,
+        multipliers=np.exp(values * system.period),
+        eigenvectors=vectors,
+        period=system.period,
+        speed=float(system.speed),
+        harmonics=np.zeros(1, dtype=int),
+        participation=np.ones((values.size, 1)),
+        liouville_error=float(abs(values.sum().real - trace)),
+        method="floquet",
+        monodromy=None,
+        step_error=0.0,
+        growth_error=0.0,
+        band=band,
+        in_band=in_band,
+        estimates=estimates,
+        ambiguous=np.zeros(values.size, bool),
+        errors=np.zeros(values.size, complex),
+        scheme_note=note,
+    )
+
+
+def spectral_radius(system: PeriodicSystem) -> float:
+    """An estimate of max |λ| of the time-averaged system (1/s, rad/s): the largest of the
+    highest undamped frequency ``sqrt(λmax(K₀, M₀))`` and the largest damping rate
+    ``|λ|max(C₀ˢ, M₀)`` (C₀ˢ the symmetric part: gyroscopic terms do not set a step), each
+    by symmetric Lanczos (``eigsh``, largest magnitude) — it sees stiff elastic modes and
+    stiff damped ones (c/m) alike."""
+    M, C, K = system.averaged()
+    M, C, K = 0.5 * (M + M.T), 0.5 * (C + C.T), 0.5 * (K + K.T)
+    return float(max(np.sqrt(abs(_largest(K, M))), abs(_largest(C, M))))
+
+
+def _largest(A, M) -> float:
+    """The eigenvalue of largest magnitude of the symmetric pencil (A, M), M definite."""
+    if not np.any(A):
+        return 0.0
+    if A.shape[0] <= 64:
+        values = la.eigh(A, M, eigvals_only=True)
+        return float(values[np.argmax(np.abs(values))])
+    from scipy.sparse.linalg import eigsh
+
+    start = np.linspace(1.0, 2.0, A.shape[0])  # fixed: reproducible
+    return float(eigsh(A, k=1, M=M, which="LM", tol=1e-4, v0=start, return_eigenvectors=False)[0])
+
+
+def integrating_scheme(system: PeriodicSystem, band: float) -> tuple[MonodromyIntegrator, str]:
+    """The integrator for ``system`` when none is given — never an explicit scheme whose
+    step the stiff modes of a finite-element model would set:
+
+    * not stiff (the spectral radius of A₀ at most ``STIFFNESS_RATIO`` × the band): DOP853,
+      explicit, adaptive and of order 8 — its steps are set by the band's own modes;
+    * stiff: ``newmark`` (β = ¼, γ = ½), implicit, A-stable and non-dissipative, one
+      factorisation of an n × n matrix per step; unresolved stiff modes stay bounded
+      (|ρ| = 1 when undamped) and end up outside the band.
+    """
+    radius = spectral_radius(system)
+    if radius <= STIFFNESS_RATIO * band:
+        return get_integrator("dop853"), (
+            f"not stiff (|λ|max ≈ {radius:.3g} ≤ {STIFFNESS_RATIO:g} × band): explicit DOP853"
+        )
+    return get_integrator("newmark"), (
+        f"stiff (|λ|max ≈ {radius:.3g} > {STIFFNESS_RATIO:g} × band): implicit newmark"
+    )
+
+
+def choose_scheme(system: PeriodicSystem, band: float) -> tuple[MonodromyIntegrator | None, str]:
+    """The default scheme for ``system`` and why: ``None`` for a system that is
+    time-invariant to round-off (harmonics 1–2 below ``TIME_INVARIANT`` × harmonic 0, e.g. an
+    isotropic rotor of N ≥ 3 rigid blades) — the exact path: the monodromy is ``e^{AT}`` and
+    the exponents are the eigenvalues of A (:func:`time_invariant`), computed directly rather
+    than through the exponential of a stiff matrix; otherwise :func:`integrating_scheme`."""
+    if system.is_time_invariant(TIME_INVARIANT):
+        return None, "time-invariant system: exponents = eig(A) exactly, Φ(T) = e^{AT}"
+    return integrating_scheme(system, band)
+
+
+def default_steps(
+    system: PeriodicSystem, band: float, scheme: MonodromyIntegrator, samples: int = DEFAULT_SAMPLES
+) -> int:
+    """Steps per period for a fixed-step ``scheme`` when none are given: ``STEPS_PER_CYCLE`` per cycle of the band's top frequency ``band`` (rad/s), at
+    least ``MIN_STEPS``, rounded up to a multiple of 2N (halving keeps the T/N symmetry) and,
+    when that costs at most half as much again, of the sample count (samples on the grid)."""
+    N = max(1, int(system.blades)) if system.permutation is not None else 1
+    cycles = band * system.period / (2 * np.pi)
+    wanted = max(MIN_STEPS, int(np.ceil(STEPS_PER_CYCLE * cycles)))
+    grid = int(np.lcm(2 * N, max(samples, 1)))
+    on_grid = -(-wanted // grid) * grid
+    if on_grid <= 1.5 * wanted:
+        return on_grid
+    return -(-wanted // (2 * N)) * 2 * N
+
+
+@dataclass(frozen=True)
+class _Solution:
+    """One monodromy and its eigen-analysis: base eigenvalues μ, eigenvectors, exponents
+    placed, participation, velocity quotients, band mask."""
+
+    monodromy: MonodromyResult
+    base: np.ndarray
+    vectors: np.ndarray
+    exponents: np.ndarray
+    harmonics: np.ndarray
+    participation: np.ndarray
+    estimates: np.ndarray
+    in_band: np.ndarray
+    ambiguous: np.ndarray
+
+
+def _solve(system, scheme, steps, rtol, atol, samples, reduced, band):
+    result, _, note = _monodromy(system, scheme, steps, rtol, atol, None, samples, reduced)
+    base, vectors = _base_eigenvalues(result)
+    exponents = np.log(base) / result.base_period
+    parts = periodic_parts(result, vectors, exponents)
+    harmonics, participation = harmonic_participation(parts, system.size)
+    principal, participation = principal_harmonic_shift(
+        exponents, system.speed, harmonics, participation
+    )
+    estimates = velocity_quotients(system.mass[0], vectors)
+    in_band = np.abs(estimates) <= band
+    placed, far = place(exponents, estimates, system.speed)
+    dominant = np.max(participation, axis=1) >= 0.5
+    # in the band the principal harmonic (contract); outside it (parasitic, possibly beyond
+    # the sampled harmonics) the velocity quotient, which has no sampling limit
+    exponents = np.where(in_band, principal, placed)
+    ambiguous = (
+        in_band & ~dominant & (np.abs(principal.imag - estimates.imag) > 0.25 * system.speed)
+    )
+    ambiguous |= ~in_band & far
+    solution = _Solution(
+        result, base, vectors, exponents, harmonics, participation, estimates, in_band, ambiguous
+    )
+    return solution, note
+
+
+def _errors(fine: _Solution, coarse_base, coarse_vectors, factor: float) -> np.ndarray:
+    """Per exponent of ``fine``: the Richardson-scaled change from the matched coarse
+    solution (Re: growth rate, Im: frequency; 1/s, rad/s)."""
+    order = match(fine.base, fine.vectors, coarse_base, coarse_vectors)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        change = np.log(fine.base / coarse_base[order]) / fine.monodromy.base_period
+    change = np.where(np.isfinite(change), change, np.inf)
+    return factor * change
+
+
+def _coarse(system, scheme, fine: MonodromyResult, reduced):
+    """The check run of ``fine`` and its Richardson factor: half the steps (fixed-step), or
+    rtol/atol × LOOSE_FACTOR (adaptive, factor 1)."""
+    if scheme.adaptive:
+        coarse, _, _ = _monodromy(
+            system,
+            scheme,
+            None,
+            fine.rtol * LOOSE_FACTOR,
+            fine.atol * LOOSE_FACTOR,
+            None,
+            0,
+            reduced,
+        )
+        return coarse, 1.0
+    per_sector = fine.steps // fine.reduction
+    coarse_sector = max(1, per_sector // 2)
+    coarse, _, _ = _monodromy(
+        system, scheme, coarse_sector * fine.reduction, None, None, None, 0, reduced
+    )
+    ratio = per_sector / coarse_sector
+    return coarse, (1.0 / (ratio**scheme.order - 1.0) if ratio > 1 else 1.0)
+
+
 def floquet(
     system: PeriodicSystem,
     integrator: str | MonodromyIntegrator | None = None,
@@ -465,87 +725,118 @@ def floquet(
     check: bool = True,
     tolerance: float = CHECK_TOLERANCE,
     method: str | None = None,
+    band: float | None = None,
+    refinements: int | None = None,
 ) -> FloquetResult:
     """Floquet multipliers and exponents of ``system`` (see module docstring).
 
     ``integrator``, ``steps``, ``rtol``, ``atol``, ``samples``, ``reduced``, ``method`` as
-    for :func:`monodromy`. ``check`` runs the step-error self-check (one more integration:
-    half the steps, or tolerances × 100); ``tolerance`` sets ``converged``. At
+    for :func:`monodromy`. Defaults: the scheme from the system (:func:`choose_scheme`) and,
+    for a fixed-step scheme, the steps from the band (:func:`default_steps`), doubled up to
+    ``refinements`` times (default ``REFINEMENTS`` when the steps are chosen here, 0 when
+    given) until the check says converged. ``check`` runs the step-error self-check (half
+    the steps, or tolerances × 100); ``tolerance`` is the relative growth tolerance of
+    :func:`whirlmb.stability.convergence.judge`; ``band`` (rad/s) overrides the band. At
     ``speed == 0`` the eigenvalues of the time-invariant ``A`` are returned instead, with
     ``method="lti-fallback"``.
     """
     if system.speed == 0:
         return lti_fallback(system)
-    result, scheme, note = _monodromy(
-        system, integrator, steps, rtol, atol, method, samples, reduced
-    )
-    interval = result.base_period
-    base, vectors = _base_eigenvalues(result)
-    multipliers = base**result.reduction
-    exponents = np.log(base) / interval
-    parts = periodic_parts(result, vectors, exponents)
-    harmonics, participation = harmonic_participation(parts, system.size)
-    shifted, participation = principal_harmonic_shift(
-        exponents, system.speed, harmonics, participation
-    )
-    liouville = liouville_error(result, system)
-    warnings = [note] if note else []
-
-    scale = np.maximum(np.abs(shifted), system.speed)
-    step_error = growth_error = None
-    check_nfev = 0
-    converged = liouville <= tolerance * scale.sum()
-    if not converged:
+    requested = integrator if integrator is not None else method
+    band = band_limit(system, band)
+    if requested is None:
+        scheme, note = choose_scheme(system, band)
+    else:
+        scheme, note = get_integrator(requested), "integrator as given"
+    if scheme is None:
+        return time_invariant(system, band, note)
+    automatic = steps is None and not scheme.adaptive
+    if automatic:
+        steps = default_steps(system, band, scheme, samples)
+        note += f"; {steps} steps per period from the band {band:.4g} rad/s"
+    budget = (REFINEMENTS if refinements is None else refinements) if automatic else 0
+    solution, reduction_note = _solve(system, scheme, steps, rtol, atol, samples, reduced, band)
+    warnings = [reduction_note] if reduction_note else []
+    errors, verdict, check_nfev, history = None, Verdict(False, float("inf")), 0, []
+    if (
+        check
+        and not scheme.adaptive
+        and solution.monodromy.steps // solution.monodromy.reduction < 2
+    ):
+        verdict = Verdict(
+            False,
+            float("inf"),
+            ("one step per integrated interval: no step-halving check possible",),
+        )
+    elif check:
+        coarse, factor = _coarse(system, scheme, solution.monodromy, reduced)
+        check_nfev += coarse.nfev
+        coarse_base, coarse_vectors = _base_eigenvalues(coarse)
+        for attempt in range(budget + 1):
+            errors = _errors(solution, coarse_base, coarse_vectors, factor)
+            verdict = judge(solution.exponents, errors, solution.in_band, system.speed, tolerance)
+            history.append((solution.monodromy.steps, _max_in_band(solution), verdict.growth_error))
+            if verdict.converged or attempt == budget:
+                break
+            check_nfev += solution.monodromy.nfev
+            coarse_base, coarse_vectors = solution.base, solution.vectors
+            factor = 1.0 / (2.0**scheme.order - 1.0)
+            solution, _ = _solve(
+                system, scheme, 2 * solution.monodromy.steps, rtol, atol, samples, reduced, band
+            )
+        if not verdict.converged:
+            advice = "increase steps" if not scheme.adaptive else "tighten rtol/atol"
+            warnings += [f"{reason}: {advice}" for reason in verdict.reasons]
+        if automatic and scheme.symmetric and errors is not None:
+            solution = _extrapolated(solution, errors)
+            note += "; in-band exponents Richardson-extrapolated from the last step halving"
+    liouville = liouville_error(solution.monodromy, system)
+    scale = np.maximum(np.abs(solution.exponents), system.speed)
+    if not liouville <= tolerance * scale.sum():
         warnings.append(
             f"Liouville error {liouville:.1e} 1/s exceeds {tolerance:g} × Σ max(|γ|, Ω)"
+            " (it sums every exponent, the parasitic ones included)"
         )
-    if check and not scheme.adaptive and result.steps // result.reduction < 2:
-        converged = False
-        step_error = growth_error = float("inf")
-        warnings.append("one step per integrated interval: no step-halving check possible")
-    elif check:
-        if scheme.adaptive:
-            loose = dict(rtol=result.rtol * LOOSE_FACTOR, atol=result.atol * LOOSE_FACTOR)
-            coarse, _, _ = _monodromy(
-                system, scheme, None, loose["rtol"], loose["atol"], None, 0, reduced
-            )
-            factor = 1.0
-        else:
-            per_sector = result.steps // result.reduction
-            coarse_sector = max(1, per_sector // 2)
-            coarse, _, _ = _monodromy(
-                system, scheme, coarse_sector * result.reduction, None, None, None, 0, reduced
-            )
-            ratio = per_sector / coarse_sector
-            factor = 1.0 / (ratio**scheme.order - 1.0) if ratio > 1 else 1.0
-        check_nfev = coarse.nfev
-        coarse_base, _ = _base_eigenvalues(coarse)
-        per_mode = factor * exponent_differences(base, coarse_base, interval)
-        step_error = float(np.max(per_mode))
-        coarse_growth = np.max(np.log(np.abs(coarse_base))) / interval
-        growth_error = float(factor * abs(np.max(exponents.real) - coarse_growth))
-        worst = float(np.max(per_mode / scale))
-        if not worst <= tolerance:
-            converged = False
-            advice = "increase steps" if not scheme.adaptive else "tighten rtol/atol"
-            warnings.append(
-                f"estimated exponent error {step_error:.1e} 1/s is {worst:.1e} of "
-                f"max(|γ|, Ω) (tolerance {tolerance:g}): {advice}"
-            )
+    step_error = None
+    if errors is not None:
+        in_band = solution.in_band
+        step_error = float(np.max(np.abs(errors[in_band]))) if np.any(in_band) else float("inf")
     return FloquetResult(
-        exponents=shifted,
-        multipliers=multipliers,
-        eigenvectors=vectors,
-        period=result.period,
+        exponents=solution.exponents,
+        multipliers=np.exp(solution.exponents * solution.monodromy.period),
+        eigenvectors=solution.vectors,
+        period=solution.monodromy.period,
         speed=float(system.speed),
-        harmonics=harmonics,
-        participation=participation,
+        harmonics=solution.harmonics,
+        participation=solution.participation,
         liouville_error=liouville,
         method="floquet",
-        monodromy=result,
+        monodromy=solution.monodromy,
         step_error=step_error,
-        growth_error=growth_error,
-        converged=bool(converged),
+        growth_error=None if errors is None else verdict.growth_error,
+        converged=bool(check and verdict.converged),
         warnings=tuple(warnings),
         check_nfev=check_nfev,
+        band=band,
+        in_band=solution.in_band,
+        estimates=solution.estimates,
+        ambiguous=solution.ambiguous,
+        errors=errors,
+        history=tuple(history),
+        scheme_note=note,
     )
+
+
+def _extrapolated(solution: _Solution, errors: np.ndarray) -> _Solution:
+    """The in-band exponents with the Richardson correction ``γ_h + e`` of a symmetric scheme
+    (``e = (γ_h − γ_2h)/(2^p − 1)``, the estimated error of the fine run, sign included)
+    — its error has even powers of h only, so the correction gains two orders; the parasitic
+    ones, unresolved, are left as they are."""
+    usable = solution.in_band & np.isfinite(errors)
+    exponents = np.where(usable, solution.exponents + errors, solution.exponents)
+    return replace(solution, exponents=exponents)
+
+
+def _max_in_band(solution: _Solution) -> float:
+    values = solution.exponents.real[solution.in_band]
+    return float(np.max(values)) if values.size else float("-inf")

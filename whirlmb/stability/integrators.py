@@ -95,6 +95,11 @@ class MonodromyIntegrator:
         True when accuracy is set by ``rtol``/``atol`` rather than ``steps``.
     label : str
         Display name (``MonodromyResult.method``); defaults to ``name``.
+    symmetric : bool
+        A symmetric (time-reversible) fixed-step scheme: its global error has even powers of
+        h only, so the step-halving pair may be Richardson-extrapolated by two orders
+        (:func:`whirlmb.stability.floquet.floquet`). True for Newmark β = ¼, γ = ½ (the
+        trapezoidal rule) and the two-point Gauss Magnus scheme.
 
     Contract of :meth:`monodromy`: return a :class:`Transition` with ``Φ(t₁, t₀)`` for
     the state ``[q, q']``, samples at the requested times, and honest counters. A fixed-step
@@ -105,6 +110,7 @@ class MonodromyIntegrator:
     order: int = 0
     adaptive: bool = False
     label: str = ""
+    symmetric: bool = False
 
     def monodromy(
         self,
@@ -359,6 +365,7 @@ class Newmark(FixedStepIntegrator):
 
     name = "newmark"
     order = 2
+    symmetric = True
     beta = 0.25
     gamma = 0.5
 
@@ -497,6 +504,7 @@ class Magnus4(FixedStepIntegrator):
 
     name = "magnus"
     order = 4
+    symmetric = True
     _nodes = (0.5 - np.sqrt(3) / 6, 0.5 + np.sqrt(3) / 6)
 
     def start(self, system, t0, h):
