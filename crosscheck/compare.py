@@ -113,7 +113,7 @@ class CrosscheckResult(SimulationRecord):
         return abs(self.difference) / reference if reference > 0 else math.inf
 
     def to_dict(self, history: bool = False) -> dict:
-        """JSON-ready (MODEL_FORMAT.md keys ``speed``, ``floquet_max_growth``,
+        """JSON-ready (docs/contract/model-format.md keys ``speed``, ``floquet_max_growth``,
         ``simulated_growth`` and more); ``history=True`` adds the time history."""
         out = {
             "model": self.model,

@@ -1,7 +1,7 @@
 """Headless nonlinear time simulation of an :class:`~crosscheck.system.ExudynSystem`, and
 the response in the FE's coordinates.
 
-Solver (field notes, ``shared/design/ARCHITECTURE.md``): ``TrapezoidalIndex2`` — Newmark
+Solver (``docs/crosscheck.md``, "Solver and step"): ``TrapezoidalIndex2`` — Newmark
 β = ¼, γ = ½ with velocity-level (index-2) constraints — is the non-dissipative implicit
 choice; ``GeneralizedAlpha`` (index 3, spectral radius < 1) damps the high modes of beams
 (:func:`default_solver` is the one rule for which of the two a run uses by default).

@@ -1,7 +1,8 @@
 """Thesis §2.2: the clamped beam, with the correct constants (β₃L = 7.85476, not 7.885).
 
-Bending frequencies in both planes against Euler–Bernoulli theory (REFERENCE_VALUES.md),
-and their convergence with the mesh (observed order ≈ 4 for Hermite cubics).
+Bending frequencies in both planes against Euler–Bernoulli theory
+(docs/contract/reference-values.md), and their convergence with the mesh (observed order ≈ 4
+for Hermite cubics).
 """
 
 from __future__ import annotations

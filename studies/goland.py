@@ -1,6 +1,6 @@
 """Thesis §4.1: the Goland wing — coupled modes and flutter with Theodorsen strip theory.
 
-References (REFERENCE_VALUES.md "Goland wing"): coupled modes 7.66 / 15.23 / 38.79 Hz;
+References (docs/contract/reference-values.md "Goland wing"): coupled modes 7.66 / 15.23 / 38.79 Hz;
 flutter at ρ = 1.225 kg/m³ 137.2 m/s and 70.7 rad/s ("exact", Patil, Hodges & Cesnik,
 J. Aircraft 2001, Table 2). Flutter by p-k and by the k (V-g) method, their convergence in
 elements (5/10/20/40) and in retained modes, and the thesis's elliptic lift slope (Yates's

@@ -1,6 +1,6 @@
 """Thesis §3.4.1: helicopter ground resonance, rigid and flexible blades, every integrator.
 
-1. Rigid blades (MODEL_FORMAT.md example, thesis Table 3.1): Floquet growth rates over
+1. Rigid blades (docs/contract/model-format.md example, thesis Table 3.1): Floquet growth rates over
    5–40 rad/s with every integrator of the registry (thesis Figs. 3.5–3.8), against the
    equations-level model.
 2. Hammond's one-lag-damper-inoperative case with hub dampers: Floquet beside the averaged
@@ -41,7 +41,8 @@ INTEGRATOR_STEPS = {
     "generalized-alpha": 400,
     "magnus": 100,
 }
-HUB_DAMPERS = (51078.7, 25539.3)  # N s/m, REFERENCE_VALUES.md (public implementations)
+# N s/m, docs/contract/reference-values.md (public implementations of Hammond's case)
+HUB_DAMPERS = (51078.7, 25539.3)
 LAG_DAMPER = 4067.5  # N m s/rad, thesis Table 3.1
 
 
@@ -83,7 +84,7 @@ def rigid_sweeps(speeds):
 
 
 def hammond_case(speeds):
-    """One lag damper inoperative, hub dampers, S_b = 289.1 (REFERENCE_VALUES.md)."""
+    """One lag damper inoperative, hub dampers, S_b = 289.1 (docs/contract/reference-values.md)."""
     with open(RIGID, "rb") as handle:
         data = tomllib.load(handle)
     rotor = data["rotors"][0]

@@ -1,7 +1,7 @@
 """Thesis §2.1.2 (Table 2.1 style): Campbell diagram of a clamped rotating blade.
 
 Flap and lag frequencies tracked by MAC over λ = Ω/√(EI/mL⁴) = 0…6, against the
-rotating-cantilever table of REFERENCE_VALUES.md (flap: centrifugal stiffening; lag:
+rotating-cantilever table of docs/contract/reference-values.md (flap: centrifugal stiffening; lag:
 stiffening minus softening, so it drops below flap as the speed grows).
 """
 
@@ -77,9 +77,9 @@ def report(result: RotatingBladeResult, figures) -> str:
                 table(
                     ["λ", "flap ω̄", "reference", "error %", "lag ω̄", "reference", "error %"], rows
                 ),
-                "Reference: REFERENCE_VALUES.md (Hamza-Cherif & Houmat 2004 for flap 1; converged "
-                "120-element model otherwise). The lag frequency drops below the flap frequency as "
-                "the speed grows (centrifugal softening in the plane of rotation).",
+                "Reference: docs/contract/reference-values.md (Hamza-Cherif & Houmat 2004 for "
+                "flap 1; converged 120-element model otherwise). The lag frequency drops below the "
+                "flap frequency as the speed grows (centrifugal softening in the plane of rotation).",
                 f"![campbell]({figures['campbell']})",
             ]
         )

@@ -1,7 +1,7 @@
 """Propeller whirl flutter: Reed's rigid propeller and the wing–propeller model.
 
-1. Reed & Bland's rigid propeller (REFERENCE_VALUES.md, NASA TN D-659; Fig. 5 derivatives at
-   34° / 58°, windmilling Ω = V/(J R)): flutter airspeed against the stiffness ratio
+1. Reed & Bland's rigid propeller (docs/contract/reference-values.md, NASA TN D-659; Fig. 5
+   derivatives at 34° / 58°, windmilling Ω = V/(J R)): flutter airspeed against the stiffness ratio
    k_ψ/k_θ (at fixed sqrt(k_θ k_ψ), wind-off 4 Hz) and the damping ratio; the damping
    needed for stability against k_ψ/k_θ; the FE twin (whirlmb model + propeller_matrices)
    checked against the equations at every flutter point and by Floquet at one; a V–Ω map

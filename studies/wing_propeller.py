@@ -10,7 +10,7 @@ study). The thesis used partial coupling and six speeds; here:
 2. Floquet (Newmark) at the same 41 speeds: growth rates, damping ratios and the periodic
    Campbell diagram; at two speeds Floquet's monodromy is checked against Coleman's
    eigenpairs with the step halved.
-3. The rigid-mount whirl estimate ``I_d ω² ∓ I_p Ω ω − k = 0`` (REFERENCE_VALUES.md,
+3. The rigid-mount whirl estimate ``I_d ω² ∓ I_p Ω ω − k = 0`` (docs/contract/reference-values.md,
    gyroscopic rotor on a pivot) beside the tracked mount modes.
 4. The Exudyn cross-check at selected speeds, where the builder supports the model.
 

@@ -1,8 +1,9 @@
 """Analyses as a user runs them: methods, JSON, Campbell tracking, figures.
 
-References: the Hammond equations model (whirlmb.reference_models, REFERENCE_VALUES.md) for
-the unstable band; the rotating-cantilever table of REFERENCE_VALUES.md for the tracked
-Campbell curves; MODEL_FORMAT.md for the JSON layout.
+References: the Hammond equations model (whirlmb.reference_models,
+docs/contract/reference-values.md) for the unstable band; the rotating-cantilever table of
+docs/contract/reference-values.md for the tracked Campbell curves;
+docs/contract/model-format.md for the JSON layout.
 """
 
 import json
@@ -80,7 +81,7 @@ def test_fixed_hub_methods_agree(method, kind):
 
 
 def test_campbell_tracks_flap_and_lag():
-    """REFERENCE_VALUES.md rotating cantilever: tracked by MAC from λ = 0 to 6, the
+    """docs/contract/reference-values.md rotating cantilever: tracked by MAC from λ = 0 to 6, the
     first two modes (flap and lag, equal at rest for a round rod) end at ω̄ = 7.3604 (flap)
     and 4.2632 (lag) within 0.3 % / 1 %; a fixed hub gets no whirl label."""
     model = load_model(MODELS / "rotating-blade.toml")

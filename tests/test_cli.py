@@ -1,6 +1,6 @@
 """The ``whirlmb`` command line: results, JSON output, and one-line errors with exit status 2.
 
-Reference: ``shared/design/MODEL_FORMAT.md`` ("Command line", "JSON results") and the
+Reference: ``docs/contract/model-format.md`` ("Command line", "JSON results") and the
 docstring of ``whirlmb/cli.py``: bad input prints ONE line ``whirlmb: error: FILE: KEY: REASON``
 on standard error, exits with status 2, prints no traceback and writes no ``--json`` file.
 """
@@ -22,7 +22,7 @@ MODELS = REPO / "studies" / "models"
 CANTILEVER = MODELS / "cantilever.toml"
 ROTATING_BLADE = MODELS / "rotating-blade.toml"
 HAMMOND = MODELS / "hammond-rigid.toml"
-BETA_1 = 1.87510407  # REFERENCE_VALUES.md, Euler–Bernoulli cantilever, β₁L
+BETA_1 = 1.87510407  # docs/contract/reference-values.md, Euler–Bernoulli cantilever, β₁L
 
 
 def run(argv, capsys):
@@ -87,15 +87,16 @@ def test_modes_cantilever_json(tmp_path, capsys):
     expected = cantilever_first_frequency_hz(CANTILEVER)
     assert f[0] == pytest.approx(expected, rel=1e-3), (
         f"first mode {f[0]:.5f} Hz vs {expected:.5f} Hz "
-        "(REFERENCE_VALUES.md, Euler–Bernoulli cantilever)"
+        "(docs/contract/reference-values.md, Euler–Bernoulli cantilever)"
     )
     assert "cantilever" in stdout
 
 
 def test_stability_rotating_blade_json(tmp_path, capsys):
-    """stability --method lti --json: the JSON layout of MODEL_FORMAT.md's example; the
-    definitions frequency_hz = |Im γ|/2π and max_growth = max Re γ; at Ω = 0 the lowest
-    frequency is the Euler–Bernoulli cantilever's (REFERENCE_VALUES.md) for the file's rod."""
+    """stability --method lti --json: the JSON layout of docs/contract/model-format.md's example;
+    the definitions frequency_hz = |Im γ|/2π and max_growth = max Re γ; at Ω = 0 the lowest
+    frequency is the Euler–Bernoulli cantilever's (docs/contract/reference-values.md) for the file's
+    rod."""
     out = tmp_path / "stability.json"
     status, _, err = run(
         ["stability", ROTATING_BLADE, "--speeds", "0:40:3", "--method", "lti", "--json", out],
@@ -130,7 +131,8 @@ def test_stability_rotating_blade_json(tmp_path, capsys):
     expected = BETA_1**2 * math.sqrt(EI / (rhoA * length**4)) / (2 * math.pi)
     lowest = min(data["points"][0]["frequency_hz"])
     assert lowest == pytest.approx(expected, rel=1e-3), (
-        f"{lowest:.5f} Hz vs {expected:.5f} Hz (REFERENCE_VALUES.md, Euler–Bernoulli cantilever)"
+        f"{lowest:.5f} Hz vs {expected:.5f} Hz "
+        "(docs/contract/reference-values.md, Euler–Bernoulli cantilever)"
     )
 
 
@@ -160,9 +162,9 @@ BAD_SPEEDS = [
 
 @pytest.mark.parametrize("speeds", BAD_SPEEDS)
 def test_bad_speeds(tmp_path, capsys, speeds):
-    """MODEL_FORMAT.md: --speeds START:STOP:COUNT, COUNT speeds from START to STOP inclusive.
-    A bad value: one line naming --speeds, status 2, no JSON. (Given as --speeds=VALUE, the form argparse needs
-    for a value starting with '-'; the separate form is tested below.)"""
+    """docs/contract/model-format.md: --speeds START:STOP:COUNT, COUNT speeds from START to STOP
+    inclusive. A bad value: one line naming --speeds, status 2, no JSON. (Given as --speeds=VALUE,
+    the form argparse needs for a value starting with '-'; the separate form is tested below.)"""
     out = tmp_path / "out.json"
     status, _, err = run(
         ["stability", ROTATING_BLADE, f"--speeds={speeds}", "--method", "lti", "--json", out],
@@ -275,7 +277,8 @@ def test_model_syntax_error(tmp_path, capsys):
 
 def test_structure_not_restrained(tmp_path, capsys):
     """A node whose z has neither mass nor stiffness is caught at analysis time
-    (MODEL_FORMAT.md: "a structure that is not restrained"): one line naming the node."""
+    (docs/contract/model-format.md: "a structure that is not restrained"): one line naming the
+    node."""
     path = tmp_path / "free-z.toml"
     path.write_text(
         '[model]\nname = "free-z"\n[nodes]\na = [0.0, 0.0, 0.0]\n'
@@ -368,7 +371,7 @@ GOLAND = MODELS / "goland.toml"
 @pytest.mark.parametrize("method", ["pk", "k"])
 def test_flutter_goland_json_and_plot(tmp_path, capsys, method):
     """`whirlmb flutter goland.toml`: flutter within 2 % of 137.2 m/s, 70.7 rad/s (Patil,
-    Hodges & Cesnik 2001, Table 2), the MODEL_FORMAT.md flutter JSON, and a figure."""
+    Hodges & Cesnik 2001, Table 2), the docs/contract/model-format.md flutter JSON, and a figure."""
     out, figure = tmp_path / "flutter.json", tmp_path / "flutter.png"
     status, stdout, err = run(
         [
@@ -422,8 +425,8 @@ def test_flutter_without_aero_is_one_line(tmp_path, capsys):
 
 def test_flutter_rotor_model_uses_coleman_pk(tmp_path, capsys):
     """wing-propeller.toml: p-k on the Coleman system by default (Theodorsen strips), the
-    MODEL_FORMAT.md flutter JSON; the low-speed points are stable (the quasi-steady Floquet
-    path is not, see tests/test_rotor_flutter.py)."""
+    docs/contract/model-format.md flutter JSON; the low-speed points are stable (the quasi-steady
+    Floquet path is not, see tests/test_rotor_flutter.py)."""
     out = tmp_path / "flutter.json"
     status, stdout, err = run(
         [

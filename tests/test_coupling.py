@@ -1,7 +1,7 @@
 """The floating-frame rotor–hub coupling against analytic results and second methods.
 
-References: REFERENCE_VALUES.md ("Gyroscopic rigid rotor on a pivot"), the free symmetric
-top (Goldstein, Classical Mechanics §5.6/5.7), thesis §3.4.3 (unbalance F = m e Ω²), and
+References: docs/contract/reference-values.md ("Gyroscopic rigid rotor on a pivot"), the free
+symmetric top (Goldstein, Classical Mechanics §5.6/5.7), thesis §3.4.3 (unbalance F = m e Ω²), and
 the element kernels of fem/beam.py as an independent implementation of the rotating terms.
 """
 
@@ -46,8 +46,8 @@ def pivot_rotor(
 
 @pytest.mark.parametrize("speed", [0.0, 50.0, 200.0, 800.0])
 def test_gyroscopic_pivot_full_coupling(speed):
-    """REFERENCE_VALUES.md: I_d ω² ∓ I_p Ω ω − k = 0 within 0.1 % (we get ~1e-12), undamped
-    (|Re| tiny) and no spurious Ω² tilt stiffness: the tilt stiffness stays k."""
+    """docs/contract/reference-values.md: I_d ω² ∓ I_p Ω ω − k = 0 within 0.1 % (we get ~1e-12),
+    undamped (|Re| tiny) and no spurious Ω² tilt stiffness: the tilt stiffness stays k."""
     blades, m, radius, height, k = 4, 2.0, 0.5, 0.3, 5000.0
     I_p = blades * m * radius**2
     I_d = blades * m * radius**2 / 2 + blades * m * height**2

@@ -1,9 +1,9 @@
 """The FE-coupled rigid-blade ground-resonance model against the equations-level model.
 
-Reference: Hammond's rigid-blade equations (thesis §3.4.1.1, REFERENCE_VALUES.md "Helicopter
-ground resonance"), implemented independently in whirlmb.reference_models. The FE model is
-the MODEL_FORMAT.md example (studies/models/hammond-rigid.toml): lumped masses, a rigid link
-hinge → mass centre, a lag hinge, partial coupling — no equation of Hammond's is typed in
+Reference: Hammond's rigid-blade equations (thesis §3.4.1.1, docs/contract/reference-values.md
+"Helicopter ground resonance"), implemented independently in whirlmb.reference_models. The FE model
+is the docs/contract/model-format.md example (studies/models/hammond-rigid.toml): lumped masses, a
+rigid link hinge → mass centre, a lag hinge, partial coupling — no equation of Hammond's is typed in
 it. Tolerance (issue 3): Floquet growth rates within 1 % or 0.005 1/s at every speed.
 """
 
@@ -72,7 +72,7 @@ def test_thesis_parameters_undamped():
 
 
 def test_one_lag_damper_inoperative_with_hub_dampers():
-    """Hammond's headline case (REFERENCE_VALUES.md: S_b = 289.1 kg m, c_x = 51078.7,
+    """Hammond's headline case (docs/contract/reference-values.md: S_b = 289.1 kg m, c_x = 51078.7,
     c_y = 25539.3 N s/m, blade 4's lag damper off): FE = equations at 36 speeds, and the
     band of instability below and around Ω₀ = 31.42 rad/s is there."""
     dampers = [4067.5, 4067.5, 4067.5, 0.0]
@@ -168,8 +168,8 @@ def two_rotors_on_a_pivot(second_axis):
 
 @pytest.mark.parametrize("direction", [-1.0, 1.0], ids=["counter", "co"])
 def test_two_rotors_on_one_hub(direction):
-    """Two equal rotors on one pivot (REFERENCE_VALUES.md pivot equations, inertias summed):
-    counter-rotating, the gyroscopic moments cancel (I_p,total = 0) and both whirl
+    """Two equal rotors on one pivot (docs/contract/reference-values.md pivot equations, inertias
+    summed): counter-rotating, the gyroscopic moments cancel (I_p,total = 0) and both whirl
     frequencies are sqrt(k / I_d,total); co-rotating, they split as I_d ω² ∓ 2 I_p Ω ω − k = 0.
     Floquet keeps |ρ| = 1 (1e-8); frequencies to 1e-9 relative."""
     k, speed = 5000.0, 150.0

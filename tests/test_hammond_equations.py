@@ -2,12 +2,12 @@
 
 References
 ----------
-* Equations: REFERENCE_VALUES.md "Helicopter ground resonance" (hub equations as printed in
-  thesis §3.4.1.1, blade equation from the same Lagrangian); parameters thesis Table 3.1.
+* Equations: docs/contract/reference-values.md "Helicopter ground resonance" (hub equations as
+  printed in thesis §3.4.1.1, blade equation from the same Lagrangian); parameters thesis Table 3.1.
 * Damper values (c_b = 4067.5 N m s/rad, c_x = 51078.7 N s/m, c_y = 25539.3 N s/m) and
   the behaviour: all dampers working → stable; one lag damper inoperative → a band of
   instability below and around Ω₀ = 31.42 rad/s (Hammond 1974, as summarised in
-  REFERENCE_VALUES.md). Without damping: unstable where the regressing lag mode
+  docs/contract/reference-values.md). Without damping: unstable where the regressing lag mode
   (1 − √(e S_b/I_b)) Ω meets the hub frequencies (Coleman & Feingold), two bands.
 * Ω = 0 with free lag hinges: each hub direction carries the effective mass
   ``M + N m_b − S_b² Σ sin²φ_i / I_b`` (blades react inertially), Σ sin²φ_i = N/2.
@@ -43,7 +43,8 @@ DEFAULTS = dict(
 def printed_residual(
     t, q, dq, ddq, speed, blades, m_b, S_b, I_b, e, M_x, M_y, k_x, k_y, c_x, c_y, k_b, c_b
 ):
-    """LHS − RHS of the printed equations (REFERENCE_VALUES.md), evaluated directly."""
+    """LHS − RHS of the printed equations (docs/contract/reference-values.md), evaluated
+    directly."""
     x, y, zeta = q[0], q[1], q[2:]
     dx, dy, dzeta = dq[0], dq[1], dq[2:]
     ddx, ddy, ddzeta = ddq[0], ddq[1], ddq[2:]

@@ -7,8 +7,8 @@ References and tolerances
 * Mathieu equation (tests/test_floquet.py; Nayfeh & Mook 1979 §5.2): Hill's determinant
   method is the classical route to its transition curves; Floquet (DOP853, rtol 1e-12) is
   the reference, 1e-10 once H ≥ 8.
-* Hammond ground resonance (thesis §3.4.1.1; REFERENCE_VALUES.md), undamped and with one
-  lag damper inoperative: Hill's max Re γ equals Floquet's to 1e-4 relative for H ≥ 2
+* Hammond ground resonance (thesis §3.4.1.1; docs/contract/reference-values.md), undamped and with
+  one lag damper inoperative: Hill's max Re γ equals Floquet's to 1e-4 relative for H ≥ 2
   (measured: 1e-14 at H = 4), the error decreases with H, and the whole set of exponents,
   Im modulo Ω, agrees to 1e-8 (truncation theory: Lazarus & Thomas, C. R. Mécanique 338,
   2010 — convergence with H is exponential for analytic A(t)).

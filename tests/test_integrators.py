@@ -20,7 +20,7 @@ References and tolerances
 * Thesis eq. 1.32 (Newmark monodromy with matrices at t_n in H₀, t_{n+1} in H₁, as thesis
   §1.4.2.1 states): consistent with (M q)' = M v, (M v)' = −C v − K q instead of the
   equations of motion, so it converges to that system's exponents.
-* T/N symmetry (ARCHITECTURE.md "Symmetry"): Φ(T) = (PᵀΦ(T/N))ᴺ; multipliers equal to
+* T/N symmetry (docs/integrators.md "T/N reduction"): Φ(T) = (PᵀΦ(T/N))ᴺ; multipliers equal to
   1e-9, samples equal to 1e-8, and ≈ N× fewer evaluations.
 """
 

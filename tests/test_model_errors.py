@@ -1,6 +1,6 @@
 """Bad model files raise ``whirlmb.errors.ModelError`` naming file, key path and reason.
 
-Reference: the contract in ``shared/design/MODEL_FORMAT.md`` ("A bad file gets one clear
+Reference: the contract in ``docs/contract/model-format.md`` ("A bad file gets one clear
 error naming the file, the key and what is wrong") and the key-path convention of
 ``whirlmb/errors.py`` (dotted paths, arrays of tables counted from 1).
 
@@ -912,7 +912,8 @@ UNRESTRAINED = textwrap.dedent("""\
 
 def test_direction_without_mass_or_stiffness_is_not_restrained(tmp_path):
     """Node a has neither mass nor stiffness along z: run_modes raises ModelError naming node a,
-    reason "not restrained" (MODEL_FORMAT.md: "a structure that is not restrained")."""
+    reason "not restrained" (docs/contract/model-format.md: "a structure that is not
+    restrained")."""
     path = write(tmp_path, UNRESTRAINED)
     model = load_model(path)
     with pytest.raises(ModelError) as info:

@@ -1,8 +1,8 @@
 """Quasi-steady propeller derivatives (whirlmb.aero.propeller) against closed forms, a second
 quadrature, Reed & Bland's Fig. 5 and the symmetry relations of the Rodden–Rose form.
 
-References: REFERENCE_VALUES.md "Propeller whirl flutter (Reed & Bland, NASA TN D-659)";
-thesis §4.2 eqs. 4.21–4.26 (Rodden–Rose form, θ̄ = θ − e θ'/V).
+References: docs/contract/reference-values.md "Propeller whirl flutter (Reed & Bland, NASA TN
+D-659)"; thesis §4.2 eqs. 4.21–4.26 (Rodden–Rose form, θ̄ = θ − e θ'/V).
 
 Windmilling strip theory (zero section lift, V/(ΩR) = J = 0.75 tan β₀.₇₅, x = r/R) gives in
 closed form, with σ = N c/(πR):
@@ -79,7 +79,7 @@ def test_radial_quadrature_converges(monkeypatch):
 @pytest.mark.parametrize("name", ["C_ztheta", "C_zr", "C_mpsi", "C_mq"])
 def test_against_reed_bland_figure_5(angle, name):
     """Geometry-computed derivatives within 20 % (figure-reading accuracy) of Reed & Bland
-    Fig. 5 (REFERENCE_VALUES.md); moments referred to ρV²πR³ (with qπR³ the moment
+    Fig. 5 (docs/contract/reference-values.md); moments referred to ρV²πR³ (with qπR³ the moment
     derivatives would be twice Fig. 5's: 2.2 × C_mq, 1.8 × C_mψ)."""
     blade = reed_blade(angle)
     _, V, speed = windmilling(blade)

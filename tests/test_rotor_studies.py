@@ -43,7 +43,7 @@ def test_shaft_floquet_agrees_with_coleman(shaft):
 
 def test_wing_propeller_rigid_limit_matches_gyroscopic_formula():
     """Stiff wing and blades: the nacelle–rotor whirl frequencies solve
-    I_d ω² ∓ I_p Ω ω − k = 0 (REFERENCE_VALUES.md, gyroscopic rigid rotor on a pivot),
+    I_d ω² ∓ I_p Ω ω − k = 0 (docs/contract/reference-values.md, gyroscopic rigid rotor on a pivot),
     with I_d and I_p of the model's masses."""
     model = wing_propeller.model_variant("full", stiff=True)
     diametral, polar = wing_propeller.model_inertia(model)

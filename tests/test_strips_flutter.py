@@ -4,7 +4,7 @@ p-k, k and the periodic path).
 References:
 * Goland wing flutter with Theodorsen strip theory at ρ = 1.225 kg/m³: 137.2 m/s at
   70.7 rad/s ("exact", Patil, Hodges & Cesnik, J. Aircraft 2001, Table 2;
-  REFERENCE_VALUES.md). Acceptance: within 2 %; p-k and k methods agree.
+  docs/contract/reference-values.md). Acceptance: within 2 %; p-k and k methods agree.
 * Section loads: Theodorsen's lift and moment (thesis eqs. 4.4–4.6; Bisplinghoff, Ashley &
   Halfman 1955 §5-6) integrated by hand over a uniform span.
 * Torsional divergence of a uniform clamped wing (quasi-steady, 2D lift slope):
@@ -268,8 +268,9 @@ def test_rotor_model_uses_the_periodic_system():
 
 
 def test_goland_study(tmp_path):
-    """The study's headline numbers against REFERENCE_VALUES.md (modes 7.66/15.23/38.79 Hz,
-    as tests/test_validation.py; flutter 137.2 m/s, 70.7 rad/s, Patil et al. 2001)."""
+    """The study's headline numbers against docs/contract/reference-values.md (modes
+    7.66/15.23/38.79 Hz, as tests/test_validation.py; flutter 137.2 m/s, 70.7 rad/s, Patil et al.
+    2001)."""
     from studies import goland
 
     result = goland.compute()

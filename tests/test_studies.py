@@ -1,7 +1,7 @@
 """Each study pins its headline numbers against its reference (one test per study).
 
 References as in the studies' reports: Euler–Bernoulli (cantilever), SSLV104 analytic and
-Code_Aster (centrifugal), REFERENCE_VALUES.md rotating cantilever (rotating-blade),
+Code_Aster (centrifugal), docs/contract/reference-values.md rotating cantilever (rotating-blade),
 m e Ω² (unbalance), the equations-level Hammond model (ground-resonance).
 """
 
@@ -15,7 +15,8 @@ def test_cantilever_study(tmp_path):
 
     result = cantilever.compute()
     fe = result.computed_hz[16]
-    np.testing.assert_allclose(fe, result.analytic_hz, rtol=1e-3)  # 0.1 %, REFERENCE_VALUES.md
+    # 0.1 %, docs/contract/reference-values.md
+    np.testing.assert_allclose(fe, result.analytic_hz, rtol=1e-3)
     assert 3.5 < cantilever.observed_order(result) < 4.5
     report = cantilever.report(result, cantilever.figures(result, tmp_path))
     assert "7.885" in report and (tmp_path / "cantilever-convergence.png").exists()

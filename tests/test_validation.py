@@ -1,4 +1,4 @@
-"""Whole-model validation against analytic and published values (REFERENCE_VALUES.md).
+"""Whole-model validation against analytic and published values (docs/contract/reference-values.md).
 
 Each test names its source and tolerance. Models are the shipped files in studies/models/,
 edited in memory where a test needs a variant.
@@ -11,7 +11,8 @@ from fem import modal, system
 from tests.helpers import direction_fraction, model_data, model_from, random_rotation
 from whirlmb.analysis import run_modes
 
-BETA_L = np.array([1.87510407, 4.69409113, 7.85475744, 10.99554073])  # REFERENCE_VALUES.md
+# docs/contract/reference-values.md, Euler–Bernoulli cantilever
+BETA_L = np.array([1.87510407, 4.69409113, 7.85475744, 10.99554073])
 
 
 def cantilever_reference(data):
@@ -43,8 +44,8 @@ def cantilever_bending(data, elements):
 
 
 def test_cantilever_both_planes_within_0p1_percent():
-    """REFERENCE_VALUES.md, Euler–Bernoulli cantilever: first four bending frequencies in
-    both planes within 0.1 % with 20 elements."""
+    """docs/contract/reference-values.md, Euler–Bernoulli cantilever: first four bending frequencies
+    in both planes within 0.1 % with 20 elements."""
     data = model_data("cantilever.toml")
     reference = sorted(cantilever_reference(data), key=lambda r: r[0])
     computed = sorted(cantilever_bending(data, 20), key=lambda c: c[0])
@@ -67,7 +68,7 @@ def test_cantilever_mesh_convergence_order():
 
 # --- SSLV104: centrifugal load ----------------------------------------------------------
 def sslv104_model():
-    """Code_Aster SSLV104 (REFERENCE_VALUES.md): bar 0.04 × 0.04 m, L = 0.5 m along
+    """Code_Aster SSLV104 (docs/contract/reference-values.md): bar 0.04 × 0.04 m, L = 0.5 m along
     (1,1,1)/√3, spin axis (1,0,−1), Ω = 3000 rad/s, clamped on the axis."""
     tip = list(0.5 * np.ones(3) / np.sqrt(3))
     data = {
@@ -100,7 +101,7 @@ def tip_displacement(rs, speed, with_geometric):
 
 
 def test_sslv104_tip_displacement():
-    """REFERENCE_VALUES.md, SSLV104: each global tip component u_r/√3 = ρΩ²L³/(3√3 E)
+    """docs/contract/reference-values.md, SSLV104: each global tip component u_r/√3 = ρΩ²L³/(3√3 E)
     = 8.4438e-3 m (Code_Aster 8.4439e-3) within 0.1 %."""
     rs = system.fixed_hub_system(sslv104_model())
     analytic = 7800 * 3000.0**2 * 0.5**3 / (3 * 2e11) / np.sqrt(3)
@@ -125,7 +126,7 @@ def test_sslv104_geometric_stiffness_stiffens():
 
 
 # --- rotating cantilever ------------------------------------------------------------------
-ROTATING_TABLE = {  # REFERENCE_VALUES.md: λ: (flap 1, flap 2, flap 3, lag 1, lag 2)
+ROTATING_TABLE = {  # docs/contract/reference-values.md: λ: (flap 1, flap 2, flap 3, lag 1, lag 2)
     0: (3.5160, 22.0345, 61.6972, 3.5160, 22.0345),
     1: (3.6816, 22.1810, 61.8418, 3.5432, 22.1585),
     2: (4.1373, 22.6149, 62.2732, 3.6218, 22.5263),
@@ -150,8 +151,8 @@ def rotating_blade_frequencies(rs, speed, scale):
 
 @pytest.mark.parametrize("lam", sorted(ROTATING_TABLE))
 def test_rotating_cantilever_flap_and_lag(lam):
-    """REFERENCE_VALUES.md rotating uniform cantilever (hub radius 0): flap within 0.3 %,
-    lag within 1 % (Hamza-Cherif & Houmat 2004 for flap 1; converged 120-element model)."""
+    """docs/contract/reference-values.md rotating uniform cantilever (hub radius 0): flap within
+    0.3 %, lag within 1 % (Hamza-Cherif & Houmat 2004 for flap 1; converged 120-element model)."""
     data = model_data("rotating-blade.toml")
     data["rotors"][0]["beams"][0]["elements"] = 20
     model = model_from(data)
@@ -168,9 +169,9 @@ def test_rotating_cantilever_flap_and_lag(lam):
 
 
 def test_rigid_blade_lag_frequency_from_link_prestress():
-    """REFERENCE_VALUES.md (Hammond blade): on a fixed hub, no lag spring, the rotating-frame
-    lag frequency is Ω sqrt(e S_b / I_b); all of it comes from the rigid link's geometric
-    stiffness minus the centrifugal softening, and the free hinge must not break the
+    """docs/contract/reference-values.md (Hammond blade): on a fixed hub, no lag spring, the
+    rotating-frame lag frequency is Ω sqrt(e S_b / I_b); all of it comes from the rigid link's
+    geometric stiffness minus the centrifugal softening, and the free hinge must not break the
     prestress solve. Tolerance 1e-4 (S_b = m_b·d from the file's rounded cg position)."""
     data = model_data("hammond-rigid.toml")
     data["supports"][0]["fix"] = "all"
@@ -192,8 +193,8 @@ def test_goland_coupled_modes():
 
 
 def test_goland_uncoupled_bending_and_torsion():
-    """REFERENCE_VALUES.md Goland: with zero offset (I_α about the elastic axis kept at
-    8.66 kg m) first bending 49.5 rad/s and first torsion 87.1 rad/s, within 0.5 %."""
+    """docs/contract/reference-values.md Goland: with zero offset (I_α about the elastic axis kept
+    at 8.66 kg m) first bending 49.5 rad/s and first torsion 87.1 rad/s, within 0.5 %."""
     data = model_data("goland.toml")
     section = next(iter(data["sections"].values()))
     chord = 1.8288

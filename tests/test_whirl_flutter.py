@@ -2,8 +2,8 @@
 against the gyroscopic analytic result, the same configuration built as a whirlmb model
 (FE coupling + propeller_matrices, LTI and Floquet), and Reed's findings.
 
-References: REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot" and "Propeller whirl
-flutter (Reed & Bland, NASA TN D-659)": I_x = 175 slug ft², I_y = 1375 slug ft²,
+References: docs/contract/reference-values.md "Gyroscopic rigid rotor on a pivot" and "Propeller
+whirl flutter (Reed & Bland, NASA TN D-659)": I_x = 175 slug ft², I_y = 1375 slug ft²,
 R = 6.75 ft, a/R = 0.3778, Fig. 5 derivatives; "the instability is always backward whirl";
 Reed (1966): equal pitch and yaw stiffness is the worst case.
 """

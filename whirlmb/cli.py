@@ -1,4 +1,4 @@
-"""The ``whirlmb`` command (MODEL_FORMAT.md, "Command line").
+"""The ``whirlmb`` command (docs/contract/model-format.md, "Command line").
 
 Bad input — a model file, a key, an option — prints one line naming file, key and reason
 on standard error and exits with status 2; no traceback. Results are written atomically.

@@ -1,6 +1,6 @@
 """Model files: TOML (read with :mod:`tomllib`) into validated, immutable dataclasses.
 
-The keys are the contract of ``shared/design/MODEL_FORMAT.md`` (documented with the
+The keys are the contract of ``docs/contract/model-format.md`` (documented with the
 additions in ``docs/model-format.md``). SI units throughout: m, kg, s, N, rad, rad/s.
 Every bad input raises :class:`whirlmb.errors.ModelError` naming file, key path and reason.
 

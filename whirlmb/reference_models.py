@@ -4,7 +4,7 @@ These do not go through the finite elements: they are the printed equations of c
 benchmarks, used to test the stability analyses and as targets for the FE coupling.
 
 * :func:`hammond_equations` — rigid-blade helicopter ground resonance (Coleman & Feingold;
-  Hammond 1974; thesis §3.4.1.1, Table 3.1; REFERENCE_VALUES.md "Helicopter ground
+  Hammond 1974; thesis §3.4.1.1, Table 3.1; docs/contract/reference-values.md "Helicopter ground
   resonance").
 """
 
@@ -62,7 +62,7 @@ def hammond_equations(
 
     Coordinates ``q = [x_h, y_h, ζ_1 … ζ_N]`` (m, m, rad), labels ``"hub.x"``, ``"hub.y"``,
     ``"blade<i>.lag"``; blade azimuth ``ψ_i = Ωt + 2π(i−1)/N``, lag ``ζ_i`` positive in the
-    direction of rotation. The equations (REFERENCE_VALUES.md) are::
+    direction of rotation. The equations (docs/contract/reference-values.md) are::
 
         (M_x + N m_b) x'' + c_x x' + k_x x = S_b Σ [(ζ_i'' − Ω² ζ_i) sin ψ_i + 2Ω ζ_i' cos ψ_i]
         (M_y + N m_b) y'' + c_y y' + k_y y = −S_b Σ [(ζ_i'' − Ω² ζ_i) cos ψ_i − 2Ω ζ_i' sin ψ_i]

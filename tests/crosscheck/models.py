@@ -1,6 +1,6 @@
 """Models the cross-check tests share: Hammond's rigid-blade ground resonance (thesis
-Table 3.1, REFERENCE_VALUES.md "Helicopter ground resonance") with edited parameters, and
-the rotating cantilever (REFERENCE_VALUES.md "Rotating uniform cantilever")."""
+Table 3.1, docs/contract/reference-values.md "Helicopter ground resonance") with edited parameters,
+and the rotating cantilever (docs/contract/reference-values.md "Rotating uniform cantilever")."""
 
 from tests.helpers import model_data, model_from
 

@@ -1,11 +1,11 @@
 """crosscheck.compare: run_crosscheck against the Floquet / FE analysis, blade_frequencies,
 and the result's JSON.
 
-References: Hammond's rigid-blade ground resonance (thesis Table 3.1, REFERENCE_VALUES.md
-"Helicopter ground resonance"; studies/models/hammond-rigid.toml) through
-``floquet(periodic_system(model, Ω))``, and the rotating cantilever
-(studies/models/rotating-blade.toml, REFERENCE_VALUES.md "Rotating uniform cantilever")
-through ``fixed_hub_system(model).poles(Ω)``. Tolerances are the issue's: growth within
+References: Hammond's rigid-blade ground resonance (thesis Table 3.1,
+docs/contract/reference-values.md "Helicopter ground resonance"; studies/models/hammond-rigid.toml)
+through ``floquet(periodic_system(model, Ω))``, and the rotating cantilever
+(studies/models/rotating-blade.toml, docs/contract/reference-values.md "Rotating uniform
+cantilever") through ``fixed_hub_system(model).poles(Ω)``. Tolerances are the issue's: growth within
 10 % at unstable speeds, decaying or neutral at stable ones, flap/lag within 2 %. Measured
 agreement is far better (docs/crosscheck.md): growth to ~1e-4 relative, frequencies to
 0.2 %.
@@ -163,7 +163,8 @@ def test_reference_refuses_what_it_cannot_compute(thesis_model):
 
 # --- result and output ------------------------------------------------------------------
 def test_result_json_version_and_rotor_turns(result_26):
-    """The JSON has MODEL_FORMAT.md's keys and the Exudyn version; the rotor turned."""
+    """The JSON has docs/contract/model-format.md's keys and the Exudyn version; the rotor
+    turned."""
     import exudyn
 
     data = json.loads(json.dumps(result_26.to_dict()))

@@ -2,9 +2,9 @@
 rigid rotor on a pivot against the analytic whirl frequencies and the FE / Floquet
 analysis — and the multi-blade coordinates of the simulated response.
 
-References: REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot" — whirl frequencies
-solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/test_coupling.py (four
-2 kg masses at radius 0.5 m, height 0.3 m, tilt springs 5000 N m/rad: I_p = 2 kg m²,
+References: docs/contract/reference-values.md "Gyroscopic rigid rotor on a pivot" — whirl
+frequencies solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/test_coupling.py
+(four 2 kg masses at radius 0.5 m, height 0.3 m, tilt springs 5000 N m/rad: I_p = 2 kg m²,
 I_d = 1.72 kg m² about the pivot). The issue asks for 1 %; the simulation is held to the
 trapezoidal rule's own period error, ``ω_h = (2/h) arctan(ω h / 2)``, within 1e-5.
 """
@@ -25,7 +25,8 @@ I_D = BLADES * MASS * RADIUS**2 / 2 + BLADES * MASS * HEIGHT**2
 
 
 def analytic(speed, I_d=I_D):
-    """Backward and forward whirl frequencies (rad/s), ascending (REFERENCE_VALUES.md)."""
+    """Backward and forward whirl frequencies (rad/s), ascending
+    (docs/contract/reference-values.md)."""
     return np.sort(np.abs(np.roots([I_d, -I_P * speed, -K])))
 
 
@@ -43,7 +44,10 @@ def test_whirl_frequencies_match_the_analytic_solution(whirl):
     exact = analytic(whirl.speed)
     np.testing.assert_allclose(whirl.fe, exact, rtol=1e-9, err_msg="FE against analytic")
     np.testing.assert_allclose(
-        whirl.simulated, exact, rtol=1e-2, err_msg="Exudyn against REFERENCE_VALUES.md (issue: 1 %)"
+        whirl.simulated,
+        exact,
+        rtol=1e-2,
+        err_msg="Exudyn against docs/contract/reference-values.md (issue: 1 %)",
     )
     np.testing.assert_allclose(
         whirl.simulated,

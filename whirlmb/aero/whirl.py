@@ -9,7 +9,7 @@ about x at Ω rad/s)::
 
 with the quasi-steady hub loads ``F``, ``M`` (a derivative table, or the strip loads of a
 blade geometry) at the hub, whose velocity is ``ẏ = a ψ'``, ``ż = −a θ'`` (so ``θ̄ = θ − a θ'/V``, thesis eq. 4.21). Without
-air this is REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot". SI units: kg m²,
+air this is docs/contract/reference-values.md "Gyroscopic rigid rotor on a pivot". SI units: kg m²,
 N m/rad, N m s/rad, m, m/s, rad/s.
 
 :func:`rigid_propeller_model` builds the same configuration as a whirlmb model (pivot node,
@@ -33,8 +33,8 @@ SLUG_FT2 = 1.3558179483314  # kg m² per slug ft²
 FOOT = 0.3048  # m
 SEA_LEVEL_DENSITY = 1.225  # kg/m³
 
-# REFERENCE_VALUES.md, Reed & Bland Fig. 5 (quasi-steady, windmilling), blade angle at 0.75R;
-# C_mθ, C_zq, C_mr are zero in that theory (and in the strip theory of propeller.py).
+# docs/contract/reference-values.md, Reed & Bland Fig. 5 (quasi-steady, windmilling), blade angle at
+# 0.75R; C_mθ, C_zq, C_mr are zero in that theory (and in the strip theory of propeller.py).
 REED_BLAND_DERIVATIVES = {
     34: PropellerDerivatives(
         C_ztheta=-0.38,
