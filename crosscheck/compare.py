@@ -108,7 +108,7 @@ class CrosscheckResult(SimulationRecord):
 
     @property
     def relative_difference(self) -> float:
-        """|simulated − Floquet| / |Floquet| (inf when the Floquet growth is 0)."""
+        """``|simulated − Floquet| / |Floquet|`` (inf when the Floquet growth is 0)."""
         reference = abs(self.floquet_max_growth)
         return abs(self.difference) / reference if reference > 0 else math.inf
 
@@ -315,8 +315,10 @@ def run_crosscheck(
         Largest DMD rank (default twice the number of recorded coordinates). A record with
         few snapshots per channel needs a smaller one, or the fit takes noise for modes.
 
-    Raises :class:`crosscheck.builder.UnsupportedModel` for models outside the builder's
-    scope (see :mod:`crosscheck.builder`).
+    Raises
+    ------
+    crosscheck.builder.UnsupportedModel
+        For models outside the builder's scope (see :mod:`crosscheck.builder`).
     """
     speed = float(speed)
     if perturbation is None:

@@ -14,7 +14,7 @@ Gauss-Legendre quadrature with enough points to be exact for the polynomial degr
 integrand.  The mass centre of a section may be offset from the elastic axis by
 (0, cg_y, cg_z) (local axes); its linearised displacement u + θ × e couples bending and
 torsion in the mass and rotating-frame matrices.  Rotating-frame terms follow from the
-kinetic energy ½∫ m |u̇ + ω × (x_c + u)|² dx of a structure spinning about an axis through
+kinetic energy ``½∫ m |u̇ + ω × (x_c + u)|² dx`` of a structure spinning about an axis through
 the origin.  SI units throughout (m, N, kg, s, rad).
 """
 
@@ -136,7 +136,7 @@ def element_frames(node1, node2, up) -> np.ndarray:
     exactly perpendicular). Returns R (nel,3,3) whose ROWS are the unit local x, y, z axes in
     global coordinates: x = (node2−node1)/L; z = normalise(x × up); y = z × x (so local y
     lies in the plane of x and up, on up's side). Raise ValueError if up is (nearly) parallel
-    to x (|x × up| <= PARALLEL_TOLERANCE |up|, which includes up = 0) or an element has
+    to x (``|x × up| <= PARALLEL_TOLERANCE |up|``, which includes up = 0) or an element has
     zero length.
     If up is None, or its row for an element is None or NaN, use global z, or global y when
     the element is along z."""
@@ -248,11 +248,13 @@ def rotating_matrices(node1, node2, R, length, mass_per_length, cg_y, cg_z, axis
     `axis` (3,) through the ORIGIN of the coordinates node1/node2 (m) are given in (the hub).
     Returns (G1, K1, f1) in GLOBAL element coordinates, (nel,12,12), (nel,12,12), (nel,12):
     G = Ω G1 (Coriolis, skew, kg/s per rad/s), K_Ω = Ω² K1 (centrifugal softening, symmetric
-    PSD, SUBTRACTED from the stiffness), f_c = Ω² f1 (centrifugal load, N per (rad/s)²):
+    PSD, SUBTRACTED from the stiffness), f_c = Ω² f1 (centrifugal load, N per (rad/s)²)::
+
         G1 = 2 ∫ m N_gᵀ ã N_g dx,  K1 = ∫ m N_gᵀ ãᵀã N_g dx,  f1 = ∫ m N_gᵀ ãᵀã x_c dx,
+
     ã the cross-product matrix of axis, N_g = Rᵀ N_c T the global mass-centre displacement
     as a map of the global element DOFs, x_c the global position of the mass centre.
-    From KE = ½∫ m |u̇ + ω × (x_c + u)|² dx: M ü + G u̇ + (K − K_Ω) u = f_c."""
+    From ``KE = ½∫ m |u̇ + ω × (x_c + u)|² dx``: M ü + G u̇ + (K − K_Ω) u = f_c."""
     length, m, cg_y, cg_z = _elementwise(length, mass_per_length, cg_y, cg_z)
     node1, node2, R = (np.asarray(a, dtype=float) for a in (node1, node2, R))
     xi, weights = gauss_points(MASS_POINTS)

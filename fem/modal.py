@@ -19,12 +19,12 @@ def _dense(a) -> np.ndarray:
 
 
 def frequency_hz(values: np.ndarray) -> np.ndarray:
-    """|Im s| / 2π (Hz) of eigenvalues or exponents s (1/s, rad/s)."""
+    """``|Im s| / 2π`` (Hz) of eigenvalues or exponents s (1/s, rad/s)."""
     return np.abs(np.asarray(values).imag) / (2.0 * np.pi)
 
 
 def damping_ratio(values: np.ndarray, at_zero: float = 0.0) -> np.ndarray:
-    """−Re s / |s| (thesis eqs. 1.4–1.5); ``at_zero`` where s = 0."""
+    """``−Re s / |s|`` (thesis eqs. 1.4–1.5); ``at_zero`` where s = 0."""
     values = np.asarray(values)
     magnitude = np.abs(values)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -117,7 +117,7 @@ class Modes:
 class Poles(ExponentSummary):
     """Eigenvalues ``s`` of ``M q'' + C q' + K q = 0`` with their (displacement-part) shapes.
 
-    Sorted by |Im s| then Re s. ``frequency_hz = |Im s|/2π``, ``damping_ratio = −Re s/|s|``
+    Sorted by ``|Im s|`` then Re s. ``frequency_hz = |Im s|/2π``, ``damping_ratio = −Re s/|s|``
     (:class:`ExponentSummary`, with ``exponents`` the poles).
     """
 

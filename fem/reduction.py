@@ -252,7 +252,7 @@ def reduce_onto(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicS
 
 
 def tracked_poles(system: PeriodicSystem, count: int) -> np.ndarray:
-    """The ``count`` averaged-system poles with ``Im s > 0`` of smallest |s| (1/s, rad/s)."""
+    """The ``count`` averaged-system poles with ``Im s > 0`` of smallest ``|s|`` (1/s, rad/s)."""
     values = modal.poles(*system.averaged()).values
     upper = values[values.imag > 1e-9 * max(np.max(np.abs(values)), 1.0)]
     return upper[np.argsort(np.abs(upper))][:count]

@@ -223,7 +223,7 @@ def run_campbell(
 
 def modes_at(model: Model, method: str, keep: int, speed: float):
     """:func:`_modes_at` as a picklable sweep task: the ``keep`` lowest modes, and the
-    spectrum's largest |s| (the scale of round-off for the unstable flag)."""
+    spectrum's largest ``|s|`` (the scale of round-off for the unstable flag)."""
     values, shapes, labels = _modes_at(model, speed, method)
     scale = float(np.max(np.abs(values), initial=0.0))
     lowest = np.argsort(np.abs(values.imag))[:keep]

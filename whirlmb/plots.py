@@ -190,7 +190,7 @@ def periodic_campbell_plot(
 
 
 def multipliers_plot(result, path=None, title=None):
-    """Floquet multipliers of every speed against the unit circle (|ρ| > 1: unstable)."""
+    """Floquet multipliers of every speed against the unit circle (``|ρ| > 1``: unstable)."""
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(6, 6))
     phase = np.linspace(0, 2 * np.pi, 400)

@@ -76,15 +76,21 @@ def hammond_equations(
     ``Ṁ q'`` terms of ``d/dt(M q')`` sit on the hub rows). Only harmonics 0 and 1 occur;
     the coefficients are exact (no quadrature).
 
-    Parameters (SI; defaults: thesis Table 3.1, no damping)
-    ----------
-    speed : rotor speed Ω (rad/s); 0 gives the time-invariant rotor at rest.
-    blades : N.
-    m_b, S_b, I_b, e : blade mass (kg), first moment (kg m) and inertia (kg m²) about the
-        lag hinge, hinge offset (m).
-    M_x, M_y : hub masses without the blades (kg); ``N m_b`` is added to both.
-    k_x, k_y, c_x, c_y : hub springs (N/m) and dampers (N s/m).
-    k_b, c_b : lag spring (N m/rad) and damper (N m s/rad), scalar or one per blade.
+    Parameters (SI; defaults: thesis Table 3.1, no damping):
+
+    ``speed``
+        rotor speed Ω (rad/s); 0 gives the time-invariant rotor at rest.
+    ``blades``
+        the number of blades N.
+    ``m_b, S_b, I_b, e``
+        blade mass (kg), first moment (kg m) and inertia (kg m²) about the lag hinge, hinge
+        offset (m).
+    ``M_x, M_y``
+        hub masses without the blades (kg); ``N m_b`` is added to both.
+    ``k_x, k_y, c_x, c_y``
+        hub springs (N/m) and dampers (N s/m).
+    ``k_b, c_b``
+        lag spring (N m/rad) and damper (N m s/rad), scalar or one per blade.
 
     ``blades`` of the result is N. With identical blades (equal ``k_b`` and ``c_b`` on every
     blade) ``permutation`` is set for the T/N reduction: advancing t by T/N turns the

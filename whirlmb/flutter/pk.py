@@ -100,7 +100,7 @@ def first_crossing(
     ae_at, velocities, roots, refine: bool, tolerance: float = modal.UNSTABLE_TOLERANCE
 ):
     """(speed, frequency) of the lowest zero up-crossing of any branch's growth, a growth
-    below ``tolerance`` × max(|p|, 1) counting as neutral (:func:`fem.modal.growth_threshold`
+    below ``tolerance`` × ``max(|p|, 1)`` counting as neutral (:func:`fem.modal.growth_threshold`
     of each root; default the library's round-off band); ``ae_at(velocity)`` the p-k system
     at an airspeed (used by the refinement)."""
     best = None

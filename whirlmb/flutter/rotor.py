@@ -197,7 +197,7 @@ def add_stationary(transformed, basis: np.ndarray, added) -> tuple[np.ndarray, .
 def complex_mode_basis(M, C, K, count: int, span: int | None = None):
     """Orthonormal real basis spanning the lowest ``span`` complex modes (default
     ``count``; None and ``full``: the identity, no reduction) of ``M q'' + C q' + K q = 0``:
-    (basis, poles, shapes) of the lowest ``count`` modes (by |p|; real poles, e.g. a
+    (basis, poles, shapes) of the lowest ``count`` modes (by ``|p|``; real poles, e.g. a
     divergent mode, included), the branches to track. (Not :func:`fem.reduction`'s Ritz
     basis of a periodic system: this one spans damped, gyroscopic modes.)"""
     poles = modal.poles(M, C, K)

@@ -444,7 +444,7 @@ class GeneralizedAlpha(FixedStepIntegrator):
 
     Default ρ∞ = 0.9 (mild damping of the spurious root and of unresolved modes, Exudyn's
     default); ρ∞ = 1 gives the trapezoidal rule with mid-step matrices. With ρ∞ < 1 an
-    undamped stable system shows |ρ| slightly below 1, by O((ωh)³) per step.
+    undamped stable system shows ``|ρ|`` slightly below 1, by O((ωh)³) per step.
     """
 
     name = "generalized-alpha"
