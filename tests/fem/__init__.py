@@ -1,0 +1,1 @@
+"""Tests of the finite-element core ``fem`` (one file per module)."""

@@ -1,0 +1,1 @@
+"""Tests of ``whirlmb.stability``: Floquet, the monodromy integrators, Hill, Coleman."""
