@@ -1,0 +1,1 @@
+"""Tests of ``whirlmb.aero``: Theodorsen, strips, propeller derivatives, rigid-propeller whirl."""

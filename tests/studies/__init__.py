@@ -1,0 +1,1 @@
+"""Tests of the studies: each pins its headline numbers against its reference."""

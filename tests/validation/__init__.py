@@ -1,0 +1,1 @@
+"""Whole-model reference cases that cut across modules: analytic and published values."""
