@@ -11,7 +11,8 @@ study). The thesis used partial coupling and six speeds; here:
    Campbell diagram; at two speeds Floquet's monodromy is checked against Coleman's
    eigenpairs with the step halved.
 3. The rigid-mount whirl estimate ``I_d ω² ∓ I_p Ω ω − k = 0`` (REFERENCE_VALUES.md,
-   gyroscopic rotor on a pivot) beside the tracked mount modes.
+   gyroscopic rotor on a pivot; whirlmb.reference_models.rigid_rotor_whirl) beside the
+   tracked mount modes.
 4. The Exudyn cross-check at selected speeds, where the builder supports the model.
 
 Speeds in rad/s, frequencies in rad/s or Hz as labelled, growth rates in 1/s.
@@ -31,6 +32,7 @@ from studies.common import run, save, table
 from whirlmb.analysis import run_stability
 from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model, parse_model
+from whirlmb.reference_models import rigid_rotor_whirl
 from whirlmb.stability.coleman import coleman, floquet_residual
 from whirlmb.stability.floquet import floquet
 
@@ -70,14 +72,6 @@ def model_variant(coupling: str = "full", stiff: bool = False):
             for key, factor in zip(("Iy", "Iz", "J", "A"), factors):
                 section[key] *= factor
     return parse_model(data, f"wing-propeller-{coupling}{'-stiff' if stiff else ''}")
-
-
-def rigid_mount_whirl(speed, diametral=MOUNT_INERTIA, polar=POLAR_INERTIA, k=MOUNT_STIFFNESS):
-    """(backward, forward) whirl frequencies (rad/s) of a rigid rotor on a pivot:
-    ``I_d ω² ∓ I_p Ω ω − k = 0``."""
-    gyro = polar * np.asarray(speed, dtype=float)
-    root = np.sqrt(gyro**2 + 4.0 * diametral * k)
-    return (root - gyro) / (2.0 * diametral), (root + gyro) / (2.0 * diametral)
 
 
 def mount_modes(campbell, speed_index: int):
@@ -235,8 +229,8 @@ def report(result: WingPropellerResult, figures) -> str:
     rows = []
     for i in picks:
         bw, fw = mount_modes(result.full, i)
-        pbw, pfw = rigid_mount_whirl(speeds[i], diametral, polar)
-        tbw, tfw = rigid_mount_whirl(speeds[i])
+        pbw, pfw = rigid_rotor_whirl(speeds[i], diametral, polar, MOUNT_STIFFNESS)
+        tbw, tfw = rigid_rotor_whirl(speeds[i], MOUNT_INERTIA, POLAR_INERTIA, MOUNT_STIFFNESS)
         pb, pf = mount_modes(result.partial, i)
         stiff = np.sort(2 * np.pi * result.stiff.frequency_hz[i])[:2]
         rows.append(

@@ -6,6 +6,8 @@ benchmarks, used to test the stability analyses and as targets for the FE coupli
 * :func:`hammond_equations` — rigid-blade helicopter ground resonance (Coleman & Feingold;
   Hammond 1974; thesis §3.4.1.1, Table 3.1; REFERENCE_VALUES.md "Helicopter ground
   resonance").
+* :func:`rigid_rotor_whirl` — the whirl frequencies of a gyroscopic rigid rotor on a pivot
+  (REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot").
 """
 
 from __future__ import annotations
@@ -139,3 +141,17 @@ def hammond_equations(
         rotor_of=(-1, -1) + (0,) * blades,
         blade_of=(-1, -1) + tuple(range(blades)),
     )
+
+
+def rigid_rotor_whirl(speed, diametral: float, polar: float, stiffness: float):
+    """(backward, forward) whirl frequencies (rad/s) of a rigid rotor on a pivot.
+
+    The positive roots of ``I_d ω² ∓ I_p Ω ω − k = 0`` (REFERENCE_VALUES.md "Gyroscopic
+    rigid rotor on a pivot"): ``speed`` Ω (rad/s, scalar or array), ``diametral`` inertia
+    I_d about the pivot and ``polar`` inertia I_p (kg m²), tilt ``stiffness`` k (N m/rad),
+    equal in pitch and yaw. At Ω = 0 both are sqrt(k / I_d); the gyroscopic moment splits
+    them, the backward one falling and the forward one rising with the speed.
+    """
+    gyro = polar * np.asarray(speed, dtype=float)
+    root = np.sqrt(gyro**2 + 4.0 * diametral * stiffness)
+    return (root - gyro) / (2.0 * diametral), (root + gyro) / (2.0 * diametral)

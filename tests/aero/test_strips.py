@@ -1,10 +1,9 @@
-"""Strip aerodynamics on beams and the flutter analyses (whirlmb.aero.strips, whirlmb.flutter:
-p-k, k and the periodic path).
+"""Strip aerodynamics on beams (whirlmb.aero.strips) on the Goland wing.
+
+The Goland flutter cases are in tests/validation/test_goland.py, the periodic path with
+rotors in tests/flutter/test_periodic.py.
 
 References:
-* Goland wing flutter with Theodorsen strip theory at ρ = 1.225 kg/m³: 137.2 m/s at
-  70.7 rad/s ("exact", Patil, Hodges & Cesnik, J. Aircraft 2001, Table 2;
-  REFERENCE_VALUES.md). Acceptance: within 2 %; p-k and k methods agree.
 * Section loads: Theodorsen's lift and moment (thesis eqs. 4.4–4.6; Bisplinghoff, Ashley &
   Halfman 1955 §5-6) integrated by hand over a uniform span.
 * Torsional divergence of a uniform clamped wing (quasi-steady, 2D lift slope):
@@ -17,11 +16,11 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
 from fem import modal
 from fem.system import project, stationary_component, stationary_system
 from tests.helpers import model_data, model_from
+from tests.models import goland
 from whirlmb.aero import aero_terms
 from whirlmb.aero.strips import quasi_steady_matrices, strip_matrices, strip_parts
 from whirlmb.aero.theodorsen import theodorsen
@@ -30,14 +29,6 @@ from whirlmb.flutter import run_flutter
 
 RHO, SEMICHORD, SPAN, A_EA = 1.225, 0.9144, 6.096, -0.34  # Goland: a = 2·0.33 − 1
 GJ = 0.987e6
-FLUTTER_SPEED, FLUTTER_FREQUENCY = 137.2, 70.7  # Patil et al. 2001, Table 2
-
-
-def goland(elements=20, **strip):
-    data = model_data("goland.toml")
-    data["beams"][0]["elements"] = elements
-    data["aero"]["strips"][0].update(strip)
-    return model_from(data)
 
 
 def nodal(model, dof, value=1.0):
@@ -157,149 +148,6 @@ def test_strips_need_a_perpendicular_beam_and_an_aero_table():
 
 
 # --- Goland flutter ---------------------------------------------------------------------------
-def test_goland_flutter_pk_and_k():
-    velocities = np.linspace(100.0, 160.0, 7)
-    pk = run_flutter(goland(), velocities, method="pk")
-    k = run_flutter(goland(), velocities, method="k")
-    for result in (pk, k):
-        np.testing.assert_allclose(
-            result.flutter_speed,
-            FLUTTER_SPEED,
-            rtol=0.02,
-            err_msg=f"{result.method}: Patil et al. 2001, 137.2 m/s",
-        )
-        np.testing.assert_allclose(
-            result.flutter_frequency,
-            FLUTTER_FREQUENCY,
-            rtol=0.02,
-            err_msg=f"{result.method}: Patil et al. 2001, 70.7 rad/s",
-        )
-    # both methods are exact at zero damping: they must agree much better than 2 %
-    np.testing.assert_allclose(k.flutter_speed, pk.flutter_speed, rtol=1e-6)
-    np.testing.assert_allclose(k.flutter_frequency, pk.flutter_frequency, rtol=1e-6)
-    growth = pk.max_growth
-    assert np.all(growth[velocities < 130] < 1e-6) and np.all(growth[velocities > 140] > 0.5)
-    payload = pk.to_dict()
-    assert {"flutter_speed", "flutter_frequency", "points"} <= set(payload)
-    assert set(payload["points"][0]) == {"velocity", "exponents", "max_growth"}
-
-
-def test_goland_flutter_converges_with_the_mesh_and_modes():
-    """Flutter speed with 5/10/20/40 elements: successive changes fall by ≈ 4 (second order,
-    from the linear torsion interpolation); the 40-element value is within 0.1 % of the
-    Richardson extrapolation; 6 or 16 modes change it by < 0.01 %."""
-    speeds = [run_flutter(goland(n), [130.0, 145.0]).flutter_speed for n in (5, 10, 20, 40)]
-    changes = np.abs(np.diff(speeds))
-    ratios = changes[:-1] / changes[1:]
-    assert np.all((ratios > 3.5) & (ratios < 4.5)), f"speeds {speeds}, ratios {ratios}"
-    extrapolated = speeds[-1] + (speeds[-1] - speeds[-2]) / 3
-    assert abs(speeds[-1] / extrapolated - 1) < 1e-3
-    np.testing.assert_allclose(extrapolated, FLUTTER_SPEED, rtol=0.02)
-    few = run_flutter(goland(), [130.0, 145.0], modes=6).flutter_speed
-    many = run_flutter(goland(), [130.0, 145.0], modes=16).flutter_speed
-    np.testing.assert_allclose(few, many, rtol=1e-4)
-    np.testing.assert_allclose(many, speeds[2], rtol=1e-4)
-
-
-def test_no_flutter_below_the_range():
-    result = run_flutter(goland(), np.linspace(20.0, 120.0, 6))
-    assert result.flutter_speed is None and result.flutter_frequency is None
-    assert result.to_dict()["flutter_speed"] is None
-    k = run_flutter(goland(), np.linspace(20.0, 120.0, 6), method="k")
-    assert k.flutter_speed is None
 
 
 # --- a model with rotors: the periodic system with quasi-steady strips ---------------------------
-def goland_with_rotor(blades, mass=1e-6, speed=30.0, elements=5):
-    """The Goland wing with a rigid rotor of point masses on a rigid arm at the tip. With a
-    negligible rotor mass the aeroelastic exponents must be those of the bare wing."""
-    data = model_data("goland.toml")
-    data["beams"][0]["elements"] = elements
-    data["nodes"]["hub"] = [-0.3, SPAN, 0.0]
-    data["rigid"] = [{"from": "tip", "to": "hub"}]
-    data["rotors"] = [
-        {
-            "name": "prop",
-            "hub": "hub",
-            "axis": [-1.0, 0.0, 0.0],
-            "blades": blades,
-            "coupling": "full",
-            "speed": speed,
-            "nodes": {"root": [0.0, 0.0, 0.0], "end": [0.0, 0.0, 0.5]},
-            "rigid": [{"from": "root", "to": "end"}],
-            "masses": [{"node": "end", "m": mass}],
-            "roots": [{"node": "root"}],
-        }
-    ]
-    return model_from(data)
-
-
-def bare_wing_poles(velocity, elements=5):
-    """Second method: eigenvalues of the bare wing with the constant quasi-steady strips."""
-    model = goland(elements)
-    s = stationary_system(model)
-    Ma, Ca, Ka = (s.project(A) for A in quasi_steady_matrices(model, velocity))
-    return modal.poles(s.mass + Ma, s.damping + Ca, s.stiffness + Ka).values
-
-
-def test_rotor_model_uses_the_periodic_system():
-    """3 blades, no blade DOFs: isotropic, time-invariant (exact eigenvalues); 2 blades:
-    periodic, Floquet. Both against the bare wing's quasi-steady eigenvalues (quasi-steady
-    flutter is far below Theodorsen's, ≈ 60 m/s for Goland)."""
-    velocities = [50.0, 80.0]
-    bare = [bare_wing_poles(v).real.max() for v in velocities]
-    three = run_flutter(goland_with_rotor(3), velocities, method="floquet")
-    np.testing.assert_allclose(three.max_growth, bare, rtol=1e-5, atol=1e-6)
-    assert (
-        three.method == "lti" and three.rotor_speed == 30.0 and three.aerodynamics == "quasi-steady"
-    )
-    two = run_flutter(goland_with_rotor(2), velocities[1:], steps=64)
-    assert two.method == "floquet"
-    np.testing.assert_allclose(two.max_growth, bare[1:], rtol=1e-5)
-    # the flutter speed of the sweep: the bare wing's crossing, up to the linear interpolation
-    crossing = run_flutter(goland_with_rotor(3), [60.0, 64.0, 68.0], method="floquet").flutter_speed
-
-    def bare_growth(velocity):  # bending–torsion modes; the others carry round-off
-        values = bare_wing_poles(velocity)
-        return values[np.abs(values) < 200.0].real.max()
-
-    exact = brentq(bare_growth, 60.0, 68.0)
-    assert abs(crossing - exact) < 0.5, f"{crossing} vs {exact} m/s (linear interpolation)"
-
-
-def test_goland_study(tmp_path):
-    """The study's headline numbers against REFERENCE_VALUES.md (modes 7.66/15.23/38.79 Hz,
-    as tests/test_validation.py; flutter 137.2 m/s, 70.7 rad/s, Patil et al. 2001)."""
-    from studies import goland
-
-    result = goland.compute()
-    np.testing.assert_allclose(result.modes_hz, goland.REFERENCE_HZ, rtol=0.015)
-    for method in ("pk", "k"):
-        speed, frequency = result.meshes[20][method]
-        np.testing.assert_allclose(speed, FLUTTER_SPEED, rtol=0.02)
-        np.testing.assert_allclose(frequency, FLUTTER_FREQUENCY, rtol=0.02)
-    np.testing.assert_allclose(result.sweep.flutter_speed, result.meshes[20]["pk"][0], rtol=1e-6)
-    np.testing.assert_allclose(goland.extrapolated(result), FLUTTER_SPEED, rtol=0.02)
-    assert result.elliptic[0] > result.meshes[20]["pk"][0]  # less lift outboard
-    figures = goland.figures(result, tmp_path)
-    report = goland.report(result, figures)
-    assert "137.2" in report and "70.7" in report
-    assert all((tmp_path / name).exists() for name in figures.values())
-
-
-def test_aero_terms_add_strips_and_propellers():
-    """aero_terms = quasi-steady strips + propeller matrices (wing-propeller.toml), on the
-    same unreduced stationary DOFs; a strips-only model gives the strips alone."""
-    from whirlmb.aero.propeller import propeller_matrices
-
-    model = model_from(model_data("wing-propeller.toml"))
-    total = aero_terms(model, 60.0, 500.0)
-    strips = quasi_steady_matrices(model, 60.0)
-    propeller = propeller_matrices(model, 60.0, 500.0)
-    for t, s, p in zip(total, strips, propeller):
-        assert t.shape == (stationary_component(model).size,) * 2
-        np.testing.assert_allclose(t, s + p, rtol=1e-14, atol=0.0)
-    assert np.abs(propeller[2]).max() > 0 and np.abs(strips[2]).max() > 0
-    alone = aero_terms(goland(), 60.0, 0.0)
-    for t, s in zip(alone, quasi_steady_matrices(goland(), 60.0)):
-        np.testing.assert_array_equal(t, s)

@@ -24,7 +24,7 @@ from crosscheck.compare import (
     run_crosscheck,
 )
 from tests.crosscheck.models import BLADE, BLADE_SCALE, hammond
-from tests.test_coupling import pivot_rotor
+from tests.models import pivot_rotor
 from whirlmb.model import load_model
 
 pytestmark = pytest.mark.filterwarnings("error::DeprecationWarning")

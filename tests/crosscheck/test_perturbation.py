@@ -11,7 +11,7 @@ from crosscheck.perturbation import (
     default_perturbation,
 )
 from tests.crosscheck.models import BLADE
-from tests.test_coupling import pivot_rotor
+from tests.models import pivot_rotor
 from whirlmb.model import load_model
 
 pytestmark = pytest.mark.filterwarnings("error::DeprecationWarning")

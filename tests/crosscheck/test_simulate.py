@@ -10,7 +10,7 @@ from crosscheck.builder import build
 from crosscheck.perturbation import default_perturbation
 from crosscheck.simulate import default_solver, drive_angle, energy, simulate
 from tests.crosscheck.models import BLADE, hammond
-from tests.test_coupling import pivot_rotor
+from tests.models import pivot_rotor
 from whirlmb.model import load_model
 
 pytestmark = pytest.mark.filterwarnings("error::DeprecationWarning")

@@ -8,7 +8,7 @@ from crosscheck.builder import build
 from crosscheck.system import AXIS_INDEX, DOFS, ExudynSystem, FlexibleBlade, RigidBlade
 from fem.rotations import axis_rotation
 from tests.crosscheck.models import BLADE
-from tests.test_coupling import pivot_rotor
+from tests.models import pivot_rotor
 from whirlmb.model import load_model
 
 pytestmark = pytest.mark.filterwarnings("error::DeprecationWarning")

@@ -16,7 +16,7 @@ from crosscheck.identify import fold_frequency
 from crosscheck.whirl import coleman_reference, fe_poles, to_multiblade, whirl_frequencies
 from fem import system
 from tests.crosscheck.models import hammond
-from tests.test_coupling import pivot_rotor
+from tests.models import pivot_rotor
 from whirlmb.stability.floquet import floquet
 
 BLADES, MASS, RADIUS, HEIGHT, K = 4, 2.0, 0.5, 0.3, 5000.0

@@ -12,36 +12,9 @@ from fem import assembly, beam, coupling, modal, system
 from fem.periodic import harmonic_weights
 from fem.rotations import axis_rotation, skew
 from tests.helpers import model_data, model_from
+from tests.models import pivot_rotor
 from whirlmb.model import parse_model
-
-
-def pivot_rotor(
-    coupling_kind="full", blades=4, m=2.0, radius=0.5, height=0.3, k=5000.0, hub_inertia=0.0
-):
-    """A rigid rotor of point masses (a ring) on a pivot with tilt springs k (rx, ry)."""
-    data = {
-        "model": {"name": "pivot-rotor"},
-        "nodes": {"pivot": [0.0, 0.0, 0.0]},
-        "supports": [{"node": "pivot", "fix": ["x", "y", "z", "rz"]}],
-        "springs": [{"node": "pivot", "k": [0, 0, 0, k, k, 0]}],
-        "rotors": [
-            {
-                "name": "disk",
-                "hub": "pivot",
-                "axis": [0.0, 0.0, 1.0],
-                "blades": blades,
-                "coupling": coupling_kind,
-                "speed": 0.0,
-                "nodes": {"root": [0.0, 0.0, 0.0], "mass": [radius, 0.0, height]},
-                "rigid": [{"from": "root", "to": "mass"}],
-                "masses": [{"node": "mass", "m": m}],
-                "roots": [{"node": "root"}],
-            }
-        ],
-    }
-    if hub_inertia:
-        data["masses"] = [{"node": "pivot", "m": 0.0, "inertia": [hub_inertia] * 3}]
-    return parse_model(data, "pivot-rotor")
+from whirlmb.stability.floquet import floquet
 
 
 @pytest.mark.parametrize("speed", [0.0, 50.0, 200.0, 800.0])
@@ -277,3 +250,55 @@ def test_mass_matrix_by_brute_force_quadrature():
                 M += J.T @ (H @ Jm @ H.T) @ J
         harmonic = np.tensordot(harmonic_weights(speed * t), terms.mass, 1)
         np.testing.assert_allclose(harmonic, M, atol=1e-10 * np.max(np.abs(M)))
+
+
+def test_gyroscopic_pivot_floquet_on_the_unit_circle():
+    """The rigid rotor on a pivot (full coupling) through Floquet: |ρ| = 1 to 1e-8."""
+    result = floquet(system.periodic_system(pivot_rotor(), 200.0))
+    np.testing.assert_allclose(np.abs(result.multipliers), 1.0, atol=1e-8)
+
+
+def two_rotors_on_a_pivot(second_axis):
+    """Two equal point-mass rings (as in tests.models.pivot_rotor) on one pivot."""
+    rotor = {
+        "hub": "pivot",
+        "blades": 4,
+        "coupling": "full",
+        "speed": 0.0,
+        "nodes": {"root": [0.0, 0.0, 0.0], "mass": [0.5, 0.0, 0.3]},
+        "rigid": [{"from": "root", "to": "mass"}],
+        "masses": [{"node": "mass", "m": 2.0}],
+        "roots": [{"node": "root"}],
+    }
+    return parse_model(
+        {
+            "model": {"name": "two-rotors"},
+            "nodes": {"pivot": [0.0, 0.0, 0.0]},
+            "supports": [{"node": "pivot", "fix": ["x", "y", "z", "rz"]}],
+            "springs": [{"node": "pivot", "k": [0, 0, 0, 5000.0, 5000.0, 0]}],
+            "rotors": [
+                dict(rotor, name="front", axis=[0.0, 0.0, 1.0]),
+                dict(rotor, name="rear", axis=second_axis),
+            ],
+        },
+        "two-rotors",
+    )
+
+
+@pytest.mark.parametrize("direction", [-1.0, 1.0], ids=["counter", "co"])
+def test_two_rotors_on_one_hub(direction):
+    """Two equal rotors on one pivot (REFERENCE_VALUES.md pivot equations, inertias summed):
+    counter-rotating, the gyroscopic moments cancel (I_p,total = 0) and both whirl
+    frequencies are sqrt(k / I_d,total); co-rotating, they split as I_d ω² ∓ 2 I_p Ω ω − k = 0.
+    Floquet keeps |ρ| = 1 (1e-8); frequencies to 1e-9 relative."""
+    k, speed = 5000.0, 150.0
+    I_p = 2 * 4 * 2.0 * 0.5**2 * (1.0 if direction > 0 else 0.0)
+    I_d = 2 * (4 * 2.0 * 0.5**2 / 2 + 4 * 2.0 * 0.3**2)
+    ps = system.periodic_system(two_rotors_on_a_pivot([0.0, 0.0, direction]), speed)
+    result = floquet(ps)
+    np.testing.assert_allclose(np.abs(result.multipliers), 1.0, atol=1e-8)
+    poles = modal.poles(*ps.averaged())
+    analytic = np.abs(
+        np.concatenate([np.roots([I_d, -I_p * speed, -k]), np.roots([I_d, I_p * speed, -k])])
+    )
+    np.testing.assert_allclose(np.sort(np.abs(poles.values.imag)), np.sort(analytic), rtol=1e-9)

@@ -21,7 +21,7 @@ from whirlmb.errors import ModelError
 from whirlmb.model import parse_model
 from whirlmb.stability.floquet import floquet, state_permutation, symmetry_residual
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 GR_FE = REPO / "studies" / "models" / "ground-resonance-fe.toml"
 SPEED = 20.0  # rad/s
 TOLERANCE = 1e-3  # issue 8: exponent error of the tracked modes below 1e-3 relative

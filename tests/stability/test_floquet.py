@@ -22,46 +22,10 @@ import numpy as np
 import pytest
 import scipy.linalg as la
 
-from fem.periodic import HARMONICS, PeriodicSystem
+from tests.models import constant_system, mathieu
 from whirlmb.stability.floquet import floquet, monodromy
 
 LIOUVILLE_TOL = 1e-8  # 1/s, |log det Φ − ∫tr A| / T at rtol 1e-10
-
-
-def constant_system(speed: float, seed: int = 3) -> PeriodicSystem:
-    """Random stable 3-DOF system with only harmonic 0 (SPD M, K; PSD C)."""
-    rng = np.random.default_rng(seed)
-    n = 3
-    coefficients = []
-    for shift, scale in ((1.0, 1.0), (0.1, 0.2), (5.0, 20.0)):
-        a = rng.normal(size=(n, n))
-        c = np.zeros((HARMONICS, n, n))
-        c[0] = scale * (a @ a.T) + shift * np.eye(n)
-        coefficients.append(c)
-    return PeriodicSystem(
-        speed=speed,
-        mass=coefficients[0],
-        damping=coefficients[1],
-        stiffness=coefficients[2],
-        forcing=np.zeros((HARMONICS, n)),
-        labels=("a", "b", "c"),
-    )
-
-
-def mathieu(delta: float, epsilon: float, zeta: float = 0.0) -> PeriodicSystem:
-    """q'' + 2ζ q' + (δ + ε cos t) q = 0 as a periodic system with Ω = 1 rad/s."""
-    mass, damping, stiffness = (np.zeros((HARMONICS, 1, 1)) for _ in range(3))
-    mass[0] = 1.0
-    damping[0] = 2 * zeta
-    stiffness[0], stiffness[1] = delta, epsilon  # slot 1 = cos Ωt
-    return PeriodicSystem(
-        speed=1.0,
-        mass=mass,
-        damping=damping,
-        stiffness=stiffness,
-        forcing=np.zeros((HARMONICS, 1)),
-        labels=("q",),
-    )
 
 
 def sorted_complex(values: np.ndarray) -> np.ndarray:

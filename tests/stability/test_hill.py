@@ -23,8 +23,7 @@ import scipy.linalg as la
 from scipy.optimize import linear_sum_assignment
 
 from fem import system as fem_system
-from tests.test_floquet import constant_system, mathieu
-from tests.test_ground_resonance import hammond_fe
+from tests.models import constant_system, hammond_fe, mathieu
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.floquet import floquet
 from whirlmb.stability.hill import fourier_coefficients, hill, wrap

@@ -38,8 +38,7 @@ from scipy.integrate import solve_ivp
 from fem import system as fem_system
 from fem.periodic import derivative_coefficients, harmonic_weights
 from tests.helpers import MODELS
-from tests.test_floquet import constant_system, mathieu
-from tests.test_ground_resonance import hammond_fe
+from tests.models import constant_system, hammond_fe, mathieu
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.floquet import (
     exponent_differences,

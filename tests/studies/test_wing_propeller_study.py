@@ -1,44 +1,12 @@
-"""Full coupling on the thesis's rotating shaft (§3.4.2) and wing–propeller (§4.3) models,
-against analytic properties and a second method (studies/rotating_shaft.py,
-studies/wing_propeller.py)."""
+"""The wing–propeller study (studies/wing_propeller.py, thesis §4.3): full coupling on its
+model variants against the gyroscopic rigid rotor on a pivot (REFERENCE_VALUES.md,
+whirlmb.reference_models.rigid_rotor_whirl) and against partial coupling."""
 
 import numpy as np
-import pytest
 
-from fem import system
-from studies import rotating_shaft, wing_propeller
+from studies import wing_propeller
 from whirlmb.campbell import run_campbell
-from whirlmb.model import load_model
-from whirlmb.stability.coleman import coleman, floquet_residual
-from whirlmb.stability.floquet import floquet
-
-
-@pytest.fixture(scope="module")
-def shaft():
-    return load_model(rotating_shaft.MODEL)
-
-
-@pytest.mark.parametrize("speed", [100.0, 300.0, 500.0])
-def test_shaft_coleman_is_conservative(shaft, speed):
-    """Undamped gyroscopic system: every exponent on the imaginary axis (analytic property).
-    The unbalanced generalized pencil gave 2e-2 1/s here; the balanced standard form 1e-9."""
-    transformed = coleman(system.periodic_system(shaft, speed))
-    assert transformed.exact
-    assert np.max(np.abs(transformed.exponents.real)) < 1e-6
-
-
-def test_shaft_floquet_agrees_with_coleman(shaft):
-    """Second method: Coleman's eigenpairs are eigenpairs of Floquet's monodromy, with a
-    residual that falls as Newmark's second order predicts when the step is halved."""
-    ps = system.periodic_system(shaft, 250.0)
-    coarse = floquet(ps, integrator="newmark", steps=200, check=False)
-    fine = floquet(ps, integrator="newmark", steps=400, check=False)
-    transformed = coleman(ps)
-    r_coarse = floquet_residual(ps, coarse, 16, transformed)
-    r_fine = floquet_residual(ps, fine, 16, transformed)
-    assert r_fine < 0.02
-    assert 3.0 < r_coarse / r_fine < 5.0, (r_coarse, r_fine)
-    assert abs(fine.max_growth) < 1e-6
+from whirlmb.reference_models import rigid_rotor_whirl
 
 
 def test_wing_propeller_rigid_limit_matches_gyroscopic_formula():
@@ -51,7 +19,7 @@ def test_wing_propeller_rigid_limit_matches_gyroscopic_formula():
     campbell = run_campbell(model, speeds, "coleman", count=4)
     for i, speed in enumerate(speeds):
         fe = np.sort(2 * np.pi * campbell.frequency_hz[i])[:2]
-        analytic = wing_propeller.rigid_mount_whirl(speed, diametral, polar)
+        analytic = rigid_rotor_whirl(speed, diametral, polar, wing_propeller.MOUNT_STIFFNESS)
         np.testing.assert_allclose(fe, analytic, rtol=1e-3, err_msg=f"Ω = {speed}")
         if speed > 0:
             assert campbell.whirl[i][int(np.argmin(campbell.frequency_hz[i]))] == "BW"

@@ -188,7 +188,6 @@ def test_rayleigh_frequency_of_floquet_modes_is_the_undamped_frequency():
     """A structure without rotors is time-invariant: each Floquet mode is an undamped mode,
     whose Rayleigh quotient sqrt(qᴴKq/qᴴMq) is its frequency exactly (the estimate the
     periodic Campbell diagram uses to pick a frequency band)."""
-    from studies import MODELS
     from whirlmb.analysis import run_stability
     from whirlmb.model import load_model
 

@@ -17,7 +17,7 @@ import pytest
 
 from whirlmb.cli import main
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 MODELS = REPO / "studies" / "models"
 CANTILEVER = MODELS / "cantilever.toml"
 ROTATING_BLADE = MODELS / "rotating-blade.toml"

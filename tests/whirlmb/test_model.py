@@ -931,25 +931,3 @@ def test_restrained_variant_runs(tmp_path):
     )
     result = run_modes(load_model(path))
     assert result.frequency_hz == pytest.approx([10.0 / (2.0 * math.pi)] * 2, rel=1e-9)
-
-
-def test_model_errors_turns_a_structure_error_into_a_model_error():
-    """whirlmb.errors.model_errors: inside it a StructureError from fem becomes a
-    ModelError naming the model's file, the key and the reason, without the numerics'
-    traceback; other errors pass unchanged."""
-    from fem.assembly import StructureError
-    from whirlmb.errors import model_errors
-    from whirlmb.model import parse_model
-
-    model = parse_model({"model": {"name": "x"}, "nodes": {"a": [0.0, 0.0, 0.0]}}, "x.toml")
-    with pytest.raises(ModelError) as caught:
-        with model_errors(model):
-            raise StructureError("nodes.a", "not restrained")
-    assert str(caught.value) == "x.toml: nodes.a: not restrained"
-    assert caught.value.__cause__ is None and caught.value.__suppress_context__
-    with pytest.raises(ModelError, match="^--reduce: reduction: bad$"):
-        with model_errors("--reduce"):
-            raise StructureError("reduction", "bad")
-    with pytest.raises(KeyError):
-        with model_errors(model):
-            raise KeyError("other")

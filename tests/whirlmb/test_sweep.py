@@ -25,7 +25,7 @@ from whirlmb.campbell import run_campbell
 from whirlmb.model import load_model
 from whirlmb.sweep import SweepError, journal_path, run_sweep
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 HAMMOND = REPO / "studies" / "models" / "hammond-rigid.toml"
 SPEEDS = list(np.linspace(4.0, 40.0, 7))
 
