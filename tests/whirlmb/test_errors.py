@@ -3,6 +3,8 @@ key path and the reason (the contract of MODEL_FORMAT.md: "one clear error namin
 the key and what is wrong"), and ``model_errors`` turns the numerics' StructureError into it.
 """
 
+import pickle
+
 import pytest
 
 from whirlmb.errors import ModelError
@@ -28,3 +30,28 @@ def test_model_errors_turns_a_structure_error_into_a_model_error():
     with pytest.raises(KeyError):
         with model_errors(model):
             raise KeyError("other")
+
+
+def test_message_names_file_key_and_reason():
+    """ "file: key: reason", or "file: reason" when the whole file is meant; the parts stay
+    readable as attributes; a ModelError is an Exception (the CLI catches it, exit 2)."""
+    error = ModelError("model.toml", "beams[2].section", "undefined section 'bar'")
+    assert str(error) == "model.toml: beams[2].section: undefined section 'bar'"
+    assert (error.file, error.key, error.reason) == (
+        "model.toml",
+        "beams[2].section",
+        "undefined section 'bar'",
+    )
+    assert str(ModelError("model.toml", "", "empty file")) == "model.toml: empty file"
+    assert isinstance(error, Exception)
+
+
+def test_model_error_pickles_whole():
+    """Sweeps send errors back from worker processes: file, key and reason survive."""
+    error = pickle.loads(pickle.dumps(ModelError("m.toml", "nodes.a", "bad")))
+    assert (type(error), error.file, error.key, error.reason) == (
+        ModelError,
+        "m.toml",
+        "nodes.a",
+        "bad",
+    )

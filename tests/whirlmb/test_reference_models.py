@@ -1,4 +1,6 @@
-"""The equations-level Hammond ground-resonance model and its Floquet stability.
+"""The equations-level reference models (whirlmb/reference_models.py): Hammond's
+ground-resonance equations and their Floquet stability, and the gyroscopic rigid rotor on a
+pivot.
 
 References
 ----------
@@ -21,7 +23,7 @@ import numpy as np
 import pytest
 import scipy.linalg as la
 
-from whirlmb.reference_models import hammond_equations
+from whirlmb.reference_models import hammond_equations, rigid_rotor_whirl
 from whirlmb.stability.floquet import floquet, monodromy
 
 OMEGA_0 = 31.42  # rad/s, thesis Table 3.1
@@ -211,3 +213,22 @@ def test_one_lag_damper_inoperative_unstable_band_near_operating_speed():
     assert growth[0] < 0 and growth[-1] < 0  # stable at 5 and 40 rad/s
     result = floquet(hammond_equations(OMEGA_0 * 0.85, c_b=dampers, **HUB_DAMPERS))
     assert result.max_growth > 0.1 and result.liouville_error < 1e-8
+
+
+# ---------------------------------------------------------------- rigid rotor on a pivot
+
+
+@pytest.mark.parametrize("speed", [0.0, 150.0, 600.0])
+def test_rigid_rotor_whirl_solves_the_gyroscopic_quadratic(speed):
+    """rigid_rotor_whirl = the positive roots of I_d ω² ∓ I_p Ω ω − k = 0 (numpy.roots, 1e-12),
+    backward below forward, both sqrt(k / I_d) at rest (REFERENCE_VALUES.md "Gyroscopic rigid
+    rotor on a pivot"; the thesis's wing–propeller mount, Tables 4.4–4.5)."""
+    diametral, polar, stiffness = 36.65, 1.55, 70.0e3
+    backward, forward = rigid_rotor_whirl(speed, diametral, polar, stiffness)
+    roots = np.concatenate(
+        [np.roots([diametral, sign * polar * speed, -stiffness]) for sign in (1.0, -1.0)]
+    )
+    np.testing.assert_allclose(sorted([backward, forward]), np.sort(roots[roots > 0]), rtol=1e-12)
+    assert backward <= forward
+    if speed == 0.0:
+        np.testing.assert_allclose(backward, np.sqrt(stiffness / diametral), rtol=1e-15)
