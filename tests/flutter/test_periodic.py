@@ -1,9 +1,10 @@
 """The periodic flutter path (whirlmb.flutter.periodic): models with rotors, quasi-steady
 strips on the periodic system, Floquet (or LTI where the system is time-invariant).
 
-Reference (a second method): the eigenvalues of the bare Goland wing with the constant
-quasi-steady strips — a rotor of negligible mass must leave them; the crossing found by
-brentq on the bare wing's growth for the interpolated flutter speed of the sweep.
+References: the eigenvalues of the bare Goland wing with the constant quasi-steady strips
+(a second method) — a rotor of negligible mass must leave them; the crossing found by brentq
+on the bare wing's growth for the interpolated flutter speed of the sweep; the linear
+interpolation of a crossing by hand.
 """
 
 import numpy as np
@@ -15,6 +16,8 @@ from tests.helpers import model_data, model_from
 from tests.models import goland
 from whirlmb.aero.strips import quasi_steady_matrices
 from whirlmb.flutter import run_flutter
+from whirlmb.flutter.periodic import linear_crossing
+from whirlmb.flutter.results import FlutterPoint
 
 SPAN = 6.096  # Goland semi-span (m)
 
@@ -74,3 +77,14 @@ def test_rotor_model_uses_the_periodic_system():
 
     exact = brentq(bare_growth, 60.0, 68.0)
     assert abs(crossing - exact) < 0.5, f"{crossing} vs {exact} m/s (linear interpolation)"
+
+
+def test_linear_crossing_of_the_root_that_goes_unstable():
+    """The largest growth rises from −1 to +1 1/s between 60 and 70 m/s on the root at
+    50 → 60 rad/s (continued from the previous airspeed by its nearest frequency): the crossing
+    at 65 m/s, 55 rad/s (linear interpolation by hand); a stable sweep has none."""
+    before = FlutterPoint(60.0, np.array([-3.0 + 20j, -1.0 + 50j]))
+    after = FlutterPoint(70.0, np.array([-3.0 + 20j, 1.0 + 60j]))
+    speed, frequency = linear_crossing((before, after))
+    np.testing.assert_allclose([speed, frequency], [65.0, 55.0], rtol=1e-14)
+    assert linear_crossing((before, before)) == (None, None)
