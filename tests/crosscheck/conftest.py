@@ -16,7 +16,11 @@ from whirlmb.model import load_model
 REASON = (
     "the Exudyn cross-check tests need Exudyn (pip install exudyn); whirlmb itself runs without it"
 )
-WITHOUT_EXUDYN = {"test_frames.py", "test_identify.py"}  # crosscheck.frames, .identify
+WITHOUT_EXUDYN = {
+    "test_command.py",
+    "test_frames.py",
+    "test_identify.py",
+}  # .command, .frames, .identify
 
 
 class ExudynModule(pytest.Module):

@@ -1,5 +1,8 @@
 """``whirlmb study`` (studies/command.py) and the registry of studies (studies/__init__.py)."""
 
+import pytest
+
+from studies import STUDIES, load
 from whirlmb.cli import main
 
 
@@ -11,3 +14,21 @@ def test_study_command(tmp_path, capsys):
     assert (tmp_path / "centrifugal-displacement.png").exists()
     assert main(["study", "nope"]) == 2
     assert "unknown study" in capsys.readouterr().err
+
+
+def test_every_registered_study_has_the_study_interface():
+    """studies/__init__.py: each study module has compute, figures, report and main; an
+    unknown name is a KeyError of load (the command turns it into the one-line error)."""
+    for name in STUDIES:
+        module = load(name)
+        assert all(
+            callable(getattr(module, f, None)) for f in ("compute", "figures", "report", "main")
+        )
+    with pytest.raises(KeyError):
+        load("nope")
+
+
+def test_unknown_study_lists_the_choices(capsys):
+    assert main(["study", "nope"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and ", ".join(sorted(STUDIES)) in err
