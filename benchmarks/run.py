@@ -393,7 +393,7 @@ def markdown(results: dict) -> str:
         "",
         "- `whirlmb stability MODEL --speeds A:B:N --workers 2` runs the speeds on two processes;",
         "  `--scheduler tcp://HOST:8786` on a Dask cluster (`pip install 'whirlmb[dask]'`). Results",
-        "  do not depend on either (tests/test_sweep.py).",
+        "  do not depend on either (tests/whirlmb/test_sweep.py).",
         "- With `--json OUT`, finished speeds go to `OUT.partial.jsonl` at once; after a crash or",
         "  Ctrl-C the same command with `--resume` computes only the missing speeds.",
         "- FE models: reduce before Floquet (`[reduction]` in the model or `--reduce S,B`), and",

@@ -190,7 +190,7 @@ def reference_exponents(
     * ``"floquet"`` — Floquet exponents of ``periodic_system(model, Ω)``;
     * ``"coleman"`` — eigenvalues of the Coleman (multi-blade) transform of the same
       system, which is exact (time-invariant) for identical blades on an isotropic support
-      and then equals Floquet modulo Ω (tests/test_ground_resonance.py checks it); the
+      and then equals Floquet modulo Ω (tests/stability/test_coleman.py checks it); the
       choice for stiff flexible models whose period integration is slow; refused
       (ValueError) when the transform leaves periodic terms;
     * ``"none"`` — no reference (``floquet_max_growth`` is NaN): for models whose Floquet

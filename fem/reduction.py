@@ -30,7 +30,7 @@ the stiff frequencies that the truncation removed; off by default.
 time-averaged system with the poles of the unreduced averaged system (one eigen-analysis of
 the full averaged system: the poles nearest the origin by shift-invert Arnoldi) and reports the largest distance relative to
 ``max(|s|, Ω)``. The reduction error of the Floquet exponents themselves is measured
-against the full model in ``benchmarks/run.py`` and ``tests/test_reduction.py``.
+against the full model in ``benchmarks/run.py`` and ``tests/fem/test_reduction.py``.
 SI units: s, rad/s.
 """
 

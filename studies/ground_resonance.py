@@ -375,7 +375,7 @@ def report(result: GroundResonanceResult, figures) -> str:
         table(["integrator", *(f"Ω = {s:g}" for s in probe), "max |Δ| vs equations"], rows),
         "All integrators, Newmark included, agree with each other and with the equations-level "
         "model: the unstable bands are those of Hammond's equations (about 14–19 and 21–32 rad/s). "
-        "Convergence orders are measured in `tests/test_integrators.py` (docs/integrators.md).",
+        "Convergence orders are measured in `tests/stability/test_integrators.py` (docs/integrators.md).",
         f"![rigid]({figures['rigid']})",
         "## 2. One lag damper inoperative (Hammond's headline case)",
         f"Floquet finds an unstable band from {band.min():g} to {band.max():g} rad/s (peak "

@@ -16,11 +16,8 @@ from whirlmb.model import load_model
 REASON = (
     "the Exudyn cross-check tests need Exudyn (pip install exudyn); whirlmb itself runs without it"
 )
-WITHOUT_EXUDYN = {
-    "test_command.py",
-    "test_frames.py",
-    "test_identify.py",
-}  # .command, .frames, .identify
+# crosscheck.command (its refusals), .frames, .identify
+WITHOUT_EXUDYN = {"test_command.py", "test_frames.py", "test_identify.py"}
 
 
 class ExudynModule(pytest.Module):

@@ -5,7 +5,7 @@ fuselage, partial coupling (thesis §3.4.1.2, Table 3.2).
 
 References (the FE side, converged Floquet, cited rather than recomputed — a period
 integration of the 194-DOF model takes 20–60 s): ``studies/ground_resonance.py`` and
-tests/test_studies.py — undamped growth 0.5548 1/s at 34 rad/s (Newmark, 200 steps per
+tests/studies/test_ground_resonance_study.py — undamped growth 0.5548 1/s at 34 rad/s (Newmark, 200 steps per
 revolution, 8 elements per blade), neutral at 27 rad/s. docs/crosscheck.md has the mesh
 study: the FE growth at 34 rad/s rises with the mesh (4, 8, 16 elements: 0.452, 0.555,
 0.585), the linear geometrically exact beam's falls (8, 16: 0.737, 0.666) — the

@@ -3,7 +3,7 @@ rigid rotor on a pivot against the analytic whirl frequencies and the FE / Floqu
 analysis — and the multi-blade coordinates of the simulated response.
 
 References: REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot" — whirl frequencies
-solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/test_coupling.py (four
+solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/models.py (four
 2 kg masses at radius 0.5 m, height 0.3 m, tilt springs 5000 N m/rad: I_p = 2 kg m²,
 I_d = 1.72 kg m² about the pivot). The issue asks for 1 %; the simulation is held to the
 trapezoidal rule's own period error, ``ω_h = (2/h) arctan(ω h / 2)``, within 1e-5.
@@ -85,7 +85,7 @@ def test_hub_inertia_adds_to_the_diametral_inertia():
 
 def test_partial_coupling_tilt_is_the_bare_hub():
     """Partial coupling: the rotor frame does not tilt, the hub tilts alone at sqrt(k/I_hub)
-    at any speed (tests/test_coupling.py's FE statement, here in the simulation)."""
+    at any speed (tests/fem/test_coupling.py's FE statement, here in the simulation)."""
     result = whirl_frequencies(pivot_rotor("partial", hub_inertia=0.7), 100.0)
     exact = np.sqrt(K / 0.7)
     np.testing.assert_allclose(result.fe, exact, rtol=1e-10)

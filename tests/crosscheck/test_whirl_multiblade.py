@@ -4,7 +4,7 @@ stationary beams (the shaft, clamped at both ends) and flexible blades on the mo
 tilting hub.
 
 Reference: the FE model's Coleman (multi-blade) transform — exact here (isotropic shaft,
-identical blades; its exponents equal Floquet's modulo Ω, tests/test_ground_resonance.py
+identical blades; its exponents equal Floquet's modulo Ω, tests/stability/test_coleman.py
 ``test_isotropic_floquet_coleman_rotating_frame_agree``). A Floquet period integration of
 this stiff model (shaft axial modes ~1e5 rad/s) takes minutes (Magnus, 200 steps: 240 s)
 and is not used. The simulated response is put into the same multi-blade coordinates, where

@@ -3,7 +3,7 @@
 
 Independent references:
 * Goland wing p-k flutter (bare wing, no rotor): 136.86 m/s with 20 elements
-  (tests/test_strips_flutter.py; Patil, Hodges & Cesnik 2001: 137.2 m/s) — a rotor of
+  (tests/validation/test_goland.py; Patil, Hodges & Cesnik 2001: 137.2 m/s) — a rotor of
   negligible mass must not move it.
 * At V = 0 the p-k poles are the eigenvalues of the Coleman-transformed structure with the
   air's apparent mass (computed here through ``periodic_system(added=...)``, a second
@@ -38,7 +38,7 @@ from whirlmb.model import load_model
 from whirlmb.stability.coleman import coleman
 
 SPAN = 6.096  # Goland semi-span (m)
-GOLAND_PK = 136.86  # m/s, bare-wing p-k, 20 elements (test_strips_flutter.py)
+GOLAND_PK = 136.86  # m/s, bare-wing p-k, 20 elements (tests/validation/test_goland.py)
 WING_PROPELLER = "studies/models/wing-propeller.toml"
 
 

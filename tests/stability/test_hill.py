@@ -4,7 +4,7 @@ References and tolerances
 -------------------------
 * Constant coefficients: the Hill matrix is block diagonal, ``A − imΩ I``; the central
   copies are exactly eig A (1e-10), also where |Im λ| > Ω/2.
-* Mathieu equation (tests/test_floquet.py; Nayfeh & Mook 1979 §5.2): Hill's determinant
+* Mathieu equation (tests/stability/test_floquet.py; Nayfeh & Mook 1979 §5.2): Hill's determinant
   method is the classical route to its transition curves; Floquet (DOP853, rtol 1e-12) is
   the reference, 1e-10 once H ≥ 8.
 * Hammond ground resonance (thesis §3.4.1.1; REFERENCE_VALUES.md), undamped and with one

@@ -8,7 +8,7 @@ References and tolerances
   A). The second-order schemes would need ~10⁵ steps for 1e-10 (error ≈ 3e-5 at 800 steps
   here); instead they must show order 2.00 ± 0.02 between 4000 and 8000 steps, and the
   Richardson extrapolation (4Φ_{2s} − Φ_s)/3 of a clean h² expansion must reach 1e-10.
-* Mathieu equation (cases and references of tests/test_floquet.py: Nayfeh & Mook 1979
+* Mathieu equation (cases and references of tests/stability/test_floquet.py: Nayfeh & Mook 1979
   §5.2; Kovacic, Rand & Sah 2018): stable/unstable classification by every integrator.
 * Convergence order: a one-step scheme of order p has a global error ∝ h^p (Hairer,
   Nørsett & Wanner, *Solving ODEs I*, §II.3); Newmark β = ¼, γ = ½ and generalized-α with

@@ -91,7 +91,7 @@ def test_whirl_flutter_study_quick(tmp_path):
     # strip-theory derivatives vs the Fig. 5 table on the windmilling line: within 10 %
     np.testing.assert_allclose(*result.geometry_check, rtol=0.1)
     # Theodorsen p-k: a divergence (zero frequency) below the wing's own torsional divergence
-    # speed 122.58 m/s (analytic, tests/test_rotor_flutter.py), no oscillating flutter first
+    # speed 122.58 m/s (analytic, tests/flutter/test_rotor.py), no oscillating flutter first
     pk = result.theodorsen_map
     assert 90.0 < pk.flutter_speed[0] < 122.58 and pk.flutter_frequency[0] < 1e-3
     names = whirl_flutter.figures(result, tmp_path)

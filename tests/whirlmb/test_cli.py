@@ -423,7 +423,7 @@ def test_flutter_without_aero_is_one_line(tmp_path, capsys):
 def test_flutter_rotor_model_uses_coleman_pk(tmp_path, capsys):
     """wing-propeller.toml: p-k on the Coleman system by default (Theodorsen strips), the
     MODEL_FORMAT.md flutter JSON; the low-speed points are stable (the quasi-steady Floquet
-    path is not, see tests/test_rotor_flutter.py)."""
+    path is not, see tests/flutter/test_rotor.py)."""
     out = tmp_path / "flutter.json"
     status, stdout, err = run(
         [
