@@ -63,7 +63,9 @@ def test_broken_entry_point_is_one_clear_error(monkeypatch, capsys):
 
 def test_other_distributions_commands_follow(monkeypatch, capsys):
     """An entry point of another distribution adds a command after this distribution's."""
-    extra = metadata.EntryPoint("hello", "tests.whirlmb.test_commands:register_hello", cli.COMMAND_GROUP)
+    extra = metadata.EntryPoint(
+        "hello", "tests.whirlmb.test_commands:register_hello", cli.COMMAND_GROUP
+    )
     own = list(metadata.entry_points(group=cli.COMMAND_GROUP))
     monkeypatch.setattr(cli, "entry_points", lambda group: own + [extra])
     status, out, _ = run(["--help"], capsys)
