@@ -108,12 +108,12 @@ class CrosscheckResult(SimulationRecord):
 
     @property
     def relative_difference(self) -> float:
-        """|simulated − Floquet| / |Floquet| (inf when the Floquet growth is 0)."""
+        """``|simulated − Floquet| / |Floquet|`` (inf when the Floquet growth is 0)."""
         reference = abs(self.floquet_max_growth)
         return abs(self.difference) / reference if reference > 0 else math.inf
 
     def to_dict(self, history: bool = False) -> dict:
-        """JSON-ready (MODEL_FORMAT.md keys ``speed``, ``floquet_max_growth``,
+        """JSON-ready (docs/contract/model-format.md keys ``speed``, ``floquet_max_growth``,
         ``simulated_growth`` and more); ``history=True`` adds the time history."""
         out = {
             "model": self.model,
@@ -190,7 +190,7 @@ def reference_exponents(
     * ``"floquet"`` — Floquet exponents of ``periodic_system(model, Ω)``;
     * ``"coleman"`` — eigenvalues of the Coleman (multi-blade) transform of the same
       system, which is exact (time-invariant) for identical blades on an isotropic support
-      and then equals Floquet modulo Ω (tests/test_ground_resonance.py checks it); the
+      and then equals Floquet modulo Ω (tests/stability/test_coleman.py checks it); the
       choice for stiff flexible models whose period integration is slow; refused
       (ValueError) when the transform leaves periodic terms;
     * ``"none"`` — no reference (``floquet_max_growth`` is NaN): for models whose Floquet
@@ -315,8 +315,10 @@ def run_crosscheck(
         Largest DMD rank (default twice the number of recorded coordinates). A record with
         few snapshots per channel needs a smaller one, or the fit takes noise for modes.
 
-    Raises :class:`crosscheck.builder.UnsupportedModel` for models outside the builder's
-    scope (see :mod:`crosscheck.builder`).
+    Raises
+    ------
+    crosscheck.builder.UnsupportedModel
+        For models outside the builder's scope (see :mod:`crosscheck.builder`).
     """
     speed = float(speed)
     if perturbation is None:

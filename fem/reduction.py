@@ -30,7 +30,7 @@ the stiff frequencies that the truncation removed; off by default.
 time-averaged system with the poles of the unreduced averaged system (one eigen-analysis of
 the full averaged system: the poles nearest the origin by shift-invert Arnoldi) and reports the largest distance relative to
 ``max(|s|, Ω)``. The reduction error of the Floquet exponents themselves is measured
-against the full model in ``benchmarks/run.py`` and ``tests/test_reduction.py``.
+against the full model in ``benchmarks/run.py`` and ``tests/fem/test_reduction.py``.
 SI units: s, rad/s.
 """
 
@@ -252,7 +252,7 @@ def reduce_onto(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicS
 
 
 def tracked_poles(system: PeriodicSystem, count: int) -> np.ndarray:
-    """The ``count`` averaged-system poles with ``Im s > 0`` of smallest |s| (1/s, rad/s)."""
+    """The ``count`` averaged-system poles with ``Im s > 0`` of smallest ``|s|`` (1/s, rad/s)."""
     values = modal.poles(*system.averaged()).values
     upper = values[values.imag > 1e-9 * max(np.max(np.abs(values)), 1.0)]
     return upper[np.argsort(np.abs(upper))][:count]

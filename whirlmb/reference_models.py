@@ -4,8 +4,10 @@ These do not go through the finite elements: they are the printed equations of c
 benchmarks, used to test the stability analyses and as targets for the FE coupling.
 
 * :func:`hammond_equations` — rigid-blade helicopter ground resonance (Coleman & Feingold;
-  Hammond 1974; thesis §3.4.1.1, Table 3.1; REFERENCE_VALUES.md "Helicopter ground
+  Hammond 1974; thesis §3.4.1.1, Table 3.1; docs/contract/reference-values.md "Helicopter ground
   resonance").
+* :func:`rigid_rotor_whirl` — the whirl frequencies of a gyroscopic rigid rotor on a pivot
+  (docs/contract/reference-values.md "Gyroscopic rigid rotor on a pivot").
 """
 
 from __future__ import annotations
@@ -62,7 +64,7 @@ def hammond_equations(
 
     Coordinates ``q = [x_h, y_h, ζ_1 … ζ_N]`` (m, m, rad), labels ``"hub.x"``, ``"hub.y"``,
     ``"blade<i>.lag"``; blade azimuth ``ψ_i = Ωt + 2π(i−1)/N``, lag ``ζ_i`` positive in the
-    direction of rotation. The equations (REFERENCE_VALUES.md) are::
+    direction of rotation. The equations (docs/contract/reference-values.md) are::
 
         (M_x + N m_b) x'' + c_x x' + k_x x = S_b Σ [(ζ_i'' − Ω² ζ_i) sin ψ_i + 2Ω ζ_i' cos ψ_i]
         (M_y + N m_b) y'' + c_y y' + k_y y = −S_b Σ [(ζ_i'' − Ω² ζ_i) cos ψ_i − 2Ω ζ_i' sin ψ_i]
@@ -76,15 +78,21 @@ def hammond_equations(
     ``Ṁ q'`` terms of ``d/dt(M q')`` sit on the hub rows). Only harmonics 0 and 1 occur;
     the coefficients are exact (no quadrature).
 
-    Parameters (SI; defaults: thesis Table 3.1, no damping)
-    ----------
-    speed : rotor speed Ω (rad/s); 0 gives the time-invariant rotor at rest.
-    blades : N.
-    m_b, S_b, I_b, e : blade mass (kg), first moment (kg m) and inertia (kg m²) about the
-        lag hinge, hinge offset (m).
-    M_x, M_y : hub masses without the blades (kg); ``N m_b`` is added to both.
-    k_x, k_y, c_x, c_y : hub springs (N/m) and dampers (N s/m).
-    k_b, c_b : lag spring (N m/rad) and damper (N m s/rad), scalar or one per blade.
+    Parameters (SI; defaults: thesis Table 3.1, no damping):
+
+    ``speed``
+        rotor speed Ω (rad/s); 0 gives the time-invariant rotor at rest.
+    ``blades``
+        the number of blades N.
+    ``m_b, S_b, I_b, e``
+        blade mass (kg), first moment (kg m) and inertia (kg m²) about the lag hinge, hinge
+        offset (m).
+    ``M_x, M_y``
+        hub masses without the blades (kg); ``N m_b`` is added to both.
+    ``k_x, k_y, c_x, c_y``
+        hub springs (N/m) and dampers (N s/m).
+    ``k_b, c_b``
+        lag spring (N m/rad) and damper (N m s/rad), scalar or one per blade.
 
     ``blades`` of the result is N. With identical blades (equal ``k_b`` and ``c_b`` on every
     blade) ``permutation`` is set for the T/N reduction: advancing t by T/N turns the
@@ -139,3 +147,17 @@ def hammond_equations(
         rotor_of=(-1, -1) + (0,) * blades,
         blade_of=(-1, -1) + tuple(range(blades)),
     )
+
+
+def rigid_rotor_whirl(speed, diametral: float, polar: float, stiffness: float):
+    """(backward, forward) whirl frequencies (rad/s) of a rigid rotor on a pivot.
+
+    The positive roots of ``I_d ω² ∓ I_p Ω ω − k = 0`` (docs/contract/reference-values.md "Gyroscopic
+    rigid rotor on a pivot"): ``speed`` Ω (rad/s, scalar or array), ``diametral`` inertia
+    I_d about the pivot and ``polar`` inertia I_p (kg m²), tilt ``stiffness`` k (N m/rad),
+    equal in pitch and yaw. At Ω = 0 both are sqrt(k / I_d); the gyroscopic moment splits
+    them, the backward one falling and the forward one rising with the speed.
+    """
+    gyro = polar * np.asarray(speed, dtype=float)
+    root = np.sqrt(gyro**2 + 4.0 * diametral * stiffness)
+    return (root - gyro) / (2.0 * diametral), (root + gyro) / (2.0 * diametral)

@@ -2,9 +2,9 @@
 rigid rotor on a pivot against the analytic whirl frequencies and the FE / Floquet
 analysis — and the multi-blade coordinates of the simulated response.
 
-References: REFERENCE_VALUES.md "Gyroscopic rigid rotor on a pivot" — whirl frequencies
-solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/test_coupling.py (four
-2 kg masses at radius 0.5 m, height 0.3 m, tilt springs 5000 N m/rad: I_p = 2 kg m²,
+References: docs/contract/reference-values.md "Gyroscopic rigid rotor on a pivot" — whirl
+frequencies solve ``I_d ω² ∓ I_p Ω ω − k = 0`` — with the pivot model of tests/models.py
+(four 2 kg masses at radius 0.5 m, height 0.3 m, tilt springs 5000 N m/rad: I_p = 2 kg m²,
 I_d = 1.72 kg m² about the pivot). The issue asks for 1 %; the simulation is held to the
 trapezoidal rule's own period error, ``ω_h = (2/h) arctan(ω h / 2)``, within 1e-5.
 """
@@ -16,7 +16,7 @@ from crosscheck.identify import fold_frequency
 from crosscheck.whirl import coleman_reference, fe_poles, to_multiblade, whirl_frequencies
 from fem import system
 from tests.crosscheck.models import hammond
-from tests.test_coupling import pivot_rotor
+from tests.models import pivot_rotor
 from whirlmb.stability.floquet import floquet
 
 BLADES, MASS, RADIUS, HEIGHT, K = 4, 2.0, 0.5, 0.3, 5000.0
@@ -25,7 +25,8 @@ I_D = BLADES * MASS * RADIUS**2 / 2 + BLADES * MASS * HEIGHT**2
 
 
 def analytic(speed, I_d=I_D):
-    """Backward and forward whirl frequencies (rad/s), ascending (REFERENCE_VALUES.md)."""
+    """Backward and forward whirl frequencies (rad/s), ascending
+    (docs/contract/reference-values.md)."""
     return np.sort(np.abs(np.roots([I_d, -I_P * speed, -K])))
 
 
@@ -43,7 +44,10 @@ def test_whirl_frequencies_match_the_analytic_solution(whirl):
     exact = analytic(whirl.speed)
     np.testing.assert_allclose(whirl.fe, exact, rtol=1e-9, err_msg="FE against analytic")
     np.testing.assert_allclose(
-        whirl.simulated, exact, rtol=1e-2, err_msg="Exudyn against REFERENCE_VALUES.md (issue: 1 %)"
+        whirl.simulated,
+        exact,
+        rtol=1e-2,
+        err_msg="Exudyn against docs/contract/reference-values.md (issue: 1 %)",
     )
     np.testing.assert_allclose(
         whirl.simulated,
@@ -85,7 +89,7 @@ def test_hub_inertia_adds_to_the_diametral_inertia():
 
 def test_partial_coupling_tilt_is_the_bare_hub():
     """Partial coupling: the rotor frame does not tilt, the hub tilts alone at sqrt(k/I_hub)
-    at any speed (tests/test_coupling.py's FE statement, here in the simulation)."""
+    at any speed (tests/fem/test_coupling.py's FE statement, here in the simulation)."""
     result = whirl_frequencies(pivot_rotor("partial", hub_inertia=0.7), 100.0)
     exact = np.sqrt(K / 0.7)
     np.testing.assert_allclose(result.fe, exact, rtol=1e-10)
