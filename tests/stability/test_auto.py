@@ -34,9 +34,7 @@ def test_method_choice_follows_the_system():
 
 
 @pytest.mark.parametrize("speed", [19.0, 27.0, 28.0])
-def test_default_floquet_of_the_fe_ground_resonance_model_equals_coleman(
-    ground_resonance, speed
-):
+def test_default_floquet_of_the_fe_ground_resonance_model_equals_coleman(ground_resonance, speed):
     """The issue's acceptance: the thesis FE model (4 × 16 elements, 386 coordinates),
     default Floquet within 1e-3 1/s of the exact Coleman system at 19, 27 and 28 rad/s. The
     default reduces (band error far below its tolerance), integrates with Newmark from the

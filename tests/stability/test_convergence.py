@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from fem import modal
+from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.convergence import (
     BAND_FLOOR,
     DAMPED_SHARE,
@@ -15,7 +16,6 @@ from whirlmb.stability.convergence import (
     place,
     velocity_quotients,
 )
-from whirlmb.reference_models import hammond_equations
 
 
 def gyroscopic_system():
