@@ -229,6 +229,8 @@ def run_stability(
 
     if method not in METHODS:
         raise ModelError(model.path, "", f"unknown method '{method}'")
+    if method == "auto" and (integrator is not None or "steps" in options):
+        method = "floquet"  # an integrator or steps asked for: Floquet, as chosen
     reduction = reduction if reduction is not None else getattr(model, "reduction", None)
     with model_errors(model):
         if method == "lti" and all(system.hub_is_fixed(model, r) for r in model.rotors):

@@ -361,7 +361,7 @@ def _add_stability(sub):
         default=None,
         metavar="RAD_S",
         help="frequency band (rad/s) of the exponents that decide stability (default "
-        "2·max(N,2)·Ω or 4× the lowest frequency, whichever is larger)",
+        "2·max(N,2)·Ω or 10× the lowest frequency, whichever is larger)",
     )
     p.add_argument(
         "--steps", type=int, default=None, help="steps per period (fixed-step integrators)"

@@ -65,7 +65,7 @@ def test_rotor_model_uses_the_periodic_system():
     assert (
         three.method == "lti" and three.rotor_speed == 30.0 and three.aerodynamics == "quasi-steady"
     )
-    two = run_flutter(goland_with_rotor(2), velocities[1:], steps=64)
+    two = run_flutter(goland_with_rotor(2), velocities[1:])
     assert two.method == "floquet"
     np.testing.assert_allclose(two.max_growth, bare[1:], rtol=1e-5)
     # the flutter speed of the sweep: the bare wing's crossing, up to the linear interpolation

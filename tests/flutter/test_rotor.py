@@ -197,7 +197,9 @@ def test_quasi_steady_coleman_matches_floquet():
     low = exponents[(exponents.imag > 0) & (exponents.imag < 400.0)]
 
     def error(steps):
-        floquet = run_flutter(model, [velocity], speed, method="floquet", steps=steps)
+        floquet = run_flutter(
+            model, [velocity], speed, method="floquet", integrator="magnus", steps=steps
+        )
         assert floquet.method == "floquet" and floquet.aerodynamics == "quasi-steady"
         values = floquet.points[0].exponents
         folded = np.abs(

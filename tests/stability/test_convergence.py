@@ -82,7 +82,7 @@ def test_judge_holds_near_neutral_modes_absolutely_and_damped_ones_relatively():
 @pytest.mark.parametrize("speed", [2.0, 30.0])
 def test_band_covers_the_blade_passage_harmonics_or_the_lowest_modes(speed):
     """Hammond's rigid-blade model (4 blades): B = 2·4·Ω at the operating speed; at a low
-    speed the floor 4ω₁ keeps the hub and lag modes in the band."""
+    speed the floor 10ω₁ keeps the hub and lag modes in the band."""
     system = hammond_equations(speed)
     M, _, K = system.averaged()
     omega = np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real))

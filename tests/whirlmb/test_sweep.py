@@ -187,7 +187,7 @@ def test_cli_executor_errors_are_one_line(monkeypatch, capsys, tmp_path):
         )
         == 0
     )
-    serial = run_campbell(load_model(HAMMOND), parse_speeds("5:40:4"), "lti").to_dict()
+    serial = run_campbell(load_model(HAMMOND), parse_speeds("5:40:4")).to_dict()  # default
     assert json.loads(out.read_text()) == json.loads(json.dumps(serial))
     assert not journal_path(out).exists()
 

@@ -9,12 +9,13 @@ not). The exponents that decide stability lie in the band ``|s| ≤ B``::
 
     B = max(BAND_HARMONICS · max(N, 2) · Ω,  BAND_FLOOR · ω₁)
 
-with ``N`` the blades of the T/N symmetry (1 without it), ``Ω`` the rotor speed and ``ω₁``
-the lowest non-zero frequency of the time-averaged system. The first term covers the
+with ``N`` the largest blade count of a rotor, ``Ω`` the rotor speed and ``ω₁`` the lowest
+non-zero frequency of the time-averaged system. The first term covers the
 principal parametric resonances of a periodic system (``ω_i + ω_j = k·NΩ``, k ≤ 2; two-bladed
-and dissimilar rotors have 2/rev terms, hence ``max(N, 2)``); the second keeps the lowest
-modes in the band at low rotor speeds. Exponents outside the band are *parasitic*: reported
-apart, with their frequency estimate, and never taken for the answer.
+and dissimilar rotors have 2/rev terms, hence ``max(N, 2)``); the second keeps a decade of
+the structure's own modes in the band at low rotor speeds (a wing's higher bending and
+torsion modes, where aeroelastic instabilities also live). Exponents outside the band are
+*parasitic*: reported apart, with their frequency estimate, and never taken for the answer.
 
 **Where a mode lies.** ``Im γ`` of a Floquet exponent is defined modulo Ω (modulo NΩ with the
 T/N reduction). Each mode's state at t = 0 is ``x = [q, q̇]``; its *velocity quotient*
@@ -49,7 +50,7 @@ from scipy.optimize import linear_sum_assignment
 from fem.modal import growth_threshold, mac
 
 BAND_HARMONICS = 2  # B ≥ BAND_HARMONICS · max(N, 2) · Ω
-BAND_FLOOR = 4.0  # B ≥ BAND_FLOOR · ω₁
+BAND_FLOOR = 10.0  # B ≥ BAND_FLOOR · ω₁: a decade above the fundamental
 GROWTH_TOLERANCE = 1e-5  # × max(Ω, 1 rad/s), 1/s
 DAMPED_SHARE = 0.1  # well-damped modes: growth error ≤ this × |Re γ|
 FREQUENCY_TOLERANCE = 1e-4  # relative, of an unstable critical exponent
