@@ -33,6 +33,9 @@ for a scheme of known order), the result is converged when
 * the largest in-band growth rate: ``e ≤ GROWTH_TOLERANCE · max(Ω, 1 rad/s)``;
 * every in-band exponent: ``e_k ≤ max(GROWTH_TOLERANCE · max(Ω, 1), DAMPED_SHARE · |Re γ_k|)``
   (near-neutral modes absolutely, well-damped ones to 10 % of their damping);
+* every in-band exponent resolved: its frequency error ``≤ FREQUENCY_RESOLUTION ·
+  max(|γ_k|, Ω)`` (an undamped system keeps its growth rates at zero even when a coarse
+  step misplaces its frequencies, and with them the couplings that make it unstable);
 * the least stable in-band exponent, when it is unstable: its frequency error
   ``≤ FREQUENCY_TOLERANCE · |Im γ|``.
 
@@ -54,6 +57,7 @@ BAND_FLOOR = 10.0  # B ≥ BAND_FLOOR · ω₁: a decade above the fundamental
 GROWTH_TOLERANCE = 1e-5  # × max(Ω, 1 rad/s), 1/s
 DAMPED_SHARE = 0.1  # well-damped modes: growth error ≤ this × |Re γ|
 FREQUENCY_TOLERANCE = 1e-4  # relative, of an unstable critical exponent
+FREQUENCY_RESOLUTION = 1e-2  # relative: every in-band mode resolved at least this well
 AMBIGUOUS_SHARE = 0.25  # placement farther than this × Ω from Im s_v: ambiguous
 
 
@@ -162,6 +166,14 @@ def judge(
         reasons.append(
             f"{loose.size} in-band growth rates not converged (worst "
             f"{np.max(growth_errors[loose]):.1e} 1/s)"
+        )
+    frequency_errors = np.abs(np.asarray(errors).imag)
+    scale = np.maximum(np.abs(exponents), float(speed))
+    blurred = index[~(frequency_errors[index] <= FREQUENCY_RESOLUTION * scale[index])]
+    if blurred.size:
+        reasons.append(
+            f"{blurred.size} in-band frequencies not resolved (worst "
+            f"{np.max(frequency_errors[blurred] / scale[blurred]):.1e} relative)"
         )
     unstable = exponents.real[critical] > growth_threshold(exponents)
     frequency_error = abs(np.asarray(errors)[critical].imag)
