@@ -177,7 +177,7 @@ def run_modes(model: Model, count: int | None = None) -> ModesResult:
     return ModesResult(model.name, modes.frequency_hz, modes.shapes, rest.labels)
 
 
-METHODS = ("auto", "floquet", "coleman", "lti", "hill")
+METHODS = ("auto", "floquet", "coleman", "lti")
 
 
 @single_blas_thread()
