@@ -22,8 +22,9 @@ def ground_resonance():
 
 
 def test_method_choice_follows_the_system():
-    """Identical blades on Hammond's anisotropic hub: Coleman is exact (ARCHITECTURE.md);
-    one lag damper inoperative: periodic, Floquet; an isotropic rigid rotor: time-invariant."""
+    """Identical blades on Hammond's anisotropic hub: Coleman is exact with the hub coordinates
+    inertial (tests/stability/test_coleman.py); one lag damper inoperative: periodic, Floquet;
+    an isotropic rigid rotor: time-invariant."""
     rigid = load_model(MODELS / "hammond-rigid.toml")
     choice = choose_method(system.periodic_system(rigid, 26.0))
     assert choice.method == "coleman" and "identical blades" in choice.reason

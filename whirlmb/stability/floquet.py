@@ -193,8 +193,9 @@ class FloquetResult(ExponentSummary):
         than Ω/4 from the chosen harmonic).
     errors : ndarray (2n,) complex or None
         Estimated error of each exponent (Re: growth rate 1/s, Im: frequency rad/s).
-    history : tuple of (steps, max in-band growth, its error)
-        The runs of a refining default (steps per period, 1/s, 1/s).
+    history : tuple
+        The runs of a refining default: per run, its steps per period, its largest in-band
+        growth rate and that rate's estimated error (1/s).
     scheme_note : str
         Why this integrator and these steps (the default chooses them from the system).
     """
@@ -567,7 +568,7 @@ def time_invariant(system: PeriodicSystem, band: float, note: str = "") -> Floqu
 
 
 def spectral_radius(system: PeriodicSystem) -> float:
-    """An estimate of max |λ| of the time-averaged system (1/s, rad/s): the largest of the
+    """An estimate of the largest ``|λ|`` of the time-averaged system (1/s, rad/s): the largest of the
     highest undamped frequency ``sqrt(λmax(K₀, M₀))`` and the largest damping rate
     ``|λ|max(C₀ˢ, M₀)`` (C₀ˢ the symmetric part: gyroscopic terms do not set a step), each
     by symmetric Lanczos (``eigsh``, largest magnitude) — it sees stiff elastic modes and
@@ -598,7 +599,7 @@ def integrating_scheme(system: PeriodicSystem, band: float) -> tuple[MonodromyIn
       explicit, adaptive and of order 8 — its steps are set by the band's own modes;
     * stiff: ``newmark`` (β = ¼, γ = ½), implicit, A-stable and non-dissipative, one
       factorisation of an n × n matrix per step; unresolved stiff modes stay bounded
-      (|ρ| = 1 when undamped) and end up outside the band.
+      (``|ρ| = 1`` when undamped) and end up outside the band.
     """
     radius = spectral_radius(system)
     if radius <= STIFFNESS_RATIO * band:
