@@ -37,7 +37,6 @@ from whirlmb.aero.whirl import (
     RigidPropeller,
     flutter_speed,
     match_poles,
-    plot_stability_map,
     required_damping,
     rigid_map,
     rigid_propeller_model,
@@ -51,6 +50,7 @@ from whirlmb.flutter.rotor import (
     transformed_system,
 )
 from whirlmb.model import load_model
+from whirlmb.plots import stability_map_plot
 from whirlmb.stability.floquet import floquet
 
 FREQUENCY = 2 * math.pi * 4.0  # rad/s, Reed case: wind-off pitch/yaw frequency
@@ -355,7 +355,7 @@ def figures(result: WhirlFlutterResult, out) -> dict:
     names["damping"] = save(figure, out / "whirl-required-damping.png")
 
     J = advance_ratio(34)
-    path = plot_stability_map(
+    path = stability_map_plot(
         result.reed_map,
         out / "whirl-reed-map.png",
         "Reed propeller, strip-theory derivatives, ζ = 0.01 (LTI)",
@@ -365,7 +365,7 @@ def figures(result: WhirlFlutterResult, out) -> dict:
     for key, m in result.wing_maps.items():
         slug = key.replace("+", "-")
         onsets = [(p[0], s) for (k, s), p in result.wing_flutter.items() if k == key and p]
-        path = plot_stability_map(
+        path = stability_map_plot(
             m,
             out / f"whirl-wing-{slug}.png",
             f"wing–propeller, {key} aerodynamics (Coleman LTI, exact)",

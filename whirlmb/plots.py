@@ -313,3 +313,73 @@ def flutter_map_plot(result, path=None, title=None):
     )
     ax.legend(loc="upper left", fontsize=8)
     return _finish(figure, path)
+
+
+# --- whirl stability map over airspeed × rotor speed (whirlmb.aero.whirl.StabilityMap) ----
+def stability_map_plot(result, path, title: str = "", advance_ratios=(), points=()):
+    """A :class:`whirlmb.aero.whirl.StabilityMap`: growth-rate contours over airspeed ×
+    rotor speed, the unstable region shaded, the boundary drawn, lines of constant advance
+    ratio V/(ΩR) for ``advance_ratios`` and refined boundary ``points`` (airspeed, rotor
+    speed) as markers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.0, 5.0))
+    ax = fig.add_subplot(1, 1, 1)
+    if len(result.speeds) < 2:  # one rotor speed: growth against airspeed
+        row = result.growth[0]
+        ax.plot(result.velocities, row, "o-", label=f"Ω = {result.speeds[0]:g} rad/s")
+        ax.axhline(0.0, color="0.4", lw=0.8)
+        ax.fill_between(
+            result.velocities,
+            0,
+            row,
+            where=row > result.tolerance,
+            color="tab:red",
+            alpha=0.2,
+            label="unstable",
+        )
+        ax.set(
+            xlabel="airspeed V (m/s)",
+            ylabel="growth rate of the least stable mode (1/s)",
+            title=title or f"whirl stability ({result.method})",
+        )
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(path, dpi=120)
+        return path
+    V, W = np.meshgrid(result.velocities, result.speeds)
+    scale = float(np.max(np.abs(result.growth))) or 1.0
+    levels = np.linspace(-scale, scale, 21)
+    filled = ax.contourf(V, W, result.growth, levels=levels, cmap="coolwarm")
+    fig.colorbar(filled, ax=ax, label="growth rate of the least stable mode (1/s)")
+    if np.any(result.growth > result.tolerance):
+        ax.contourf(
+            V, W, result.growth, levels=[result.tolerance, np.inf], colors="none", hatches=["//"]
+        )
+        ax.contour(V, W, result.growth, levels=[result.tolerance], colors="k", linewidths=1.5)
+    for J in advance_ratios:
+        ax.plot(result.velocities, result.velocities / (J * result.radius), "k--", lw=0.8)
+        ax.annotate(
+            f"V/ΩR = {J:.2f}",
+            (result.velocities[-1], result.velocities[-1] / (J * result.radius)),
+            fontsize=7,
+            ha="right",
+        )
+    ax.plot([], [], color="k", lw=1.5, label="stability boundary (hatched: unstable)")
+    if len(points):
+        pts = np.asarray(points, dtype=float)
+        ax.plot(pts[:, 0], pts[:, 1], "kD", ms=5, label="onset (root-found)")
+    ax.set_ylim(result.speeds[0], result.speeds[-1])
+    ax.set_xlabel("airspeed V (m/s)")
+    ax.set_ylabel("rotor speed Ω (rad/s)")
+    ax.set_title(title or f"whirl stability map ({result.method})")
+    ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    return path
+
+
+# --- the same configuration as a whirlmb model ------------------------------------------
