@@ -98,7 +98,7 @@ class ConstraintBuilder:
                 hinges[(slave, r)] = len(labels)
                 labels.append(f"{self.node_names[slave]}.hinge_{_DOF[3 + r]}")
         ncol = len(labels)
-        rows = {}
+        rows = {}  # node -> (reduced columns, 6 × len(columns) map): the node's rows of T
 
         def node_rows(node, chain=()):
             if node in rows:
@@ -106,26 +106,45 @@ class ConstraintBuilder:
             if node in chain:
                 raise StructureError(self.links[node].key, "links form a closed loop")
             if node not in self.links:
-                data = np.zeros((DOFS_PER_NODE, ncol))
-                for d in range(DOFS_PER_NODE):
-                    if (node, d) in columns:
-                        data[d, columns[(node, d)]] = 1.0
-                block = sp.csr_matrix(data)
+                free = [d for d in range(DOFS_PER_NODE) if (node, d) in columns]
+                block = np.zeros((DOFS_PER_NODE, len(free)))
+                block[free, np.arange(len(free))] = 1.0
+                entry = (np.array([columns[(node, d)] for d in free], dtype=int), block)
             else:
                 link = self.links[node]
-                block = sp.csr_matrix(link.matrix()) @ node_rows(link.master, chain + (node,))
-                extra = np.zeros((DOFS_PER_NODE, ncol))
-                for r in link.released:
-                    extra[3 + r, hinges[(node, r)]] = 1.0
-                block = (block + sp.csr_matrix(extra)).tocsr()
-            rows[node] = block
-            return block
+                cols, block = node_rows(link.master, chain + (node,))
+                extra = np.zeros((DOFS_PER_NODE, len(link.released)))
+                extra[[3 + r for r in link.released], np.arange(len(link.released))] = 1.0
+                hinge_cols = [hinges[(node, r)] for r in link.released]
+                entry = (
+                    np.concatenate([cols, np.array(hinge_cols, dtype=int)]),
+                    np.hstack([link.matrix() @ block, extra]),
+                )
+            rows[node] = entry
+            return entry
 
-        T = sp.vstack([node_rows(n) for n in range(len(self.node_names))]).tocsr()
+        T = _rows_to_csr([node_rows(n) for n in range(len(self.node_names))], DOFS_PER_NODE, ncol)
         return T, tuple(labels), hinges
 
 
 _DOF = ("x", "y", "z", "rx", "ry", "rz")
+
+
+def _rows_to_csr(blocks, height: int, ncol: int) -> sp.csr_matrix:
+    """Stack per-node row blocks ``(columns, height × len(columns) values)`` into one sparse
+    matrix (COO accumulation: memory O(nnz), not O(nodes × columns)); exact zeros dropped."""
+    rows, cols, vals = [], [], []
+    for i, (columns, block) in enumerate(blocks):
+        r, c = np.nonzero(block)
+        rows.append(height * i + r)
+        cols.append(columns[c])
+        vals.append(block[r, c])
+    if not blocks:
+        return sp.csr_matrix((0, ncol))
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(height * len(blocks), ncol),
+    )
 
 
 def link_geometric_stiffness(link_loads, size: int) -> sp.csr_matrix:
