@@ -1,8 +1,19 @@
 """Eigen-analysis: undamped and damped modes, state-space poles, MAC and mode tracking.
 
-Dense LAPACK through :mod:`scipy.linalg`; a singular mass matrix (DOFs with stiffness but
-no inertia) is handled by the generalised eigenproblem, whose infinite eigenvalues are
-dropped. Frequencies in Hz, poles in 1/s (real part) and rad/s (imaginary part).
+Two paths, chosen by the input (:data:`SHIFT_INVERT_SIZE`):
+
+* **dense** — LAPACK through :mod:`scipy.linalg`, every eigenvalue: dense input up to
+  :data:`SHIFT_INVERT_SIZE` coordinates, or whenever all modes/poles are asked of a small
+  system. A singular mass matrix (DOFs with stiffness but no inertia) is handled by the
+  generalised eigenproblem, whose infinite eigenvalues are dropped.
+* **shift-invert** — ARPACK (:func:`scipy.sparse.linalg.eigsh` / :func:`~scipy.sparse.
+  linalg.eigs`) on one sparse LU (:func:`~scipy.sparse.linalg.splu`): the ``count`` lowest
+  undamped modes, the ``count`` poles nearest a shift, or every pole with ``|s| ≤ bound``.
+  Used for sparse input (``scipy.sparse`` matrices, as large systems are assembled) and
+  for dense input larger than :data:`SHIFT_INVERT_SIZE` when only some are asked for.
+  Memory O(nnz of the LU), time roughly linear in the size for beam structures.
+
+Frequencies in Hz, poles in 1/s (real part) and rad/s (imaginary part).
 """
 
 from __future__ import annotations
@@ -11,11 +22,42 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
 from scipy.optimize import linear_sum_assignment
+from scipy.sparse.linalg import LinearOperator, eigs, eigsh, splu
+
+SHIFT_INVERT_SIZE = 2000
+"""Coordinates above which dense input also goes to the shift-invert path when only some
+modes or poles are asked for (sparse input always does)."""
+
+DEFAULT_POLE_COUNT = 24
+"""Poles returned by :func:`poles` for a sparse system above :data:`SHIFT_INVERT_SIZE`
+when neither ``count`` nor ``bound`` is given: the 24 nearest the origin."""
+
+SHIFT_BELOW_ZERO = 1e-10
+"""The undamped shift-invert solver factors ``K − σ M`` at ``σ = −1e-10 × max diag K /
+max diag M`` (1/s²): slightly below 0, so that rigid-body and mechanism modes (ω = 0) are
+found and the factor stays regular, yet well below the lowest elastic ω² of a structure."""
 
 
 def _dense(a) -> np.ndarray:
     return np.asarray(a.toarray() if hasattr(a, "toarray") else a, dtype=float)
+
+
+def _shift_invert_wanted(count, size: int, *matrices) -> bool:
+    """Some (``count``) eigenpairs of sparse input, or of dense input above the size limit."""
+    large = size > SHIFT_INVERT_SIZE or any(sp.issparse(a) for a in matrices)
+    return large and count is not None and count < size - 1
+
+
+def _start_vector(size: int, dtype=float) -> np.ndarray:
+    """A fixed pseudo-random ARPACK start vector: reproducible results, and (unlike a vector
+    of ones) not orthogonal to the antisymmetric modes of a symmetric structure."""
+    return np.random.default_rng(12345).uniform(-1.0, 1.0, size).astype(dtype)
+
+
+def _csc(a, dtype=float) -> sp.csc_matrix:
+    return sp.csc_matrix(a, dtype=dtype)
 
 
 def frequency_hz(values: np.ndarray) -> np.ndarray:
@@ -191,16 +233,60 @@ def whirl_label(sense) -> str | list[str]:
 
 
 def undamped_modes(mass, stiffness, count: int | None = None) -> Modes:
-    """Solve ``K φ = ω² M φ``; rigid-body/mechanism modes appear at 0 Hz."""
-    M, K = _dense(mass), _dense(stiffness)
-    try:
-        la.cholesky(M)
-        eigenvalues, shapes = la.eigh(K, M)
-    except la.LinAlgError:
-        eigenvalues, shapes = _singular_mass_modes(M, K)
+    """Solve ``K φ = ω² M φ``; rigid-body/mechanism modes appear at 0 Hz.
+
+    The ``count`` lowest modes (all when None), mass-normalised. Sparse input, or dense
+    input above :data:`SHIFT_INVERT_SIZE`, with ``count`` below the size: shift-invert
+    Lanczos (:func:`lowest_modes`); otherwise dense ``eigh`` (``eig`` for a singular M)."""
+    if _shift_invert_wanted(count, mass.shape[0], mass, stiffness):
+        eigenvalues, shapes = lowest_modes(mass, stiffness, count)
+    else:
+        M, K = _dense(mass), _dense(stiffness)
+        try:
+            la.cholesky(M)
+            eigenvalues, shapes = la.eigh(K, M)
+        except la.LinAlgError:
+            eigenvalues, shapes = _singular_mass_modes(M, K)
     eigenvalues = np.clip(eigenvalues, 0.0, None)
     order = np.argsort(eigenvalues)[:count]
     return Modes(np.sqrt(eigenvalues[order]) / (2.0 * np.pi), shapes[:, order])
+
+
+def lowest_modes(mass, stiffness, count: int, shift: float | None = None):
+    """The ``count`` lowest eigenpairs ``(ω², shapes)`` of ``K φ = ω² M φ`` (ascending,
+    shapes mass-normalised) by ARPACK ``eigsh`` in shift-invert mode on one sparse LU of
+    ``K − σ M``; ``shift`` σ (1/s²) defaults to slightly below 0 (:data:`SHIFT_BELOW_ZERO`).
+    M may be singular (massless DOFs: their infinite eigenvalues are never the nearest)."""
+    M, K = _csc(0.5 * (mass + mass.T)), _csc(0.5 * (stiffness + stiffness.T))
+    n = M.shape[0]
+    if shift is None:
+        scale = np.max(np.abs(K.diagonal()), initial=0.0) / max(
+            np.max(np.abs(M.diagonal()), initial=0.0), 1e-300
+        )
+        shift = -SHIFT_BELOW_ZERO * max(scale, 1e-300)
+    for _ in range(3):
+        try:
+            lu = splu(K - shift * M)
+            break
+        except RuntimeError:  # exactly singular: the shift hit an eigenvalue
+            shift *= 10.0
+    else:
+        raise la.LinAlgError("K − σM is singular at every trial shift")
+    op = LinearOperator((n, n), matvec=lu.solve, dtype=float)
+    values, vectors = eigsh(
+        K,
+        k=count,
+        M=M,
+        sigma=shift,
+        OPinv=op,
+        which="LM",
+        v0=_start_vector(n),
+        ncv=min(n, max(2 * count + 1, 20)),
+    )
+    order = np.argsort(values)
+    values, vectors = values[order], vectors[:, order]
+    norms = np.sqrt(np.abs(np.einsum("ij,ij->j", vectors, M @ vectors)))
+    return values, vectors / np.where(norms > 0, norms, 1.0)
 
 
 def _singular_mass_modes(M, K):
@@ -211,15 +297,51 @@ def _singular_mass_modes(M, K):
     return values, vectors / np.where(norms > 0, norms, 1.0)
 
 
-def poles(mass, damping, stiffness) -> Poles:
+def poles(
+    mass, damping, stiffness, count: int | None = None, *, near: complex = 0.0, bound=None
+) -> Poles:
     """State-space eigenvalues of ``M q'' + C q' + K q = 0`` (C may hold Coriolis terms).
 
-    With an invertible M the standard problem ``[[0, I], [−M⁻¹K, −M⁻¹C]]`` is solved by
-    LAPACK ``geev``, which balances the matrix first: for stiff structures (axial modes,
-    penalty springs) this keeps the real parts of a conservative system at round-off
+    Which poles: all of them by default; the ``count`` nearest ``near`` (1/s, rad/s); or,
+    with ``bound`` (rad/s), every pole with ``|s| ≤ bound``. A sparse system larger than
+    :data:`SHIFT_INVERT_SIZE` given neither gets the :data:`DEFAULT_POLE_COUNT` nearest 0.
+    Sparse input, and dense input above :data:`SHIFT_INVERT_SIZE` with ``count`` or
+    ``bound``, go to the shift-invert path (:func:`poles_near`, :func:`poles_within`);
+    otherwise the dense path below computes all poles and the selection is made from them.
+
+    Dense path: with an invertible M the standard problem ``[[0, I], [−M⁻¹K, −M⁻¹C]]`` is
+    solved by LAPACK ``geev``, which balances the matrix first: for stiff structures (axial
+    modes, penalty springs) this keeps the real parts of a conservative system at round-off
     (measured: 1e-9 1/s instead of 2e-2 1/s from the unbalanced pencil on the rotating
     shaft's Coleman matrices). A singular M falls back to the generalized pencil.
     """
+    n = mass.shape[0]
+    sparse = any(sp.issparse(a) for a in (mass, damping, stiffness))
+    if count is None and bound is None and sparse and n > SHIFT_INVERT_SIZE:
+        count = DEFAULT_POLE_COUNT
+    if sparse or n > SHIFT_INVERT_SIZE:
+        if bound is not None:
+            return poles_within(mass, damping, stiffness, bound)
+        if count is not None and count < 2 * n - 1:
+            return poles_near(mass, damping, stiffness, count, near)
+    result = _all_poles(mass, damping, stiffness)
+    if bound is not None:
+        keep = np.flatnonzero(np.abs(result.values) <= bound)
+    elif count is not None:
+        keep = np.sort(np.argsort(np.abs(result.values - near), kind="stable")[:count])
+    else:
+        return result
+    return Poles(result.values[keep], result.shapes[:, keep])
+
+
+def _sorted_poles(values, vectors) -> Poles:
+    """Poles sorted by |Im s| (to 1e-9) then Re s."""
+    order = np.lexsort((values.real, np.round(np.abs(values.imag), 9)))
+    return Poles(values[order], vectors[:, order])
+
+
+def _all_poles(mass, damping, stiffness) -> Poles:
+    """Every pole by the dense (balanced ``geev``) path of :func:`poles`."""
     M, C, K = _dense(mass), _dense(damping), _dense(stiffness)
     n = M.shape[0]
     eye, zero = np.eye(n), np.zeros((n, n))
@@ -231,9 +353,94 @@ def poles(mass, damping, stiffness) -> Poles:
             np.block([[zero, eye], [-K, -C]]), np.block([[eye, zero], [zero, M]])
         )
     finite = np.isfinite(values) & (np.abs(values) < 1e300)
-    values, vectors = values[finite], vectors[:n, finite]
-    order = np.lexsort((values.real, np.round(np.abs(values.imag), 9)))
-    return Poles(values[order], vectors[:, order])
+    return _sorted_poles(values[finite], vectors[:n, finite])
+
+
+class QuadraticShiftInvert:
+    """``(A − σB)⁻¹ B`` of the linearised pencil of ``M q'' + C q' + K q = 0``,
+
+        A = [[0, I], [−K, −C]],   B = [[I, 0], [0, M]],   x = [q, q'],
+
+    applied through ONE sparse LU of the quadratic ``Q(σ) = σ² M + σ C + K`` (n × n, never
+    the 2n × 2n pencil): ``(A − σB) y = B x`` gives ``Q(σ) y₁ = −(M x₂ + (C + σM) x₁)`` and
+    ``y₂ = x₁ + σ y₁``. Its eigenvalues ``ν = 1/(s − σ)``: the largest are the poles
+    nearest σ. A real σ keeps the arithmetic real.
+
+    Arnoldi works on the state scaled to ``x̃ = [√m q, √m q' / ω]`` (``m`` the mass diagonal,
+    ``K_ii/ω²`` for a massless coordinate; ``ω`` = ``frequency``, rad/s, the size of the poles
+    wanted): the diagonal similarity that LAPACK's balancing finds for the dense path. Without
+    it, poles far from σ of a stiff conservative system got real parts of 5e-6 1/s (rotating
+    shaft, Coleman matrices, |s| ≤ 2e4); with it 1e-9, as the dense path."""
+
+    def __init__(self, mass, damping, stiffness, shift: complex, frequency: float = 1.0):
+        dtype = complex if np.imag(shift) != 0 else float
+        self.shift = complex(shift) if dtype is complex else float(np.real(shift))
+        self.dtype = dtype
+        M, C, K = (_csc(a, dtype) for a in (mass, damping, stiffness))
+        self.size = M.shape[0]
+        self.mass, self.velocity = M.tocsr(), (C + self.shift * M).tocsr()
+        self.lu = splu(sp.csc_matrix(self.shift**2 * M + self.shift * C + K))
+        inertia = np.abs(M.diagonal().real)
+        inertia = np.where(inertia > 0, inertia, np.abs(K.diagonal().real) / frequency**2)
+        d = 1.0 / np.sqrt(np.where(inertia > 0, inertia, 1.0))
+        self.scale = np.concatenate([d, frequency * d])  # x = scale · x̃
+
+    def matvec(self, scaled):
+        n = self.size
+        x = self.scale * np.asarray(scaled).ravel()
+        y1 = -self.lu.solve(self.mass @ x[n:] + self.velocity @ x[:n])
+        return np.concatenate([y1, x[:n] + self.shift * y1]) / self.scale
+
+    def nearest(self, count: int):
+        """The ``count`` poles nearest σ and their displacement shapes (unsorted)."""
+        n = 2 * self.size
+        op = LinearOperator((n, n), matvec=self.matvec, dtype=self.dtype)
+        nu, vectors = eigs(
+            op,
+            k=count,
+            which="LM",
+            v0=_start_vector(n, self.dtype),
+            ncv=min(n, max(2 * count + 1, 20)),
+        )
+        finite = np.abs(nu) > 0
+        shapes = self.scale[: self.size, None] * vectors[: self.size, finite]
+        return self.shift + 1.0 / nu[finite], shapes
+
+
+def poles_near(
+    mass, damping, stiffness, count: int, shift: complex = 0.0, frequency: float | None = None
+) -> Poles:
+    """The ``count`` poles of ``M q'' + C q' + K q = 0`` nearest ``shift`` (1/s, rad/s), by
+    ARPACK shift-invert on the linearised pencil through one sparse LU of the quadratic
+    (:class:`QuadraticShiftInvert`, ``frequency`` its scaling, default ``max(|shift|, 1)``);
+    sorted like :func:`poles`. The shift must not be a pole itself (σ = 0 with rigid-body
+    modes: give a shift slightly off the origin)."""
+    frequency = max(abs(shift), 1.0) if frequency is None else frequency
+    values, shapes = QuadraticShiftInvert(mass, damping, stiffness, shift, frequency).nearest(count)
+    return _sorted_poles(values, shapes)
+
+
+def poles_within(mass, damping, stiffness, bound: float, shift: float | None = None) -> Poles:
+    """Every pole with ``|s| ≤ bound`` (rad/s): the poles nearest a real ``shift`` slightly
+    below 0 (default ``−1e-3 bound``: rigid-body poles at 0 are found, and the arithmetic is
+    real), their number doubled on one LU until the farthest found lies beyond the disk —
+    every pole closer than it to the shift has then been found. Small systems for which the
+    count would reach the size fall back to the dense path."""
+    n = mass.shape[0]
+    shift = -1e-3 * bound if shift is None else float(shift)
+    operator = QuadraticShiftInvert(mass, damping, stiffness, shift, bound)
+    count = min(DEFAULT_POLE_COUNT, 2 * n - 2)
+    while True:
+        values, shapes = operator.nearest(count)
+        if np.max(np.abs(values - shift), initial=0.0) > bound + abs(shift):
+            break
+        if count >= 2 * n - 2 or 2 * count >= 2 * n - 1:
+            everything = _all_poles(mass, damping, stiffness)
+            values, shapes = everything.values, everything.shapes
+            break
+        count *= 2
+    keep = np.abs(values) <= bound
+    return _sorted_poles(values[keep], shapes[:, keep])
 
 
 def mac(shapes_a: np.ndarray, shapes_b: np.ndarray) -> np.ndarray:
@@ -271,14 +478,35 @@ def modal_damping(mass, stiffness, ratio: float, modes: int) -> np.ndarray:
     so that ``x_sᵀ C x_s = 2 ε ω_s μ_s`` for s ≤ m and ``ε_s = a ω_s / 2`` above.
     Zero-frequency (mechanism) modes are left undamped.
     """
+    if _shift_invert_wanted(modes, mass.shape[0], mass, stiffness):
+        return _modal_damping_shift_invert(mass, stiffness, ratio, modes)
     M, K = _dense(mass), _dense(stiffness)
     result = undamped_modes(M, K)
+    return _modal_damping_matrix(M, K, result, ratio, modes)
+
+
+def _modal_damping_shift_invert(mass, stiffness, ratio, modes):
+    """:func:`modal_damping` from the lowest modes only (the count doubled until ``modes``
+    elastic ones are among them); dense result (a rank-``modes`` update of ``a K``)."""
+    count = modes + 6
+    while True:
+        result = undamped_modes(mass, stiffness, min(count, mass.shape[0] - 2))
+        omega = result.angular_frequency
+        elastic = np.count_nonzero(omega > 1e-6 * max(omega.max(initial=0.0), 1e-300))
+        if elastic >= modes or count >= mass.shape[0] - 2:
+            break
+        count *= 2
+    return _modal_damping_matrix(mass, stiffness, result, ratio, modes)
+
+
+def _modal_damping_matrix(M, K, result, ratio, modes):
+    """The Géradin–Rixen damping of :func:`modal_damping` from its undamped modes."""
     omega = result.angular_frequency
     elastic = np.flatnonzero(omega > 1e-6 * max(omega.max(initial=0.0), 1e-300))[:modes]
     if ratio == 0.0 or elastic.size == 0:
-        return np.zeros_like(K)
+        return np.zeros(K.shape)
     a = 2.0 * ratio / omega[elastic[-1]]
-    C = a * K
+    C = a * K.toarray() if sp.issparse(K) else a * K
     for s in elastic:
         x = result.shapes[:, s]
         mu = x @ M @ x
