@@ -7,7 +7,9 @@ beams (axial force from the element end forces) and rigid links (the force each 
 passes to its master, through the link's second-order kinematics). A free hinge leaves
 ``K`` singular; the centrifugal load has no component along such a mechanism, so the solve
 is done on the complement of its null space (minimum-norm least squares) and refused, with
-a clear error, only when the load does drive a mechanism.
+a clear error, only when the load does drive a mechanism. A sparse ``K`` is solved by one
+sparse LU (:func:`scipy.sparse.linalg.splu`); only when that fails (a mechanism) is it
+made dense for the least-squares solve.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
+from scipy.sparse.linalg import splu
 
 from fem import beam
 from fem.assembly import DOFS_PER_NODE, Component, StructureError, scatter
@@ -24,11 +27,16 @@ MECHANISM_TOLERANCE = 1e-8
 
 
 def static_solve(stiffness: np.ndarray, load: np.ndarray, key: str = "") -> np.ndarray:
-    """Solve ``K q = f`` on the complement of K's null space (K symmetric PSD, dense)."""
-    K = np.asarray(stiffness.todense() if sp.issparse(stiffness) else stiffness)
-    f = np.asarray(load, dtype=float)
+    """Solve ``K q = f`` on the complement of K's null space (K symmetric PSD; dense, or
+    sparse: one sparse LU, made dense only when K is singular)."""
+    f = np.asarray(load, dtype=float).ravel()
     if not np.any(f):
         return np.zeros_like(f)
+    if sp.issparse(stiffness):
+        q = _sparse_solve(stiffness, f)
+        if q is not None:
+            return q
+    K = np.asarray(stiffness.todense() if sp.issparse(stiffness) else stiffness)
     try:
         factor = la.cho_factor(K)
         q = la.cho_solve(factor, f)
@@ -44,6 +52,20 @@ def static_solve(stiffness: np.ndarray, load: np.ndarray, key: str = "") -> np.n
             "(a free hinge or a missing support in the direction of the load)",
         )
     return q
+
+
+def _sparse_solve(K, f):
+    """``K⁻¹ f`` by a sparse LU, accepted as the dense path accepts its Cholesky solution
+    (finite, residual below :data:`MECHANISM_TOLERANCE`); None when the factor is exactly
+    singular or the residual is poor (a mechanism: the dense least-squares path decides)."""
+    try:
+        lu = splu(sp.csc_matrix(K))
+    except RuntimeError:  # exactly singular
+        return None
+    q = lu.solve(f)
+    if np.all(np.isfinite(q)) and _residual(K, q, f) < MECHANISM_TOLERANCE:
+        return q
+    return None
 
 
 def _residual(K, q, f) -> float:

@@ -9,6 +9,12 @@
 
 The model objects are those of :mod:`whirlmb.model` (read by attribute; ``fem`` does not
 import ``whirlmb``). SI units: m, kg, N, s, rad, rad/s.
+
+**Storage.** Assembly and constraint elimination are sparse. The matrices on the reduced
+coordinates are dense up to :data:`SPARSE_SIZE` coordinates and ``scipy.sparse`` above it
+(``sparse=None``, the default of every builder here; ``True``/``False`` force either).
+A model with a ``[damping]`` table stays dense by default: its modal damping is a dense
+rank-m update. The eigen-solvers of :mod:`fem.modal` pick their path from the storage.
 """
 
 from __future__ import annotations
@@ -21,26 +27,43 @@ import scipy.sparse as sp
 from fem import coupling, modal, prestress
 from fem.assembly import DOFS_PER_NODE, Component, StructureError, assemble_component
 from fem.constraints import ConstraintBuilder, Link
-from fem.periodic import HARMONICS, PeriodicSystem
+from fem.periodic import HARMONICS, SPARSE_SIZE, PeriodicSystem
 from fem.rotations import axis_rotation
 
 DOF_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 
 
+def use_sparse(sparse: bool | None, size: int, model=None) -> bool:
+    """The storage decision of every builder: ``sparse`` when given, otherwise sparse above
+    :data:`SPARSE_SIZE` coordinates unless ``model`` has modal damping (a dense matrix)."""
+    if sparse is not None:
+        return bool(sparse)
+    return size > SPARSE_SIZE and getattr(model, "damping", None) is None
+
+
 @dataclass(frozen=True)
 class StructuralSystem:
-    """``M q'' + C q' + K q = 0`` on reduced coordinates named by ``labels``."""
+    """``M q'' + C q' + K q = 0`` on reduced coordinates named by ``labels`` (matrices dense,
+    or sparse for a large structure: :func:`rest_system`)."""
 
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
     labels: tuple[str, ...]
 
+    @property
+    def is_sparse(self) -> bool:
+        return sp.issparse(self.mass)
+
     def modes(self, count: int | None = None) -> modal.Modes:
+        """The ``count`` lowest undamped modes (:func:`fem.modal.undamped_modes`: shift-invert
+        for a sparse system)."""
         return modal.undamped_modes(self.mass, self.stiffness, count)
 
-    def poles(self) -> modal.Poles:
-        return modal.poles(self.mass, self.damping, self.stiffness)
+    def poles(self, count: int | None = None, *, near: complex = 0.0, bound=None) -> modal.Poles:
+        """Poles (:func:`fem.modal.poles`: all of a small system; of a sparse one the
+        ``count`` nearest ``near``, those with ``|s| ≤ bound``, or the 24 nearest 0)."""
+        return modal.poles(self.mass, self.damping, self.stiffness, count, near=near, bound=bound)
 
 
 @dataclass(frozen=True)
@@ -76,11 +99,24 @@ def _dense(a) -> np.ndarray:
     return np.asarray(a.toarray() if sp.issparse(a) else a, dtype=float)
 
 
-def project(T, matrix) -> np.ndarray:
-    """``Tᵀ A T`` as a dense array: the matrix ``A`` on the DOFs that ``T`` (sparse or dense,
-    full ← reduced) maps from, expressed on the reduced coordinates (a congruence: symmetric
-    stays symmetric, skew stays skew)."""
-    return _dense(T.T @ matrix @ T)
+def project(T, matrix, sparse: bool = False):
+    """``Tᵀ A T``: the matrix ``A`` on the DOFs that ``T`` (sparse or dense, full ← reduced)
+    maps from, expressed on the reduced coordinates (a congruence: symmetric stays
+    symmetric, skew stays skew); a dense array, or a csr matrix with ``sparse``."""
+    product = T.T @ matrix @ T
+    if sparse:
+        return sp.csr_matrix(product)
+    return _dense(product)
+
+
+def _add_diagonal(matrix, index, values):
+    """``matrix`` with ``values`` added at the diagonal entries ``index`` (dense: in place)."""
+    if not sp.issparse(matrix):
+        for i, v in zip(index, values):
+            matrix[i, i] += v
+        return matrix
+    n = matrix.shape[0]
+    return (matrix + sp.csr_matrix((values, (index, index)), shape=(n, n))).tocsr()
 
 
 # --- components ------------------------------------------------------------------------
@@ -127,7 +163,7 @@ def _check_restrained(M, K, labels):
     """Every reduced DOF needs mass or stiffness; otherwise the structure is not defined."""
     if len(labels) == 0:
         raise StructureError("nodes", "the structure has no free DOF: nothing to analyse")
-    empty = (np.abs(np.diag(M)) == 0.0) & (np.abs(np.diag(K)) == 0.0)
+    empty = (np.abs(M.diagonal()) == 0.0) & (np.abs(K.diagonal()) == 0.0)
     if np.any(empty):
         label = labels[int(np.flatnonzero(empty)[0])]
         node, dof = label.rsplit(".", 1)
@@ -139,14 +175,19 @@ def _check_restrained(M, K, labels):
 
 
 def _apply_model_damping(model, M, K, C):
+    """``C`` plus the model's modal damping (a dense matrix; stored like ``C``)."""
     if model.damping is None:
         return C
-    return C + modal.modal_damping(M, K, model.damping.ratio, model.damping.modes)
+    modal_part = modal.modal_damping(M, K, model.damping.ratio, model.damping.modes)
+    if sp.issparse(C):
+        return sp.csr_matrix(C.toarray() + modal_part)
+    return C + modal_part
 
 
 # --- the structure at rest -------------------------------------------------------------
-def rest_system(model) -> StructuralSystem:
-    """The whole structure at Ω = 0, blades at their azimuths (see the module docstring)."""
+def rest_system(model, *, sparse: bool | None = None) -> StructuralSystem:
+    """The whole structure at Ω = 0, blades at their azimuths (see the module docstring);
+    ``sparse`` as :func:`use_sparse`."""
     stationary = stationary_component(model)
     blocks = [stationary]
     names = list(stationary.node_names)
@@ -187,12 +228,14 @@ def rest_system(model) -> StructuralSystem:
     if not names:
         raise StructureError("nodes", "the model has no nodes: nothing to analyse")
     T, labels, hinges = builder.build()
-    M = project(T, sp.block_diag([b.mass for b in blocks]))
-    K = project(T, sp.block_diag([b.stiffness for b in blocks]))
-    C = project(T, sp.block_diag([b.damping for b in blocks]))
-    for key, k, c in hinge_values:
-        K[hinges[key], hinges[key]] += k
-        C[hinges[key], hinges[key]] += c
+    keep = use_sparse(sparse, T.shape[1], model)
+    M, K, C = (
+        project(T, sp.block_diag([getattr(b, name) for b in blocks]), keep)
+        for name in ("mass", "stiffness", "damping")
+    )
+    index = [hinges[key] for key, _, _ in hinge_values]
+    K = _add_diagonal(K, index, [k for _, k, _ in hinge_values])
+    C = _add_diagonal(C, index, [c for _, _, c in hinge_values])
     _check_restrained(M, K, labels)
     return StructuralSystem(M, _apply_model_damping(model, M, K, C), K, labels)
 
@@ -205,7 +248,8 @@ class BladeModel:
     Matrices on the blade's reduced coordinates (``transform``: reduced → full DOFs):
     ``stiffness`` elastic plus hinge springs, ``damping`` hinge dampers plus the model's
     modal damping, ``geometric`` the unit-speed K_g1 of the centrifugal prestress,
-    ``coriolis``/``softening``/``centrifugal`` the unit-speed rotating-frame terms.
+    ``coriolis``/``softening``/``centrifugal`` the unit-speed rotating-frame terms. The
+    matrices are dense, or csr for a long blade (:func:`use_sparse`); ``centrifugal`` dense.
     """
 
     component: Component
@@ -220,8 +264,11 @@ class BladeModel:
     centrifugal: np.ndarray
 
 
-def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
-    """Blade number ``blade`` (0-based; hinge springs and dampers may differ per blade)."""
+def blade_model(
+    model, rotor_index: int = 0, blade: int = 0, *, sparse: bool | None = None
+) -> BladeModel:
+    """Blade number ``blade`` (0-based; hinge springs and dampers may differ per blade);
+    ``sparse`` as :func:`use_sparse` on the blade's own size."""
     rotor = model.rotors[rotor_index]
     key = f"rotors[{rotor_index + 1}]"
     comp = blade_component(model, rotor_index)
@@ -242,16 +289,19 @@ def blade_model(model, rotor_index: int = 0, blade: int = 0) -> BladeModel:
     for slave, link in links.items():
         builder.link(slave, link)
     T, labels, _ = builder.build()
+    keep = use_sparse(sparse, T.shape[1], model)
     comp = replace(comp, stiffness=K_full.tocsr(), damping=C_full.tocsr())
-    _, G1, K1, f1 = coupling.rotating_frame_terms(comp)
-    K, M = project(T, comp.stiffness), project(T, comp.mass)
+    _, G1, K1, f1 = coupling.rotating_frame_terms(comp, sparse=True if keep else None)
+    K, M = project(T, comp.stiffness, keep), project(T, comp.mass, keep)
     q0 = prestress.static_solve(K, T.T @ f1, key=key)
-    Kg = project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1))
-    softening = project(T, K1)
+    Kg = project(T, prestress.geometric_stiffness(comp, links, T @ q0, f1), keep)
+    softening = project(T, K1, keep)
     if labels:  # a rigid blade (all its DOFs constrained) is fine too
         _check_restrained(M, K + Kg + softening, labels)
-    C = _apply_model_damping(model, M, K, project(T, comp.damping))
-    return BladeModel(comp, T, labels, M, C, K, Kg, project(T, G1), softening, np.asarray(T.T @ f1))
+    C = _apply_model_damping(model, M, K, project(T, comp.damping, keep))
+    return BladeModel(
+        comp, T, labels, M, C, K, Kg, project(T, G1, keep), softening, np.asarray(T.T @ f1)
+    )
 
 
 def hub_is_fixed(model, rotor) -> bool:
@@ -293,7 +343,8 @@ class StationarySystem:
     ``component`` — the assembled stationary component (6 unreduced DOFs per node, in the
     order of ``model.nodes``); ``transform`` — ``T``, unreduced ← reduced (sparse);
     ``labels`` — the reduced coordinates; ``mass``, ``damping`` (with the model's modal
-    damping), ``stiffness`` — dense, on the reduced coordinates (SI units).
+    damping), ``stiffness`` — on the reduced coordinates (SI units): dense, or csr for a
+    large structure (:func:`use_sparse`).
     """
 
     component: Component
@@ -303,22 +354,24 @@ class StationarySystem:
     damping: np.ndarray
     stiffness: np.ndarray
 
-    def project(self, matrix) -> np.ndarray:
+    def project(self, matrix):
         """A matrix on the unreduced stationary DOFs (e.g. aerodynamic terms), on the reduced
-        coordinates: ``Tᵀ A T``."""
-        return project(self.transform, matrix)
+        coordinates: ``Tᵀ A T``, stored like :attr:`mass` (dense or csr)."""
+        return project(self.transform, matrix, sp.issparse(self.mass))
 
 
-def stationary_system(model) -> StationarySystem:
-    """:class:`StationarySystem` of ``model`` (StructureError when it cannot be built)."""
+def stationary_system(model, *, sparse: bool | None = None) -> StationarySystem:
+    """:class:`StationarySystem` of ``model`` (StructureError when it cannot be built);
+    ``sparse`` as :func:`use_sparse`."""
     stationary = stationary_component(model)
     builder = ConstraintBuilder(stationary.node_names)
     _supports(builder, stationary, model.supports)
     for slave, link in _internal_links(stationary, model.rigid, "rigid").items():
         builder.link(slave, link)
     T, labels, _ = builder.build()
-    M, K = project(T, stationary.mass), project(T, stationary.stiffness)
-    C = _apply_model_damping(model, M, K, project(T, stationary.damping))
+    keep = use_sparse(sparse, T.shape[1], model)
+    M, K = project(T, stationary.mass, keep), project(T, stationary.stiffness, keep)
+    C = _apply_model_damping(model, M, K, project(T, stationary.damping, keep))
     return StationarySystem(stationary, T, tuple(labels), M, C, K)
 
 
@@ -333,7 +386,9 @@ def _check_common_speed(model):
         )
 
 
-def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
+def periodic_system(
+    model, speed: float, added=None, *, sparse: bool | None = None
+) -> PeriodicSystem:
     """The coupled rotor–hub system at spin speed ``speed`` (rad/s, every rotor), as exact
     harmonics; at Ω = 0 it is the time-invariant system at rest. Coordinates with neither
     inertia nor damping (e.g. rotations at the end of a massless link beam) are condensed
@@ -344,9 +399,16 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
     ``model.nodes``; inertial frame, SI units) added to the left-hand side
     ``M q'' + C q' + K q`` before the supports and links are applied, e.g. quasi-steady
     aerodynamic terms (minus the aerodynamic load derivatives) at one airspeed.
+
+    ``sparse`` — the storage of the coefficients (:func:`use_sparse` on the coupled size:
+    dense ``(5, n, n)`` arrays up to :data:`SPARSE_SIZE` coordinates, sparse above; the
+    stationary structure and each blade decide on their own sizes unless forced). Each
+    blade's coupled terms (:func:`fem.coupling.coupled_terms`, on the hub's six DOFs and the
+    blade's full DOFs) are mapped to the few reduced coordinates they touch and scattered
+    into the coefficients: no ``(6 + blade) × n`` map is formed.
     """
     _check_common_speed(model)
-    base = stationary_system(model)
+    base = stationary_system(model, sparse=sparse)
     stationary, T_stat, labels = base.component, base.transform, base.labels
     M_s, C_s, K_s = base.mass, base.damping, base.stiffness
     if added is not None:
@@ -359,21 +421,26 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
         for k in range(rotor.blades):
             data = tuple((root.k[k], root.c[k]) for root in rotor.roots)
             if data not in cache:
-                cache[data] = blade_model(model, ri, k)
+                cache[data] = blade_model(model, ri, k, sparse=sparse)
             b = cache[data]
             blocks.append((ri, k, b, offset))
             labels += [f"{rotor.name}[{k + 1}].{label}" for label in b.labels]
             offset += len(b.labels)
     n = offset
-    mass, damping, stiffness = (np.zeros((HARMONICS, n, n)) for _ in range(3))
+    sums = [HarmonicSum(n, use_sparse(sparse, n, model)) for _ in range(3)]
+    mass, damping, stiffness = sums
     forcing = np.zeros((HARMONICS, n))
     ns = M_s.shape[0]
-    mass[0, :ns, :ns], damping[0, :ns, :ns], stiffness[0, :ns, :ns] = M_s, C_s, K_s
+    stationary_index = np.arange(ns)
+    for total, matrix in zip(sums, (M_s, C_s, K_s)):
+        total.add(0, stationary_index, matrix)
     forms = {}
     for ri, k, b, first in blocks:
         rotor = model.rotors[ri]
         if id(b) not in forms:
-            forms[id(b)] = coupling.blade_form(b.component, speed)
+            forms[id(b)] = coupling.blade_form(
+                b.component, speed, True if sp.issparse(b.mass) else None
+            )
         terms = coupling.coupled_terms(
             forms[id(b)],
             np.asarray(rotor.axis),
@@ -381,25 +448,23 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
             rotor.coupling == "full",
         )
         hub = DOFS_PER_NODE * stationary.index(rotor.hub)
-        P = np.zeros((DOFS_PER_NODE + b.component.size, n))
-        P[:DOFS_PER_NODE, :ns] = _dense(T_stat[hub : hub + DOFS_PER_NODE])
-        P[DOFS_PER_NODE:, first : first + len(b.labels)] = _dense(b.transform)
-        mass += P.T @ terms.mass @ P
-        damping += P.T @ terms.damping @ P
-        stiffness += P.T @ terms.stiffness @ P
-        forcing += terms.forcing @ P
-        block = slice(first, first + len(b.labels))
-        damping[0, block, block] += b.damping
-        stiffness[0, block, block] += b.stiffness + speed**2 * b.geometric
+        index, P = _blade_map(T_stat[hub : hub + DOFS_PER_NODE], b.transform, first)
+        for total, coefficients in zip(sums, (terms.mass, terms.damping, terms.stiffness)):
+            for h in range(HARMONICS):
+                total.add(h, index, P.T @ coefficients[h] @ P)
+        forcing[:, index] += terms.forcing @ P
+        block = first + np.arange(len(b.labels))
+        damping.add(0, block, b.damping)
+        stiffness.add(0, block, b.stiffness + speed**2 * b.geometric)
     rotor_of, blade_of = [-1] * ns, [-1] * ns
     for ri, k, b, _ in blocks:
         rotor_of += [ri] * len(b.labels)
         blade_of += [k] * len(b.labels)
     full = PeriodicSystem(
         speed,
-        mass,
-        damping,
-        stiffness,
+        mass.result(),
+        damping.result(),
+        stiffness.result(),
         forcing,
         tuple(labels),
         *_blade_symmetry(model, blocks, n),
@@ -410,6 +475,51 @@ def periodic_system(model, speed: float, added=None) -> PeriodicSystem:
         return full.condensed()
     except ValueError as exc:
         raise StructureError("", str(exc)) from None
+
+
+def _blade_map(hub_rows, blade_transform, first: int):
+    """The reduced coordinates one blade's coupled terms touch and the map onto them:
+    ``(index, P)`` with ``[hub DOFs (6), blade full DOFs] = P q[index]`` — the stationary
+    coordinates the hub's rows of ``T`` reach, then the blade's own ``first, first + 1, …``
+    (P sparse, (6 + blade DOFs) × len(index))."""
+    hub_rows = sp.csr_matrix(hub_rows)
+    reached = np.unique(hub_rows.indices)
+    width = blade_transform.shape[1]
+    P = sp.bmat(
+        [[hub_rows[:, reached], None], [None, sp.csr_matrix(blade_transform)]], format="csr"
+    )
+    return np.concatenate([reached, first + np.arange(width)]), P
+
+
+class HarmonicSum:
+    """Blocks ``A`` on coordinates ``index`` (``X[h][index, index] += A``) summed into the
+    five harmonic coefficients of one matrix: a dense ``(5, n, n)`` array, or COO triplets
+    collected and summed once into five csr matrices (memory O(nnz))."""
+
+    def __init__(self, size: int, sparse: bool):
+        self.size, self.sparse = size, sparse
+        if sparse:
+            self.parts = [[] for _ in range(HARMONICS)]
+        else:
+            self.dense = np.zeros((HARMONICS, size, size))
+
+    def add(self, harmonic: int, index, block):
+        index = np.asarray(index)
+        if not self.sparse:
+            self.dense[harmonic][np.ix_(index, index)] += _dense(block)
+            return
+        coo = sp.coo_matrix(block)
+        self.parts[harmonic].append((index[coo.row], index[coo.col], coo.data))
+
+    def result(self):
+        """The coefficients: ``(5, n, n)`` ndarray, or a tuple of 5 csr matrices."""
+        if not self.sparse:
+            return self.dense
+        out = []
+        for parts in self.parts:
+            rows, cols, values = (np.concatenate(p) for p in zip(*parts)) if parts else ([], [], [])
+            out.append(sp.csr_matrix((values, (rows, cols)), shape=(self.size, self.size)))
+        return tuple(out)
 
 
 def _blade_symmetry(model, blocks, size):
