@@ -26,11 +26,24 @@ terms), then re-diagonalised. This makes the reduction exact in the quasi-static
 the blade's axial stretch under Coriolis loads of lag motion) at the price of bringing back
 the stiff frequencies that the truncation removed; off by default.
 
-**Error estimate.** :func:`reduce_system` compares the ``track`` lowest poles of the reduced
-time-averaged system with the poles of the unreduced averaged system (one eigen-analysis of
-the full averaged system: the poles nearest the origin by shift-invert Arnoldi) and reports the largest distance relative to
-``max(|s|, Ω)``. The reduction error of the Floquet exponents themselves is measured
-against the full model in ``benchmarks/run.py`` and ``tests/test_reduction.py``.
+**Mode counts.** Fixed counts per block (``stationary_modes``, ``blade_modes``), or a
+frequency ``cutoff`` (rad/s): every mode of the block with ω ≤ cutoff, at least one.
+
+**Error estimate.** :func:`reduce_system` compares poles of the reduced time-averaged system
+with the poles of the unreduced averaged system and reports the largest distance relative to
+``max(|s|, Ω)``: by default the ``track`` lowest reduced poles (Im s > 0) against the
+unreduced poles nearest the origin; with a ``band`` (rad/s), every reduced pole with
+``|s| ≤ band`` against all unreduced poles with ``|s| ≤ (1 + BAND_MARGIN) band``. The
+unreduced poles come from the shift-invert solver of :mod:`fem.modal` (one sparse LU of the
+quadratic pencil, no dense LU of the state matrix). The reduction error of the Floquet
+exponents themselves is measured against the full model in ``benchmarks/run.py`` and
+``tests/test_reduction.py``.
+
+**Sparse systems** (:attr:`PeriodicSystem.is_sparse`): block modes by shift-invert Lanczos
+(:func:`fem.modal.lowest_modes`), static corrections by a sparse LU of the block stiffness,
+a sparse block-diagonal ``V`` and ``Vᵀ A V`` of the five harmonics by sparse products; the
+reduced system is dense unless it is itself larger than :data:`~fem.periodic.SPARSE_SIZE`.
+Dense systems take the dense LAPACK path, as before.
 SI units: s, rad/s.
 """
 
@@ -40,21 +53,25 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
-from scipy.sparse.linalg import eigs
+import scipy.sparse as sp
+from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, splu
 
 from fem import modal
 from fem.assembly import StructureError
-from fem.periodic import PeriodicSystem
+from fem.periodic import SPARSE_SIZE, PeriodicSystem
 
 DEFAULT_TRACK = 8  # averaged-system poles (Im s > 0, lowest |s|) the estimate follows
+BAND_MARGIN = 0.25  # the unreduced poles of a band estimate are found to (1 + this) × band
 
 
 @dataclass(frozen=True)
 class Reduction:
-    """Mode counts per block; ``None`` keeps that block's coordinates unreduced.
+    """Mode counts per block; ``None`` keeps that block's coordinates unreduced, or, with a
+    ``cutoff`` (rad/s), keeps every mode of that block with ω ≤ cutoff (at least one).
 
     ``stationary_modes`` — modes of the stationary structure; ``blade_modes`` — fixed-interface
-    modes per blade; ``track`` — poles followed by the error estimate.
+    modes per blade; ``track`` — poles followed by the error estimate (without a band);
+    ``static`` — static corrections; ``estimate`` — compute the error estimate.
     """
 
     stationary_modes: int | None = None
@@ -62,6 +79,7 @@ class Reduction:
     track: int = DEFAULT_TRACK
     static: bool = False
     estimate: bool = True
+    cutoff: float | None = None
 
     def __post_init__(self):
         for name in ("stationary_modes", "blade_modes", "track"):
@@ -70,24 +88,42 @@ class Reduction:
                 raise StructureError(
                     f"reduction.{name}", f"must be a whole number of at least 1, got {value!r}"
                 )
+        c = self.cutoff
+        if c is not None and (
+            isinstance(c, bool) or not isinstance(c, (int, float, np.number)) or not 0 < c < np.inf
+        ):
+            raise StructureError(
+                "reduction.cutoff", f"must be a positive frequency in rad/s, got {c!r}"
+            )
+
+    def count(self, rotor: int) -> int | None:
+        """The fixed mode count of a block of ``rotor`` (−1: the stationary structure)."""
+        return self.stationary_modes if rotor < 0 else self.blade_modes
 
     def to_dict(self) -> dict:
-        return {
+        """The settings for the JSON (``cutoff`` only when set: older records stay equal)."""
+        out = {
             "stationary_modes": self.stationary_modes,
             "blade_modes": self.blade_modes,
             "track": self.track,
             "static": self.static,
             "estimate": self.estimate,
         }
+        if self.cutoff is not None:
+            out["cutoff"] = float(self.cutoff)
+        return out
 
 
 @dataclass(frozen=True)
 class ReducedSystem:
-    """A reduced periodic system: ``q = basis @ η``; ``error`` the estimate (module docstring)."""
+    """A reduced periodic system: ``q = basis @ η`` (``basis`` dense, or sparse for a sparse
+    system); ``error`` the estimate (module docstring), over the poles with ``|s| ≤ band``
+    when ``band`` (rad/s) is set, over the ``track`` lowest otherwise."""
 
     system: PeriodicSystem
     basis: np.ndarray
     error: float
+    band: float | None = None
 
 
 def blocks(system: PeriodicSystem) -> list[tuple[int, int, slice]]:
@@ -102,48 +138,101 @@ def blocks(system: PeriodicSystem) -> list[tuple[int, int, slice]]:
     return out
 
 
-def block_modes(mass: np.ndarray, stiffness: np.ndarray, count: int | None) -> np.ndarray:
-    """The lowest ``count`` undamped modes of a block (columns, mass-normalised); the identity
-    when ``count`` is None or not smaller than the block."""
+def block_modes(mass, stiffness, count: int | None, cutoff: float | None = None):
+    """The lowest undamped modes of a block (columns, mass-normalised): ``count`` of them, or
+    with ``count`` None and a ``cutoff`` (rad/s) every mode with ω ≤ cutoff (at least one);
+    the identity (sparse for a sparse block) when neither is given or ``count`` is not
+    smaller than the block. Dense LAPACK for a dense block; shift-invert Lanczos for a
+    sparse one (:func:`fem.modal.lowest_modes`)."""
     size = mass.shape[0]
-    if count is None or count >= size:
-        return np.eye(size)
+    if (count is None and cutoff is None) or (count is not None and count >= size):
+        return sp.identity(size, format="csr") if sp.issparse(mass) else np.eye(size)
     M, K = 0.5 * (mass + mass.T), 0.5 * (stiffness + stiffness.T)
     try:
-        _, vectors = la.eigh(K, M, subset_by_index=[0, count - 1])
-    except la.LinAlgError:
+        if sp.issparse(M) and size > 2:
+            return _sparse_block_modes(M, K, count, cutoff)
+        M, K = _dense(M), _dense(K)
+        if count is not None:
+            _, vectors = la.eigh(K, M, subset_by_index=[0, count - 1])
+            return vectors
+        values, vectors = la.eigh(K, M, subset_by_value=(-np.inf, cutoff**2))
+        if values.size == 0:
+            _, vectors = la.eigh(K, M, subset_by_index=[0, 0])
+        return vectors
+    except (la.LinAlgError, ArpackError, ArpackNoConvergence, RuntimeError):
         raise StructureError(
             "reduction",
             "a block's averaged mass matrix is not positive "
             "definite: it cannot be reduced by modes",
         ) from None
-    return vectors
+
+
+def _sparse_block_modes(M, K, count, cutoff):
+    """:func:`block_modes` of a sparse block: the count lowest, or (cutoff) as many as the
+    cutoff needs, found by doubling the count; the dense path when the count nears the size."""
+    size = M.shape[0]
+    wanted = count if count is not None else 8
+    while True:
+        if wanted >= size - 1:
+            return block_modes(_dense(M), _dense(K), count, cutoff)
+        values, vectors = modal.lowest_modes(M, K, wanted)
+        if count is not None:
+            return vectors
+        if values[-1] > cutoff**2:
+            return vectors[:, : max(1, int(np.count_nonzero(values <= cutoff**2)))]
+        wanted *= 2
+
+
+def _dense(a) -> np.ndarray:
+    return a.toarray() if sp.issparse(a) else np.asarray(a)
+
+
+def _load_columns(system: PeriodicSystem, index: slice, modes) -> np.ndarray:
+    """The loads :func:`static_corrections` answers, as dense columns on the block: its own
+    damping and time-varying terms on the modes, and its coupling to every other coordinate
+    (all harmonics of M, C, K); zero columns dropped. For a sparse system the (wide) coupling
+    is replaced by a basis of its column space, ``E_R Rᵀ`` from a QR of its non-zero rows
+    ``R`` — the same span, so the same static responses (:func:`static_corrections` keeps
+    only the span), at a cost set by the rows the coupling reaches, not the coordinates."""
+    rows = np.arange(system.size)[index]
+    others = np.setdiff1d(np.arange(system.size), rows)
+    matrices = (system.mass, system.damping, system.stiffness)
+    own = [system.damping[0][index, index] @ modes]
+    own += [c[index, index] @ modes for X in matrices for c in X[1:]]
+    if not system.is_sparse:
+        loads = own + [c[np.ix_(rows, others)] for X in matrices for c in X]
+        F = np.hstack(loads)
+        return F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
+    coupling = sp.hstack([c[rows][:, others] for X in matrices for c in X], format="csr")
+    reached = np.flatnonzero(np.diff(coupling.indptr))
+    if reached.size < coupling.shape[1]:
+        r = la.qr(coupling[reached].toarray().T, mode="r")[0][: reached.size]
+        span = np.zeros((rows.size, r.shape[0]))
+        span[reached] = r.T
+    else:
+        span = coupling.toarray()
+    F = np.hstack([np.asarray(x) for x in own] + [span])
+    return F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
 
 
 def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) -> np.ndarray:
     """Static responses ``K₀⁻¹ F`` of a block to the loads its retained ``modes`` do not
     represent: the coupling to every other coordinate (all harmonics of M, C and K) and its
-    own damping/gyroscopic and time-varying terms acting on the modes. Deflated against the
-    modes (mass inner product) and compressed by an SVD (relative tolerance 1e-8)."""
-    rows = np.arange(system.size)[index]
-    others = np.setdiff1d(np.arange(system.size), rows)
-    loads = [system.damping[0][index, index] @ modes]
-    loads += [
-        c[index, index] @ modes
-        for X in (system.mass, system.damping, system.stiffness)
-        for c in X[1:]
-    ]
-    loads += [
-        c[np.ix_(rows, others)] for X in (system.mass, system.damping, system.stiffness) for c in X
-    ]
-    F = np.hstack(loads)
-    F = F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
+    own damping/gyroscopic and time-varying terms acting on the modes (:func:`_load_columns`).
+    Deflated against the modes (mass inner product) and compressed by an SVD (relative
+    tolerance 1e-8). A sparse block is solved by one sparse LU."""
     M, K = system.mass[0][index, index], system.stiffness[0][index, index]
-    if F.shape[1] == 0 or modes.shape[1] >= modes.shape[0]:
+    if modes.shape[1] >= modes.shape[0]:
+        return np.zeros((modes.shape[0], 0))
+    F = _load_columns(system, index, modes)
+    if F.shape[1] == 0:
         return np.zeros((modes.shape[0], 0))
     try:
-        S = la.solve(0.5 * (K + K.T), F, assume_a="sym")
-    except la.LinAlgError:
+        if sp.issparse(K):
+            S = splu(sp.csc_matrix(0.5 * (K + K.T))).solve(F)
+        else:
+            S = la.solve(0.5 * (K + K.T), F, assume_a="sym")
+    except (la.LinAlgError, RuntimeError):
         return np.zeros((modes.shape[0], 0))
     S -= modes @ (modes.T @ (M @ S))  # M-orthogonal to the modes
     u, sigma, _ = la.svd(S, full_matrices=False)
@@ -152,12 +241,17 @@ def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) 
 
 
 def block_basis(
-    system: PeriodicSystem, index: slice, count: int | None, static: bool
-) -> np.ndarray:
-    """Modes of a block, with its static corrections when ``static``, re-diagonalised
-    (Rayleigh–Ritz on the averaged M, K: columns mass-normalised, ascending frequency)."""
+    system: PeriodicSystem,
+    index: slice,
+    count: int | None,
+    static: bool,
+    cutoff: float | None = None,
+):
+    """Modes of a block (:func:`block_modes`), with its static corrections when ``static``,
+    re-diagonalised (Rayleigh–Ritz on the averaged M, K: columns mass-normalised, ascending
+    frequency)."""
     M0, K0 = system.mass[0][index, index], system.stiffness[0][index, index]
-    modes = block_modes(M0, K0, count)
+    modes = block_modes(M0, K0, count, cutoff)
     if not static or modes.shape[1] >= modes.shape[0]:
         return modes
     extra = static_corrections(system, index, modes)
@@ -170,31 +264,37 @@ def block_basis(
     return basis @ vectors
 
 
+def _is_identity(vectors) -> bool:
+    if vectors.shape[0] != vectors.shape[1]:
+        return False
+    if sp.issparse(vectors):
+        return (vectors != sp.identity(vectors.shape[0])).nnz == 0
+    return np.array_equal(vectors, np.eye(len(vectors)))
+
+
 def reduction_basis(system: PeriodicSystem, reduction: Reduction):
-    """Block-diagonal basis ``V`` (n × r) and, per reduced coordinate, its label, rotor and
-    blade; the reduced ``T/N`` permutation (or None)."""
+    """Block-diagonal basis ``V`` (n × r: dense, or csr for a sparse system) and, per reduced
+    coordinate, its label, rotor and blade; the reduced ``T/N`` permutation (or None)."""
     parts, shared = [], {}
     for rotor, blade, index in blocks(system):
-        count = reduction.stationary_modes if rotor < 0 else reduction.blade_modes
+        count = reduction.count(rotor)
         key = (
             (rotor, index.stop - index.start) if system.permutation is not None else (rotor, blade)
         )
         if rotor < 0 or key not in shared:
-            vectors = block_basis(system, index, count, reduction.static)
+            vectors = block_basis(system, index, count, reduction.static, reduction.cutoff)
             if rotor >= 0:
                 shared[key] = vectors
         parts.append((rotor, blade, index, vectors if rotor < 0 else shared[key]))
     width = sum(v.shape[1] for *_, v in parts)
-    V = np.zeros((system.size, width))
+    V = _Columns(system.size, width, system.is_sparse)
     labels, rotor_of, blade_of, first = [], [], [], {}
     column = 0
     for rotor, blade, index, vectors in parts:
-        V[index, column : column + vectors.shape[1]] = vectors
+        V.place(index, column, vectors)
         first[index.start] = column
         prefix = "stationary" if rotor < 0 else system.labels[index.start].split(".")[0]
-        reduced = vectors.shape[1] < vectors.shape[0] or not np.array_equal(
-            vectors, np.eye(len(vectors))
-        )
+        reduced = not _is_identity(vectors)
         labels += [
             f"{prefix}.mode{j + 1}" if reduced else system.labels[index.start + j]
             for j in range(vectors.shape[1])
@@ -202,7 +302,30 @@ def reduction_basis(system: PeriodicSystem, reduction: Reduction):
         rotor_of += [rotor] * vectors.shape[1]
         blade_of += [blade] * vectors.shape[1]
         column += vectors.shape[1]
-    return V, tuple(labels), tuple(rotor_of), tuple(blade_of), _permutation(system, parts, first)
+    permutation = _permutation(system, parts, first)
+    return V.result(), tuple(labels), tuple(rotor_of), tuple(blade_of), permutation
+
+
+class _Columns:
+    """The block-diagonal ``V``, block by block: a dense array, or COO triplets → csr."""
+
+    def __init__(self, size: int, width: int, sparse: bool):
+        self.shape, self.sparse = (size, width), sparse
+        self.parts = [] if sparse else None
+        self.dense = None if sparse else np.zeros((size, width))
+
+    def place(self, index: slice, column: int, vectors):
+        if not self.sparse:
+            self.dense[index, column : column + vectors.shape[1]] = _dense(vectors)
+            return
+        block = sp.coo_matrix(vectors)
+        self.parts.append((index.start + block.row, column + block.col, block.data))
+
+    def result(self):
+        if not self.sparse:
+            return self.dense
+        rows, cols, values = (np.concatenate(p) for p in zip(*self.parts))
+        return sp.csr_matrix((values, (rows, cols)), shape=self.shape)
 
 
 def _permutation(system, parts, first):
@@ -230,11 +353,18 @@ def _permutation(system, parts, first):
 
 def reduce_onto(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicSystem, np.ndarray]:
     """The system on the reduced coordinates ``η`` (``q = V η``, ``V`` from
-    :func:`reduction_basis`) and ``V``; :func:`reduce_system` adds the error estimate."""
+    :func:`reduction_basis`) and ``V``; :func:`reduce_system` adds the error estimate.
+    A sparse system is projected harmonic by harmonic with sparse products; the reduced
+    coefficients are dense unless there are more than :data:`~fem.periodic.SPARSE_SIZE`."""
     V, labels, rotor_of, blade_of, permutation = reduction_basis(system, reduction)
 
     def onto(coefficients):
-        return np.einsum("ji,hjk,kl->hil", V, coefficients, V, optimize=True)
+        if not system.is_sparse:
+            return np.einsum("ji,hjk,kl->hil", V, coefficients, V, optimize=True)
+        projected = [sp.csr_matrix(V.T @ c @ V) for c in coefficients]
+        if V.shape[1] > SPARSE_SIZE:
+            return tuple(projected)
+        return np.array([c.toarray() for c in projected])
 
     reduced = PeriodicSystem(
         system.speed,
@@ -260,34 +390,57 @@ def tracked_poles(system: PeriodicSystem, count: int) -> np.ndarray:
 
 def lowest_poles(system: PeriodicSystem, count: int) -> np.ndarray:
     """The ``count`` poles of the averaged system nearest to the origin (shift-invert Arnoldi
-    near ``s = 0.01 i max(Ω, 1)``; all poles by dense eig for small systems)."""
+    near ``s = 0.01 i max(Ω, 1)`` on one sparse LU of the quadratic pencil,
+    :func:`fem.modal.poles_near`; all poles by dense eig for small systems)."""
     size = 2 * system.size
     if count >= size - 2 or size <= 200:
         return modal.poles(*system.averaged()).values
-    M, C, K = system.averaged()
-    A = np.zeros((size, size))
-    n = system.size
-    A[:n, n:] = np.eye(n)
-    A[n:] = -la.solve(M, np.hstack([K, C]), assume_a="sym")
     shift = 0.01j * max(system.speed, 1.0)
-    start = np.ones(size, dtype=complex)  # fixed start vector: reproducible results
-    return eigs(A.astype(complex), k=count, sigma=shift, v0=start, return_eigenvectors=False)
+    return modal.poles_near(*system.averaged(), count, shift).values
 
 
-def estimate_error(reduced: PeriodicSystem, full: PeriodicSystem, track: int) -> float:
+def band_poles(system: PeriodicSystem, band: float) -> np.ndarray:
+    """Every pole of the averaged system with ``|s| ≤ band`` (rad/s): the shift-invert disk
+    search of :func:`fem.modal.poles_within` (dense or sparse storage); dense eig of all
+    poles for small systems, as :func:`lowest_poles`."""
+    if 2 * system.size <= 200:
+        return modal.poles(*system.averaged(), bound=band).values
+    return modal.poles_within(*system.averaged(), band).values
+
+
+def estimate_error(
+    reduced: PeriodicSystem, full: PeriodicSystem, track: int, band: float | None = None
+) -> float:
     """max over the tracked poles of ``reduced`` of the distance to the nearest pole of the
-    unreduced ``full`` system (both time-averaged), relative to ``max(|s|, Ω)``."""
-    ours = tracked_poles(reduced, track)
+    unreduced ``full`` system (both time-averaged), relative to ``max(|s|, Ω)``. Tracked:
+    the ``track`` lowest with Im s > 0, or with a ``band`` (rad/s) every one with
+    ``|s| ≤ band`` and Im s ≥ 0, against the unreduced poles with
+    ``|s| ≤ (1 + BAND_MARGIN) band``."""
+    if band is None:
+        ours = tracked_poles(reduced, track)
+        theirs = lowest_poles(full, 2 * track + 4) if ours.size else ours
+    else:
+        ours = band_poles(reduced, band)
+        ours = ours[ours.imag >= 0]
+        theirs = band_poles(full, (1.0 + BAND_MARGIN) * band) if ours.size else ours
     if ours.size == 0:
         return 0.0
-    theirs = lowest_poles(full, 2 * track + 4)
+    if theirs.size == 0:
+        return float("inf")
     distance = np.min(np.abs(ours[:, None] - theirs[None, :]), axis=1)
     return float(np.max(distance / np.maximum(np.abs(ours), reduced.speed)))
 
 
-def reduce_system(system: PeriodicSystem, reduction: Reduction) -> ReducedSystem:
+def reduce_system(
+    system: PeriodicSystem, reduction: Reduction, band: float | None = None
+) -> ReducedSystem:
     """Reduce ``system`` (module docstring), with the error estimate (``nan`` when
-    ``reduction.estimate`` is False)."""
+    ``reduction.estimate`` is False): over the poles with ``|s| ≤ band`` (rad/s) when a
+    ``band`` is given, over the ``reduction.track`` lowest otherwise."""
     reduced, V = reduce_onto(system, reduction)
-    error = estimate_error(reduced, system, reduction.track) if reduction.estimate else float("nan")
-    return ReducedSystem(reduced, V, error)
+    error = (
+        estimate_error(reduced, system, reduction.track, band)
+        if reduction.estimate
+        else float("nan")
+    )
+    return ReducedSystem(reduced, V, error, band)
