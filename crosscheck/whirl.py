@@ -232,7 +232,7 @@ def to_multiblade(labels, response, time, model, speed: float):
     """Blade coordinates ``rotor[k].tail`` → multi-blade coordinates ``rotor{slot}.tail``
     (the FE's Coleman basis: ``q_k = Σ_j w_j(ψ_k) y_j``, ``ψ_k = Ωt + 2πk/N``, solved for
     ``y`` at every time); other coordinates unchanged. Returns (labels, values)."""
-    from whirlmb.stability.coleman import _multiblade_slots, _weight
+    from whirlmb.stability.coleman import multiblade_slots, multiblade_weight
 
     out_labels, out = [], []
     groups = {}
@@ -248,12 +248,12 @@ def to_multiblade(labels, response, time, model, speed: float):
         N = next(r.blades for r in model.rotors if r.name == rotor)
         if sorted(blades) != list(range(N)):
             raise ValueError(f"multi-blade coordinates need '{tail}' on all {N} blades")
-        slots = _multiblade_slots(N)
+        slots = multiblade_slots(N)
         psi = speed * np.asarray(time)[:, None] + 2.0 * np.pi * np.arange(N)[None, :] / N
         W = np.empty((len(time), N, N))
         for j, (harmonic, kind) in enumerate(slots):
             for k in range(N):
-                W[:, k, j] = _weight(harmonic, kind, psi[:, k], k)[0]
+                W[:, k, j] = multiblade_weight(harmonic, kind, psi[:, k], k)[0]
         q = np.stack([response[:, blades[k]] for k in range(N)], axis=1)
         y = np.linalg.solve(W, q[..., None])[..., 0]
         for j, (harmonic, kind) in enumerate(slots):

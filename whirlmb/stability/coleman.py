@@ -17,6 +17,16 @@ Both substitute ``x = B(t) y`` into ``M ẍ + C ẋ + K x = 0`` and premultiply 
 sampled at enough equispaced phases that the average over a period is exact (the
 products are trigonometric polynomials of known degree). Exponents in 1/s and rad/s; the
 imaginary parts refer to the new coordinates (multiples of Ω apart from Floquet's).
+
+**Sparse systems** (:attr:`fem.periodic.PeriodicSystem.is_sparse`): ``B(t)`` is a sparse
+permutation-like block matrix (the identity on the stationary coordinates, cos/sin weights
+between each blade's coordinates and the multi-blade ones), the products and the average
+are sparse, and ``periodicity`` is measured on the sparse samples. The poles are those of
+:func:`fem.modal.poles`: all of them for a small system (dense, balanced ``geev``); with
+``count``, the ``count`` nearest 0; with ``bound`` (rad/s), every pole with ``|s| ≤ bound``
+— "the band" — by shift-invert on one sparse LU; a sparse system above
+:data:`fem.modal.SHIFT_INVERT_SIZE` coordinates given neither gets the
+:data:`fem.modal.DEFAULT_POLE_COUNT` nearest 0.
 """
 
 from __future__ import annotations
@@ -24,9 +34,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from fem import modal
-from fem.periodic import PeriodicSystem
+from fem.periodic import PeriodicSystem, max_abs
 from fem.rotations import axis_rotation, skew
 
 EXACT_TOLERANCE = 1e-9
@@ -40,7 +51,9 @@ class TransformedResult(modal.ExponentSummary):
 
     ``periodicity`` is the largest deviation of the transformed matrices from their
     average over a period, relative to their size: 0 (to round-off) means the transform
-    made the system time-invariant and the exponents are exact (``exact``).
+    made the system time-invariant and the exponents are exact (``exact``). For a sparse
+    system the matrices and ``state_basis`` are sparse and the exponents those near the
+    band (module docstring).
     """
 
     method: str
@@ -56,26 +69,63 @@ class TransformedResult(modal.ExponentSummary):
         return self.periodicity < EXACT_TOLERANCE
 
 
-def _transform(system: PeriodicSystem, basis, max_harmonic: int, method: str) -> TransformedResult:
-    """Average the transformed matrices; ``basis(phase)`` returns (B, dB/dφ, d²B/dφ²)."""
+def _transform(
+    system: PeriodicSystem, basis, max_harmonic: int, method: str, count=None, bound=None
+) -> TransformedResult:
+    """Average the transformed matrices; ``basis(phase)`` returns (B, dB/dφ, d²B/dφ²), dense
+    or sparse like the system. ``count``/``bound``: which poles (:func:`fem.modal.poles`)."""
     speed = system.speed
-    count = 2 * (2 + 2 * max_harmonic) + 1
+    samples_count = 2 * (2 + 2 * max_harmonic) + 1
     samples = []
-    for phase in 2 * np.pi * np.arange(count) / count:
+    for phase in 2 * np.pi * np.arange(samples_count) / samples_count:
         M, C, K = system.matrices(phase / speed if speed > 0 else 0.0)
         B, dB, ddB = basis(phase)
         dB, ddB = speed * dB, speed**2 * ddB
         samples.append((B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)))
-    averaged = [np.mean(s, axis=0) for s in zip(*samples)]
-    periodicity = max(
-        np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
-        for s, a in zip(zip(*samples), averaged)
-    )
-    poles = modal.poles(*averaged)
+    if system.is_sparse:
+        averaged = [sp.csr_matrix(sum(s) / samples_count) for s in zip(*samples)]
+        periodicity = max(
+            max(max_abs(x - a) for x in s) / max(max_abs(a), 1e-300)
+            for s, a in zip(zip(*samples), averaged)
+        )
+    else:
+        averaged = [np.mean(s, axis=0) for s in zip(*samples)]
+        periodicity = max(
+            np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
+            for s, a in zip(zip(*samples), averaged)
+        )
+    poles = modal.poles(*averaged, count, bound=bound)
     B, dB, _ = basis(0.0)
-    n = B.shape[0]
-    state_basis = np.block([[B, np.zeros((n, n))], [speed * dB, B]])
+    if system.is_sparse:
+        state_basis = sp.bmat([[B, None], [speed * dB, B]], format="csr")
+    else:
+        n = B.shape[0]
+        state_basis = np.block([[B, np.zeros((n, n))], [speed * dB, B]])
     return TransformedResult(method, poles.values, *averaged, periodicity, state_basis)
+
+
+def _basis_matrices(size: int, fixed, entries, sparse: bool):
+    """(B, dB/dφ, d²B/dφ²) from a coordinate change given entry by entry: ``fixed`` — the
+    coordinates left as they are (B = 1 on the diagonal); ``entries`` — (rows, cols, w, dw,
+    ddw), the pairs ``(rows[i], cols[i])`` weighted by the scalars or arrays ``w, dw, ddw``.
+    Dense arrays, or csr matrices with ``sparse``."""
+    fixed = np.asarray(fixed, dtype=int)
+    if not sparse:
+        B, dB, ddB = (np.zeros((size, size)) for _ in range(3))
+        B[fixed, fixed] = 1.0
+        for rows, cols, *weights in entries:
+            for target, w in zip((B, dB, ddB), weights):
+                target[rows, cols] = w
+        return B, dB, ddB
+    rows = np.concatenate([fixed] + [np.ravel(e[0]) for e in entries])
+    cols = np.concatenate([fixed] + [np.ravel(e[1]) for e in entries])
+
+    def matrix(k, diagonal):
+        values = [np.full(fixed.size, diagonal)]
+        values += [np.broadcast_to(e[2 + k], np.shape(e[0])).ravel() for e in entries]
+        return sp.csr_matrix((np.concatenate(values), (rows, cols)), shape=(size, size))
+
+    return matrix(0, 1.0), matrix(1, 0.0), matrix(2, 0.0)
 
 
 def _blade_groups(system: PeriodicSystem):
@@ -95,37 +145,38 @@ def _blade_groups(system: PeriodicSystem):
     return out
 
 
-def coleman(system: PeriodicSystem) -> TransformedResult:
-    """Multi-blade (Coleman) coordinates for every rotor (N ≥ 3 blades), then LTI."""
+def coleman(
+    system: PeriodicSystem, count: int | None = None, *, bound: float | None = None
+) -> TransformedResult:
+    """Multi-blade (Coleman) coordinates for every rotor (N ≥ 3 blades), then LTI.
+
+    ``count`` / ``bound`` (rad/s) select the poles near the band (module docstring): the
+    ``count`` nearest 0, or all with ``|s| ≤ bound``; all poles when neither is given (for a
+    sparse system above :data:`fem.modal.SHIFT_INVERT_SIZE`: the 24 nearest 0)."""
     groups = _blade_groups(system)
     n = system.size
-    columns = {}
     max_harmonic = 0
     for r, blades in groups.items():
         N = len(blades)
         if N < 3:
             raise ValueError(f"Coleman coordinates need N ≥ 3 blades; rotor {r} has {N}")
         max_harmonic = max(max_harmonic, (N - 1) // 2)
-        columns[r] = blades
+    blade_rows = {i for blades in groups.values() for b in blades for i in b}
+    fixed = [i for i in range(n) if i not in blade_rows]
 
     def basis(phase):
-        B, dB, ddB = (np.zeros((n, n)) for _ in range(3))
-        blade_rows = {i for blades in groups.values() for b in blades for i in b}
-        for i in range(n):
-            if i not in blade_rows:
-                B[i, i] = 1.0
-        for blades in columns.values():
+        entries = []
+        for blades in groups.values():
             N = len(blades)
-            slots = _multiblade_slots(N)
+            slots = multiblade_slots(N)
             for k, rows in enumerate(blades):
                 psi = phase + 2 * np.pi * k / N
                 for j, (harmonic, kind) in enumerate(slots):
-                    w, dw, ddw = _weight(harmonic, kind, psi, k)
-                    cols = blades[j]  # reuse blade j's indices for slot j
-                    B[rows, cols], dB[rows, cols], ddB[rows, cols] = w, dw, ddw
-        return B, dB, ddB
+                    # blade j's indices hold slot j
+                    entries.append((rows, blades[j], *multiblade_weight(harmonic, kind, psi, k)))
+        return _basis_matrices(n, fixed, entries, system.is_sparse)
 
-    return _transform(system, basis, max_harmonic, "coleman")
+    return _transform(system, basis, max_harmonic, "coleman", count, bound)
 
 
 def floquet_residual(
@@ -157,8 +208,10 @@ def floquet_residual(
     return worst
 
 
-def _multiblade_slots(N: int):
-    """(harmonic, kind) of the N multi-blade coordinates: collective, cyclic, differential."""
+def multiblade_slots(N: int) -> list[tuple[int, str]]:
+    """(harmonic, kind) of the N multi-blade coordinates of an N-bladed rotor, in order:
+    ``(0, "collective")``, then ``(h, "cos")``, ``(h, "sin")`` for the cyclic harmonics
+    h = 1 … (N − 1)/2, and ``(N/2, "differential")`` for even N."""
     slots = [(0, "collective")]
     for h in range(1, (N - 1) // 2 + 1):
         slots += [(h, "cos"), (h, "sin")]
@@ -167,8 +220,11 @@ def _multiblade_slots(N: int):
     return slots
 
 
-def _weight(harmonic: int, kind: str, psi: float, blade: int):
-    """Weight of a multi-blade coordinate on a blade and its first two φ-derivatives."""
+def multiblade_weight(harmonic: int, kind: str, psi, blade: int):
+    """Weight of the multi-blade coordinate ``(harmonic, kind)`` (:func:`multiblade_slots`)
+    on blade number ``blade`` (0-based) at its azimuth ``psi`` (rad, scalar or array), and
+    its first two derivatives in the phase: ``(w, dw/dφ, d²w/dφ²)``; the blade's coordinate
+    is ``q_k = Σ_j w_j(ψ_k) y_j``."""
     if kind == "collective":
         return 1.0, 0.0, 0.0
     if kind == "differential":
@@ -179,29 +235,32 @@ def _weight(harmonic: int, kind: str, psi: float, blade: int):
     return np.sin(h * psi), h * np.cos(h * psi), -h * h * np.sin(h * psi)
 
 
-def rotating_frame(system: PeriodicSystem, axis) -> TransformedResult:
+def rotating_frame(system: PeriodicSystem, axis, count=None, *, bound=None) -> TransformedResult:
     """Stationary coordinates turned into the frame spinning at Ω about ``axis`` (unit).
 
     Every stationary node's translation and rotation triplets (labels ``node.x`` … ``node.rz``)
     must be either complete in the rotor plane or absent, so that ``H`` maps them onto
-    themselves; blade coordinates are left as they are (already rotating).
+    themselves; blade coordinates are left as they are (already rotating). ``count`` /
+    ``bound``: which poles, as :func:`coleman`.
     """
     a = np.asarray(axis, dtype=float)
     A = skew(a)
     triplets = _stationary_triplets(system)
     n = system.size
+    turned = {i for rows, _ in triplets for i in rows}
+    fixed = [i for i in range(n) if i not in turned]
 
     def basis(phase):
         H = axis_rotation(a, phase)
         dH, ddH = A @ H, A @ A @ H
-        B, dB, ddB = np.eye(n), np.zeros((n, n)), np.zeros((n, n))
+        entries = []
         for rows, present in triplets:
             sub = np.ix_(present, present)
-            for target, matrix in ((B, H), (dB, dH), (ddB, ddH)):
-                target[np.ix_(rows, rows)] = matrix[sub]
-        return B, dB, ddB
+            r, c = np.meshgrid(rows, rows, indexing="ij")
+            entries.append((r, c, H[sub], dH[sub], ddH[sub]))
+        return _basis_matrices(n, fixed, entries, system.is_sparse)
 
-    return _transform(system, basis, 1, "rotating-frame")
+    return _transform(system, basis, 1, "rotating-frame", count, bound)
 
 
 def _stationary_triplets(system: PeriodicSystem):
