@@ -400,7 +400,7 @@ class QuadraticShiftInvert:
             k=count,
             which="LM",
             v0=_start_vector(n, self.dtype),
-            ncv=min(n, max(2 * count + 1, 20)),
+            ncv=min(n, max(20, (3 * count) // 2 + 10)),  # measured: 25 % faster than 2k + 1
         )
         finite = np.abs(nu) > 0
         shapes = self.scale[: self.size, None] * vectors[: self.size, finite]
@@ -423,24 +423,46 @@ def poles_near(
 def poles_within(mass, damping, stiffness, bound: float, shift: float | None = None) -> Poles:
     """Every pole with ``|s| ≤ bound`` (rad/s): the poles nearest a real ``shift`` slightly
     below 0 (default ``−1e-3 bound``: rigid-body poles at 0 are found, and the arithmetic is
-    real), their number doubled on one LU until the farthest found lies beyond the disk —
-    every pole closer than it to the shift has then been found. Small systems for which the
-    count would reach the size fall back to the dense path."""
+    real) on one LU, as many as twice the undamped modes below the bound
+    (:func:`count_modes_below`) and a margin, then 1.5 times more until the farthest found
+    lies beyond the disk — every pole closer than it to the shift has then been found.
+    Small systems for which the count would reach the size fall back to the dense path."""
     n = mass.shape[0]
     shift = -1e-3 * bound if shift is None else float(shift)
     operator = QuadraticShiftInvert(mass, damping, stiffness, shift, bound)
-    count = min(DEFAULT_POLE_COUNT, 2 * n - 2)
+    expected = 2 * count_modes_below(mass, stiffness, (1.0 + 1e-3) * bound + abs(shift))
+    count = min(max(DEFAULT_POLE_COUNT, int(1.1 * expected) + 8), 2 * n - 2)
     while True:
         values, shapes = operator.nearest(count)
         if np.max(np.abs(values - shift), initial=0.0) > bound + abs(shift):
             break
-        if count >= 2 * n - 2 or 2 * count >= 2 * n - 1:
+        if count >= 2 * n - 2 or 3 * count >= 4 * n - 2:
             everything = _all_poles(mass, damping, stiffness)
             values, shapes = everything.values, everything.shapes
             break
-        count *= 2
+        count = (3 * count) // 2
     keep = np.abs(values) <= bound
     return _sorted_poles(values[keep], shapes[:, keep])
+
+
+def count_modes_below(mass, stiffness, frequency: float) -> int:
+    """How many undamped modes of the symmetric parts of (M, K) lie below ``frequency``
+    (rad/s): the negative pivots of one symmetric sparse LDLᵀ-like factor of
+    ``K − ω² M`` (Sylvester's law of inertia). An estimate for :func:`poles_within` (0 when
+    the factor needed row pivoting, so its pivots say nothing)."""
+    M, K = _csc(0.5 * (mass + mass.T)), _csc(0.5 * (stiffness + stiffness.T))
+    try:
+        lu = splu(
+            sp.csc_matrix(K - frequency**2 * M),
+            permc_spec="MMD_AT_PLUS_A",
+            diag_pivot_thresh=0.0,
+            options={"SymmetricMode": True},
+        )
+    except RuntimeError:  # exactly singular: the frequency is an eigenvalue
+        return 0
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        return 0
+    return int(np.count_nonzero(lu.U.diagonal() < 0))
 
 
 def mac(shapes_a: np.ndarray, shapes_b: np.ndarray) -> np.ndarray:

@@ -203,8 +203,9 @@ def _load_columns(system: PeriodicSystem, index: slice, modes) -> np.ndarray:
         loads = own + [c[np.ix_(rows, others)] for X in matrices for c in X]
         F = np.hstack(loads)
         return F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
-    coupling = sp.hstack([c[rows][:, others] for X in matrices for c in X], format="csr")
-    reached = np.flatnonzero(np.diff(coupling.indptr))
+    coupling = sp.hstack([c[rows][:, others] for X in matrices for c in X], format="csc")
+    coupling = coupling[:, np.flatnonzero(np.diff(coupling.indptr))].tocsr()  # non-zero columns
+    reached = np.flatnonzero(np.diff(coupling.indptr))  # non-zero rows
     if reached.size < coupling.shape[1]:
         r = la.qr(coupling[reached].toarray().T, mode="r")[0][: reached.size]
         span = np.zeros((rows.size, r.shape[0]))
@@ -361,10 +362,10 @@ def reduce_onto(system: PeriodicSystem, reduction: Reduction) -> tuple[PeriodicS
     def onto(coefficients):
         if not system.is_sparse:
             return np.einsum("ji,hjk,kl->hil", V, coefficients, V, optimize=True)
-        projected = [sp.csr_matrix(V.T @ c @ V) for c in coefficients]
         if V.shape[1] > SPARSE_SIZE:
-            return tuple(projected)
-        return np.array([c.toarray() for c in projected])
+            return tuple(sp.csr_matrix(V.T @ c @ V) for c in coefficients)
+        columns = V.toarray()  # n × r, r small: sparse @ dense products, O(nnz r)
+        return np.array([np.asarray(V.T @ (c @ columns)) for c in coefficients])
 
     reduced = PeriodicSystem(
         system.speed,

@@ -76,19 +76,26 @@ def _transform(
     or sparse like the system. ``count``/``bound``: which poles (:func:`fem.modal.poles`)."""
     speed = system.speed
     samples_count = 2 * (2 + 2 * max_harmonic) + 1
-    samples = []
-    for phase in 2 * np.pi * np.arange(samples_count) / samples_count:
+    phases = 2 * np.pi * np.arange(samples_count) / samples_count
+
+    def transformed(phase):
         M, C, K = system.matrices(phase / speed if speed > 0 else 0.0)
         B, dB, ddB = basis(phase)
         dB, ddB = speed * dB, speed**2 * ddB
-        samples.append((B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)))
-    if system.is_sparse:
-        averaged = [sp.csr_matrix(sum(s) / samples_count) for s in zip(*samples)]
+        return B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)
+
+    if system.is_sparse:  # two passes over the phases: memory of one sample, not of all
+        total = None
+        for phase in phases:
+            sample = transformed(phase)
+            total = sample if total is None else [t + x for t, x in zip(total, sample)]
+        averaged = [sp.csr_matrix(t / samples_count) for t in total]
         periodicity = max(
-            max(max_abs(x - a) for x in s) / max(max_abs(a), 1e-300)
-            for s, a in zip(zip(*samples), averaged)
+            max(max_abs(x - a) / max(max_abs(a), 1e-300) for x, a in zip(sample, averaged))
+            for sample in map(transformed, phases)
         )
     else:
+        samples = [transformed(phase) for phase in phases]
         averaged = [np.mean(s, axis=0) for s in zip(*samples)]
         periodicity = max(
             np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
