@@ -24,6 +24,16 @@ def model_from(data: dict, name: str = "<test>"):
     return parse_model(data, name)
 
 
+def offset_tilted_blade():
+    """The rotating blade with its root off the axis (like a hinge offset) and a tilted spin
+    axis: every harmonic of the coupled terms present (full coupling)."""
+    data = model_data("rotating-blade.toml")
+    rotor = data["rotors"][0]
+    rotor["nodes"]["root"] = [0.2, 0.0, 0.0]
+    rotor["axis"] = [0.2, 0.1, 1.0]
+    return model_from(data)
+
+
 def direction_fraction(shape: np.ndarray, labels, dofs) -> float:
     """Share of |shape|² on the reduced DOFs whose label ends in one of ``dofs``."""
     weights = np.abs(shape) ** 2

@@ -11,7 +11,7 @@ import pytest
 from fem import assembly, beam, coupling, modal, system
 from fem.periodic import harmonic_weights
 from fem.rotations import axis_rotation, skew
-from tests.helpers import model_data, model_from
+from tests.helpers import model_data, model_from, offset_tilted_blade
 from whirlmb.model import parse_model
 
 
@@ -248,11 +248,7 @@ def test_mass_matrix_by_brute_force_quadrature():
     (and [0, I, H N_r] for rotational inertia), summed as Jᵀ (H W Hᵀ) J — 1e-10 relative."""
     from fem import inertia
 
-    data = model_data("rotating-blade.toml")
-    rotor = data["rotors"][0]
-    rotor["nodes"]["root"] = [0.2, 0.0, 0.0]
-    rotor["axis"] = [0.2, 0.1, 1.0]
-    model = model_from(data)
+    model = offset_tilted_blade()
     comp = system.blade_model(model, 0).component
     speed, azimuth = 30.0, 0.4
     axis = np.asarray(model.rotors[0].axis)

@@ -13,8 +13,8 @@ import scipy.sparse as sp
 
 from fem import modal, system
 from studies import rotating_shaft
-from tests.helpers import direction_fraction, model_data, model_from
-from tests.test_validation import cantilever_reference
+from tests.helpers import model_data, model_from
+from tests.test_validation import bending_planes, cantilever_reference
 from whirlmb.model import load_model
 from whirlmb.stability.coleman import coleman
 
@@ -35,14 +35,7 @@ def test_sparse_cantilever_matches_analytic_frequencies():
     data["beams"][0]["elements"] = 200
     rest = system.rest_system(model_from(data), sparse=True)
     assert rest.is_sparse
-    modes = rest.modes(16)
-    planes = ([], [])
-    for f, shape in zip(modes.frequency_hz, modes.shapes.T):
-        soft = direction_fraction(shape, rest.labels, ("y", "rz"))
-        stiff = direction_fraction(shape, rest.labels, ("z", "ry"))
-        if max(soft, stiff) > 0.99:
-            planes[0 if stiff < soft else 1].append(f)
-    computed = sorted((np.array(p[:4]) for p in planes), key=lambda c: c[0])
+    computed = sorted(bending_planes(rest), key=lambda c: c[0])
     reference = sorted(cantilever_reference(data), key=lambda r: r[0])
     for fe, ref in zip(computed, reference):
         np.testing.assert_allclose(fe, ref, rtol=1e-6)

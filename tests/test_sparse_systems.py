@@ -12,7 +12,7 @@ import scipy.sparse as sp
 
 from fem import coupling, prestress, system
 from fem.periodic import SPARSE_SIZE, PeriodicSystem
-from tests.helpers import model_data, model_from
+from tests.helpers import model_data, model_from, offset_tilted_blade
 from tests.test_ground_resonance import hammond_fe
 
 ROUND_OFF = 1e-13  # relative to the largest entry of each coefficient array
@@ -146,11 +146,7 @@ def test_default_storage_switch():
 def test_sparse_blade_form_equals_dense():
     """The kinetic-energy form of a blade built sparse (COO, an element's quadrature points
     summed first) and its coupled harmonic terms equal the dense ones."""
-    data = model_data("rotating-blade.toml")
-    rotor = data["rotors"][0]
-    rotor["nodes"]["root"] = [0.2, 0.0, 0.0]
-    rotor["axis"] = [0.2, 0.1, 1.0]
-    model = model_from(data)
+    model = offset_tilted_blade()
     component = system.blade_model(model, 0).component
     full = coupling.blade_form(component, 30.0, sparse=False)
     thin = coupling.blade_form(component, 30.0, sparse=True)

@@ -30,7 +30,12 @@ def cantilever_reference(data):
 def cantilever_bending(data, elements):
     """FE bending frequencies (Hz) in the two planes, split by mode shape."""
     data["beams"][0]["elements"] = elements
-    rest = system.rest_system(model_from(data))
+    return bending_planes(system.rest_system(model_from(data)))
+
+
+def bending_planes(rest):
+    """The first four bending frequencies (Hz) of a cantilever's rest system in each of the
+    two planes, split by mode shape."""
     modes = rest.modes(16)
     planes = ([], [])
     for f, shape in zip(modes.frequency_hz, modes.shapes.T):
