@@ -430,7 +430,7 @@ def poles_within(mass, damping, stiffness, bound: float, shift: float | None = N
     n = mass.shape[0]
     shift = -1e-3 * bound if shift is None else float(shift)
     operator = QuadraticShiftInvert(mass, damping, stiffness, shift, bound)
-    expected = 2 * count_modes_below(mass, stiffness, (1.0 + 1e-3) * bound + abs(shift))
+    expected = 2 * (count_modes_below(mass, stiffness, (1.0 + 1e-3) * bound + abs(shift)) or 0)
     count = min(max(DEFAULT_POLE_COUNT, int(1.1 * expected) + 8), 2 * n - 2)
     while True:
         values, shapes = operator.nearest(count)
@@ -445,11 +445,11 @@ def poles_within(mass, damping, stiffness, bound: float, shift: float | None = N
     return _sorted_poles(values[keep], shapes[:, keep])
 
 
-def count_modes_below(mass, stiffness, frequency: float) -> int:
+def count_modes_below(mass, stiffness, frequency: float) -> int | None:
     """How many undamped modes of the symmetric parts of (M, K) lie below ``frequency``
     (rad/s): the negative pivots of one symmetric sparse LDLᵀ-like factor of
-    ``K − ω² M`` (Sylvester's law of inertia). An estimate for :func:`poles_within` (0 when
-    the factor needed row pivoting, so its pivots say nothing)."""
+    ``K − ω² M`` (Sylvester's law of inertia); None when the factor needed row pivoting (its
+    pivots then say nothing) or ``frequency`` is an eigenvalue."""
     M, K = _csc(0.5 * (mass + mass.T)), _csc(0.5 * (stiffness + stiffness.T))
     try:
         lu = splu(
@@ -459,9 +459,9 @@ def count_modes_below(mass, stiffness, frequency: float) -> int:
             options={"SymmetricMode": True},
         )
     except RuntimeError:  # exactly singular: the frequency is an eigenvalue
-        return 0
+        return None
     if not np.array_equal(lu.perm_r, lu.perm_c):
-        return 0
+        return None
     return int(np.count_nonzero(lu.U.diagonal() < 0))
 
 

@@ -168,9 +168,13 @@ def block_modes(mass, stiffness, count: int | None, cutoff: float | None = None)
 
 
 def _sparse_block_modes(M, K, count, cutoff):
-    """:func:`block_modes` of a sparse block: the count lowest, or (cutoff) as many as the
-    cutoff needs, found by doubling the count; the dense path when the count nears the size."""
+    """:func:`block_modes` of a sparse block: the count lowest; for a cutoff, as many as the
+    modes below it (:func:`fem.modal.count_modes_below`, Sylvester's inertia: exact), or,
+    when that count is unavailable, found by doubling; the dense path near the size."""
     size = M.shape[0]
+    if count is None:
+        below = modal.count_modes_below(M, K, cutoff)
+        count = None if below is None else max(1, below)
     wanted = count if count is not None else 8
     while True:
         if wanted >= size - 1:
@@ -190,30 +194,32 @@ def _dense(a) -> np.ndarray:
 def _load_columns(system: PeriodicSystem, index: slice, modes) -> np.ndarray:
     """The loads :func:`static_corrections` answers, as dense columns on the block: its own
     damping and time-varying terms on the modes, and its coupling to every other coordinate
-    (all harmonics of M, C, K); zero columns dropped. For a sparse system the (wide) coupling
-    is replaced by a basis of its column space, ``E_R Rᵀ`` from a QR of its non-zero rows
-    ``R`` — the same span, so the same static responses (:func:`static_corrections` keeps
-    only the span), at a cost set by the rows the coupling reaches, not the coordinates."""
+    (all harmonics of M, C, K); zero columns dropped. Loads that reach fewer rows ``R`` than
+    there are columns (a stationary structure loaded at its hubs, a small blade coupled to
+    every coordinate) are replaced by a basis of their column space, ``E_R Rᵀ`` from a QR of
+    those rows — the same span, so the same static responses (:func:`static_corrections`
+    keeps only the span), at a cost set by the rows the loads reach, not by the number of
+    coordinates. Sparse systems keep the coupling sparse until then."""
     rows = np.arange(system.size)[index]
     others = np.setdiff1d(np.arange(system.size), rows)
     matrices = (system.mass, system.damping, system.stiffness)
-    own = [system.damping[0][index, index] @ modes]
-    own += [c[index, index] @ modes for X in matrices for c in X[1:]]
-    if not system.is_sparse:
-        loads = own + [c[np.ix_(rows, others)] for X in matrices for c in X]
-        F = np.hstack(loads)
-        return F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
-    coupling = sp.hstack([c[rows][:, others] for X in matrices for c in X], format="csc")
-    coupling = coupling[:, np.flatnonzero(np.diff(coupling.indptr))].tocsr()  # non-zero columns
-    reached = np.flatnonzero(np.diff(coupling.indptr))  # non-zero rows
-    if reached.size < coupling.shape[1]:
-        r = la.qr(coupling[reached].toarray().T, mode="r")[0][: reached.size]
-        span = np.zeros((rows.size, r.shape[0]))
-        span[reached] = r.T
+    own = [np.asarray(system.damping[0][index, index] @ modes)]
+    own += [np.asarray(c[index, index] @ modes) for X in matrices for c in X[1:]]
+    if system.is_sparse:
+        coupling = [c[rows][:, others] for X in matrices for c in X]
+        F = sp.hstack([sp.csr_matrix(x) for x in own] + coupling, format="csc")
+        F = F[:, np.flatnonzero(np.diff(F.indptr))].tocsr()  # the non-zero columns
+        reached = np.flatnonzero(np.diff(F.indptr))  # the non-zero rows
     else:
-        span = coupling.toarray()
-    F = np.hstack([np.asarray(x) for x in own] + [span])
-    return F[:, np.max(np.abs(F), axis=0) > 0] if F.size else F
+        F = np.hstack(own + [c[np.ix_(rows, others)] for X in matrices for c in X])
+        F = F[:, np.any(F != 0, axis=0)]
+        reached = np.flatnonzero(np.any(F != 0, axis=1))
+    if reached.size >= F.shape[1]:
+        return _dense(F)
+    r = la.qr(_dense(F[reached]).T, mode="r")[0][: reached.size]
+    span = np.zeros((rows.size, r.shape[0]))
+    span[reached] = r.T
+    return span[:, np.any(span != 0, axis=0)]
 
 
 def static_corrections(system: PeriodicSystem, index: slice, modes: np.ndarray) -> np.ndarray:
