@@ -30,6 +30,10 @@ SHIFT_INVERT_SIZE = 2000
 """Coordinates above which dense input also goes to the shift-invert path when only some
 modes or poles are asked for (sparse input always does)."""
 
+DENSE_POLES_SIZE = 200
+"""Coordinates above which :func:`poles` asked for some poles (``count`` or ``bound``) of
+dense input uses shift-invert too: the dense path computes all 2n of them first."""
+
 DEFAULT_POLE_COUNT = 24
 """Poles returned by :func:`poles` for a sparse system above :data:`SHIFT_INVERT_SIZE`
 when neither ``count`` nor ``bound`` is given: the 24 nearest the origin."""
@@ -305,7 +309,7 @@ def poles(
     Which poles: all of them by default; the ``count`` nearest ``near`` (1/s, rad/s); or,
     with ``bound`` (rad/s), every pole with ``|s| ≤ bound``. A sparse system larger than
     :data:`SHIFT_INVERT_SIZE` given neither gets the :data:`DEFAULT_POLE_COUNT` nearest 0.
-    Sparse input, and dense input above :data:`SHIFT_INVERT_SIZE` with ``count`` or
+    Sparse input, and dense input above :data:`DENSE_POLES_SIZE` with ``count`` or
     ``bound``, go to the shift-invert path (:func:`poles_near`, :func:`poles_within`);
     otherwise the dense path below computes all poles and the selection is made from them.
 
@@ -317,20 +321,20 @@ def poles(
     """
     n = mass.shape[0]
     sparse = any(sp.issparse(a) for a in (mass, damping, stiffness))
-    if count is None and bound is None and sparse and n > SHIFT_INVERT_SIZE:
+    if count is None and bound is None:
+        if not (sparse and n > SHIFT_INVERT_SIZE):
+            return _all_poles(mass, damping, stiffness)
         count = DEFAULT_POLE_COUNT
-    if sparse or n > SHIFT_INVERT_SIZE:
+    if sparse or n > DENSE_POLES_SIZE:
         if bound is not None:
             return poles_within(mass, damping, stiffness, bound)
-        if count is not None and count < 2 * n - 1:
+        if count < 2 * n - 1:
             return poles_near(mass, damping, stiffness, count, near)
     result = _all_poles(mass, damping, stiffness)
     if bound is not None:
         keep = np.flatnonzero(np.abs(result.values) <= bound)
-    elif count is not None:
-        keep = np.sort(np.argsort(np.abs(result.values - near), kind="stable")[:count])
     else:
-        return result
+        keep = np.sort(np.argsort(np.abs(result.values - near), kind="stable")[:count])
     return Poles(result.values[keep], result.shapes[:, keep])
 
 

@@ -41,6 +41,7 @@ from fem.periodic import PeriodicSystem, max_abs
 from fem.rotations import axis_rotation, skew
 
 EXACT_TOLERANCE = 1e-9
+DENSE_BASIS_SIZE = 1000  # coordinates up to which a dense system is transformed by a dense B
 
 
 @dataclass(frozen=True)
@@ -72,15 +73,18 @@ class TransformedResult(modal.ExponentSummary):
 def _transform(
     system: PeriodicSystem, basis, max_harmonic: int, method: str, count=None, bound=None
 ) -> TransformedResult:
-    """Average the transformed matrices; ``basis(phase)`` returns (B, dB/dφ, d²B/dφ²), dense
-    or sparse like the system. ``count``/``bound``: which poles (:func:`fem.modal.poles`)."""
+    """Average the transformed matrices; ``basis(phase)`` returns (B, dB/dφ, d²B/dφ²) as
+    sparse matrices (the products are dense for a dense system). ``count``/``bound``: which
+    poles (:func:`fem.modal.poles`)."""
     speed = system.speed
     samples_count = 2 * (2 + 2 * max_harmonic) + 1
     phases = 2 * np.pi * np.arange(samples_count) / samples_count
 
+    dense_basis = not system.is_sparse and system.size <= DENSE_BASIS_SIZE
+
     def transformed(phase):
         M, C, K = system.matrices(phase / speed if speed > 0 else 0.0)
-        B, dB, ddB = basis(phase)
+        B, dB, ddB = (x.toarray() if dense_basis else x for x in basis(phase))
         dB, ddB = speed * dB, speed**2 * ddB
         return B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)
 
@@ -106,24 +110,19 @@ def _transform(
     if system.is_sparse:
         state_basis = sp.bmat([[B, None], [speed * dB, B]], format="csr")
     else:
-        n = B.shape[0]
-        state_basis = np.block([[B, np.zeros((n, n))], [speed * dB, B]])
+        B, dB = B.toarray(), dB.toarray()
+        state_basis = np.block([[B, np.zeros(B.shape)], [speed * dB, B]])
     return TransformedResult(method, poles.values, *averaged, periodicity, state_basis)
 
 
-def _basis_matrices(size: int, fixed, entries, sparse: bool):
-    """(B, dB/dφ, d²B/dφ²) from a coordinate change given entry by entry: ``fixed`` — the
-    coordinates left as they are (B = 1 on the diagonal); ``entries`` — (rows, cols, w, dw,
-    ddw), the pairs ``(rows[i], cols[i])`` weighted by the scalars or arrays ``w, dw, ddw``.
-    Dense arrays, or csr matrices with ``sparse``."""
+def _basis_matrices(size: int, fixed, entries):
+    """(B, dB/dφ, d²B/dφ²) as sparse csr matrices, from a coordinate change given entry by
+    entry: ``fixed`` — the coordinates left as they are (B = 1 on the diagonal); ``entries``
+    — (rows, cols, w, dw, ddw), the pairs ``(rows[i], cols[i])`` weighted by the scalars or
+    arrays ``w, dw, ddw``. :func:`_transform` uses them so for a sparse system and for a
+    dense one above :data:`DENSE_BASIS_SIZE` coordinates (``Bᵀ M B`` then costs O(N n²)
+    instead of O(n³): at 2000 DOFs seconds instead of minutes), densified below it."""
     fixed = np.asarray(fixed, dtype=int)
-    if not sparse:
-        B, dB, ddB = (np.zeros((size, size)) for _ in range(3))
-        B[fixed, fixed] = 1.0
-        for rows, cols, *weights in entries:
-            for target, w in zip((B, dB, ddB), weights):
-                target[rows, cols] = w
-        return B, dB, ddB
     rows = np.concatenate([fixed] + [np.ravel(e[0]) for e in entries])
     cols = np.concatenate([fixed] + [np.ravel(e[1]) for e in entries])
 
@@ -181,7 +180,7 @@ def coleman(
                 for j, (harmonic, kind) in enumerate(slots):
                     # blade j's indices hold slot j
                     entries.append((rows, blades[j], *multiblade_weight(harmonic, kind, psi, k)))
-        return _basis_matrices(n, fixed, entries, system.is_sparse)
+        return _basis_matrices(n, fixed, entries)
 
     return _transform(system, basis, max_harmonic, "coleman", count, bound)
 
@@ -265,7 +264,7 @@ def rotating_frame(system: PeriodicSystem, axis, count=None, *, bound=None) -> T
             sub = np.ix_(present, present)
             r, c = np.meshgrid(rows, rows, indexing="ij")
             entries.append((r, c, H[sub], dH[sub], ddH[sub]))
-        return _basis_matrices(n, fixed, entries, system.is_sparse)
+        return _basis_matrices(n, fixed, entries)
 
     return _transform(system, basis, 1, "rotating-frame", count, bound)
 
