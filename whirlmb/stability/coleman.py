@@ -88,22 +88,24 @@ def _transform(
         dB, ddB = speed * dB, speed**2 * ddB
         return B.T @ M @ B, B.T @ (2 * M @ dB + C @ B), B.T @ (M @ ddB + C @ dB + K @ B)
 
-    if system.is_sparse:  # two passes over the phases: memory of one sample, not of all
-        total = None
-        for phase in phases:
-            sample = transformed(phase)
-            total = sample if total is None else [t + x for t, x in zip(total, sample)]
-        averaged = [sp.csr_matrix(t / samples_count) for t in total]
-        periodicity = max(
-            max(max_abs(x - a) / max(max_abs(a), 1e-300) for x, a in zip(sample, averaged))
-            for sample in map(transformed, phases)
-        )
-    else:
+    if dense_basis:
         samples = [transformed(phase) for phase in phases]
         averaged = [np.mean(s, axis=0) for s in zip(*samples)]
         periodicity = max(
             np.max(np.abs(np.array(s) - a)) / max(np.max(np.abs(a)), 1e-300)
             for s, a in zip(zip(*samples), averaged)
+        )
+    else:  # two passes over the phases: the memory of one sample, not of all
+        total = None
+        for phase in phases:
+            sample = transformed(phase)
+            total = sample if total is None else [t + x for t, x in zip(total, sample)]
+        averaged = [t / samples_count for t in total]
+        if system.is_sparse:
+            averaged = [sp.csr_matrix(a) for a in averaged]
+        periodicity = max(
+            max(max_abs(x - a) / max(max_abs(a), 1e-300) for x, a in zip(sample, averaged))
+            for sample in map(transformed, phases)
         )
     poles = modal.poles(*averaged, count, bound=bound)
     B, dB, _ = basis(0.0)
