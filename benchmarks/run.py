@@ -2,6 +2,7 @@
 
     OPENBLAS_NUM_THREADS=1 PYTHONPATH=. python3 benchmarks/run.py [--quick] [--json OUT]
                                                                     [--markdown docs/performance.md]
+    OPENBLAS_NUM_THREADS=1 PYTHONPATH=. python3 benchmarks/run.py --scale   (benchmarks/scale.py)
 
 Sections (each timed with :func:`time.perf_counter`, wall clock, one BLAS thread):
 
@@ -17,6 +18,9 @@ Sections (each timed with :func:`time.perf_counter`, wall clock, one BLAS thread
    speed-up.
 4. ``scaling`` — cost against DOFs (mesh refinement) and the T/N reduction gain.
 5. ``parallel`` — a sweep on 1 and on 2 worker processes; the load average is recorded.
+6. ``scale`` — cost against DOFs, 1k to 50k, of the sparse paths: a separate run,
+   :mod:`benchmarks.scale` (``--scale``), whose section of docs/performance.md this script
+   keeps when it rewrites the file.
 
 Machine data (``lscpu``, memory, load average) are included. Timings on a shared machine
 vary; the load average before each section is kept with it.
@@ -561,7 +565,16 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="fewer speeds (a smoke run)")
     parser.add_argument("--json", default=None, help="also write the JSON here")
     parser.add_argument("--markdown", default=str(REPO / "docs" / "performance.md"))
-    args = parser.parse_args(argv)
+    parser.add_argument(
+        "--scale", action="store_true", help="run the scale benchmark (benchmarks/scale.py)"
+    )
+    args, rest = parser.parse_known_args(argv)
+    if args.scale:
+        from benchmarks import scale
+
+        return scale.main(rest + ["--markdown", args.markdown])
+    if rest:
+        parser.error(f"unrecognized arguments: {' '.join(rest)}")
     start = time.perf_counter()
     count = 3 if args.quick else 6
     speeds = list(np.linspace(400.0, 600.0, count))
@@ -589,7 +602,10 @@ def main(argv=None):
     if args.json:
         Path(args.json).write_text(text + "\n")
     if args.markdown:
-        Path(args.markdown).write_text(markdown(results))
+        from benchmarks.scale import scale_section
+
+        kept = scale_section(Path(args.markdown))  # the scale benchmark's own section
+        Path(args.markdown).write_text(markdown(results) + ("\n" + kept if kept else ""))
 
 
 if __name__ == "__main__":
