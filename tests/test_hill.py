@@ -27,7 +27,8 @@ from tests.test_floquet import constant_system, mathieu
 from tests.test_ground_resonance import hammond_fe
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.floquet import floquet
-from whirlmb.stability.hill import fourier_coefficients, hill, wrap
+from whirlmb.stability.hill import hill, wrap
+from whirlmb.stability.hill_first_order import fourier_coefficients, hill_first_order
 from whirlmb.stability.integrators import state_matrix
 
 ONE_DAMPER_OFF = dict(S_b=289.1, c_b=[4067.5] * 3 + [0.0], c_x=51078.7, c_y=25539.3)
@@ -107,6 +108,8 @@ def test_bad_input():
     with pytest.raises(ValueError):
         hill(hammond_equations(0.0))
     with pytest.raises(ValueError):
-        hill(mathieu(0.25, 0.1), 8, samples=16)
+        hill(mathieu(0.25, 0.1), 8, samples=16)  # FFT samples: the first-order form only
+    with pytest.raises(ValueError):
+        hill_first_order(mathieu(0.25, 0.1), 8, samples=16)  # fewer than 4H + 1
     with pytest.raises(ValueError):
         hill(mathieu(0.25, 0.1), -1)

@@ -6,7 +6,10 @@
 * :mod:`whirlmb.stability.integrators` — the registry ``INTEGRATORS`` (newmark,
   newmark-premultiplied (alias newmark-v2), generalized-alpha, rk45, dop853, magnus) and
   its base class.
-* :mod:`whirlmb.stability.hill` — Hill's method, an independent Floquet engine.
+* :mod:`whirlmb.stability.hill` — Hill's method, an independent Floquet engine: harmonic
+  balance on the exact harmonics (``hill_matrices``), dense or shift-invert on the strip
+  ``|Im λ| ≤ Ω/2`` (``hill_spectrum``), automatic harmonics; ``hill_first_order``, the
+  FFT formulation, as its cross-check.
 * :mod:`whirlmb.stability.coleman` — multi-blade (Coleman) and rotating-frame transforms.
 
 Import the functions from their modules (``from whirlmb.stability.floquet import floquet``):
