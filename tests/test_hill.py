@@ -2,27 +2,41 @@
 
 References and tolerances
 -------------------------
-* Constant coefficients: the Hill matrix is block diagonal, ``A − imΩ I``; the central
-  copies are exactly eig A (1e-10), also where |Im λ| > Ω/2.
-* Mathieu equation (tests/test_floquet.py; Nayfeh & Mook 1979 §5.2): Hill's determinant
-  method is the classical route to its transition curves; Floquet (DOP853, rtol 1e-12) is
-  the reference, 1e-10 once H ≥ 8.
+* Constant coefficients: the Hill problem is block diagonal; the central copies are
+  exactly the poles (1e-10), also where |Im λ| > Ω/2. A 10-DOF system built from its modes
+  (exact poles): every pole in the band once, dense and shift-invert, including a growing
+  and an overdamped one beyond the central shift-invert disk (1e-9).
+* Mathieu equation (tests/test_floquet.py; Nayfeh & Mook 1979 §5.2): Floquet (DOP853, rtol
+  1e-12) is the reference, 1e-10 once H ≥ 8; the transition curves a = 1 ± q − q²/8,
+  b₂ = 4 − q²/12, a₂ = 4 + 5q²/12 (Abramowitz & Stegun 20.2.25) bound Hill's tongues of
+  instability.
 * Hammond ground resonance (thesis §3.4.1.1; REFERENCE_VALUES.md), undamped and with one
   lag damper inoperative: Hill's max Re γ equals Floquet's to 1e-4 relative for H ≥ 2
   (measured: 1e-14 at H = 4), the error decreases with H, and the whole set of exponents,
   Im modulo Ω, agrees to 1e-8 (truncation theory: Lazarus & Thomas, C. R. Mécanique 338,
-  2010 — convergence with H is exponential for analytic A(t)).
-* Fourier coefficients by FFT: the truncated series reproduces A(t) between the samples.
+  2010 — convergence with H is exponential for analytic A(t)). The automatic H matches
+  Floquet to 1e-10 1/s; shift-invert and dense give the same exponents.
+* Second order on the exact harmonics against the first-order FFT Hill matrix
+  (whirlmb.stability.hill_first_order): the same exponents (1e-9), also for the FE model's
+  time-varying M; the FFT coefficients reproduce A(t) between the samples.
+* FE ground resonance with dissimilar blades (reduced, 19 rad/s): Hill agrees with Floquet
+  (Magnus, 400 steps) to 1e-5 1/s.
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import scipy.linalg as la
+import scipy.sparse as sp
 from scipy.optimize import linear_sum_assignment
 
 from fem import system as fem_system
+from fem.periodic import HARMONICS, PeriodicSystem
+from fem.reduction import Reduction, reduce_system
+from tests.helpers import model_data, model_from
 from tests.test_floquet import constant_system, mathieu
 from tests.test_ground_resonance import hammond_fe
 from whirlmb.reference_models import hammond_equations
@@ -113,3 +127,161 @@ def test_bad_input():
         hill_first_order(mathieu(0.25, 0.1), 8, samples=16)  # fewer than 4H + 1
     with pytest.raises(ValueError):
         hill(mathieu(0.25, 0.1), -1)
+
+
+# ------------------------------------------------------------ second-order formulation
+
+
+def modal_system(speed: float = 10.0, seed: int = 5) -> tuple[PeriodicSystem, np.ndarray]:
+    """A time-invariant 10-DOF system built from its modes (M = I, K = Φ diag ω² Φᵀ,
+    C = Φ diag 2ζω Φᵀ, Φ a random rotation) and its exact poles ``−ζω ± ω√(ζ² − 1)``. Besides
+    lightly damped modes it has a strongly growing pair (ζ = −0.7 at 20 rad/s: Re s = 14
+    1/s) and an overdamped mode (ζ = 1.5 at 11 rad/s: s = −28.8, −4.2 1/s), which the
+    shift-invert search finds beyond its central disk; 45 rad/s and above lie outside the
+    band B = 4Ω = 40 rad/s."""
+    omega = np.array([4.0, 11.0, 16.0, 20.0, 23.0, 31.0, 45.0, 70.0, 120.0, 200.0])
+    zeta = np.array([0.02, 1.5, 0.01, -0.7, 0.03, 0.05, 0.02, 0.01, 0.05, 0.02])
+    n = omega.size
+    rotation, _ = np.linalg.qr(np.random.default_rng(seed).normal(size=(n, n)))
+    mass, damping, stiffness = (np.zeros((HARMONICS, n, n)) for _ in range(3))
+    mass[0] = np.eye(n)
+    damping[0] = rotation @ np.diag(2 * zeta * omega) @ rotation.T
+    stiffness[0] = rotation @ np.diag(omega**2) @ rotation.T
+    root = np.sqrt((zeta**2 - 1).astype(complex))
+    poles = np.concatenate([-zeta * omega + omega * root, -zeta * omega - omega * root])
+    labels = tuple(f"q{i}" for i in range(n))
+    system = PeriodicSystem(speed, mass, damping, stiffness, np.zeros((HARMONICS, n)), labels)
+    return system, poles
+
+
+@pytest.mark.parametrize("solver", ["dense", "shift-invert"])
+def test_lti_every_in_band_exponent_once(solver):
+    """Time-invariant: every Hill copy is an exact pole shifted by ilΩ. With the automatic H,
+    each pole with |s| ≤ B is found exactly once (1e-9 1/s), Im placed on the pole itself
+    — also the growing (Re s = 14 1/s) and overdamped (−28.8 1/s) ones beyond the central
+    disk of the shift-invert search — and the result is converged."""
+    system, poles = modal_system()
+    result = hill(system, solver=solver)
+    assert result.solver == solver and result.converged, result.warnings
+    assert result.band == pytest.approx(40.0)
+    expected = poles[np.abs(poles) <= result.band]
+    found = result.exponents[result.in_band]
+    assert found.size == expected.size == 12
+    assert matched_distance(found, expected) < 1e-9
+    assert result.max_growth == pytest.approx(14.0, abs=1e-9)
+    if solver == "dense":  # every exponent, the parasitic ones apart
+        assert matched_distance(result.exponents, poles) < 1e-9
+        assert matched_distance(result.parasitic, poles[np.abs(poles) > 40.0]) < 1e-9
+
+
+def test_second_order_equals_first_order():
+    """The quadratic problem on the exact harmonics and the first-order Hill matrix of the
+    FFT of A(t) = [[0, I], [−M⁻¹K, −M⁻¹C]] are two discretisations of the same equations:
+    the same exponents (1e-9 1/s, Im included) at H = 6 on Hammond's equations with one
+    damper off and on the FE ground-resonance model (time-varying M)."""
+    for system in (
+        hammond_equations(26.0, **ONE_DAMPER_OFF),
+        fem_system.periodic_system(hammond_fe(), 31.42),
+    ):
+        second, first = hill(system, 6, check=False), hill_first_order(system, 6)
+        assert second.exponents.size == first.exponents.size == 2 * system.size
+        assert matched_distance(second.exponents, first.exponents) < 1e-9
+
+
+def test_mathieu_transition_curves():
+    """Mathieu's equation q'' + (δ + ε cos t) q = 0 is x'' + (a − 2q cos 2τ) x = 0 with
+    t = 2τ, a = 4δ, q = −2ε. Its transition curves (Abramowitz & Stegun 20.2.25; Nayfeh &
+    Mook 1979 §5.2.1) a = 1 ± q − q²/8, b₂ = 4 − q²/12, a₂ = 4 + 5q²/12, up to O(q³) (3e-5
+    here, ε = 0.1), bound the tongues of instability: Hill (automatic H, converged) finds
+    the solution growing 1e-3 inside each curve and neutral (|Re γ| ≤ 1e-12) 1e-3 outside."""
+    epsilon = 0.1
+    q = 2 * epsilon  # the sign of q only swaps the two first curves
+    curves = [  # δ on the curve, side (+1: unstable above)
+        ((1 - q - q**2 / 8) / 4, +1),
+        ((1 + q - q**2 / 8) / 4, -1),
+        ((4 - q**2 / 12) / 4, +1),
+        ((4 + 5 * q**2 / 12) / 4, -1),
+    ]
+    for delta, side in curves:
+        inside = hill(mathieu(delta + side * 1e-3, epsilon))
+        outside = hill(mathieu(delta - side * 1e-3, epsilon))
+        assert inside.converged and outside.converged
+        assert inside.unstable and inside.max_growth > 1e-4
+        assert abs(outside.max_growth) < 1e-12
+
+
+def test_hammond_automatic_harmonics_and_shift_invert():
+    """Hammond with one damper inoperative (Floquet 0.318622323068 1/s): the automatic H is
+    converged and matches Floquet to 1e-10 1/s with a growth-error estimate below the
+    tolerance 1e-5 Ω; the shift-invert search at that H finds the same 12 exponents as the
+    dense solution (1e-9)."""
+    system = hammond_equations(26.0, **ONE_DAMPER_OFF)
+    reference = floquet(system, rtol=1e-12, atol=1e-14)
+    result = hill(system)
+    assert result.converged and result.solver == "dense"
+    assert abs(result.max_growth - reference.max_growth) < 1e-10
+    assert result.growth_error <= 1e-5 * system.speed
+    assert [h for h, _ in result.history] == [result.harmonics - 2, result.harmonics]
+    sparse = hill(system, result.harmonics, solver="shift-invert")
+    assert sparse.converged and sparse.solver == "shift-invert"
+    assert matched_distance(sparse.exponents, result.exponents) < 1e-9
+
+
+def test_sparse_coefficients_give_the_dense_result():
+    """A PeriodicSystem whose coefficient stacks are tuples of five scipy.sparse matrices
+    (the sparse FE path) gives the exponents of the dense one."""
+    dense = fem_system.periodic_system(hammond_fe(c_b=[4067.5] * 3 + [0.0]), 31.42)
+    stacks = {
+        name: tuple(sp.csr_matrix(part) for part in getattr(dense, name))
+        for name in ("mass", "damping", "stiffness")
+    }
+    sparse = dataclasses.replace(dense, **stacks)
+    a, b = hill(dense, 4, check=False), hill(sparse, 4, check=False)
+    assert matched_distance(a.exponents, b.exponents) < 1e-10
+
+
+def test_not_converged_says_why():
+    """Too few harmonics: the edge share and the growth change are reported; a budget below
+    what convergence needs is reported as reached."""
+    system = hammond_equations(26.0, **ONE_DAMPER_OFF)
+    one = hill(system, 1)
+    assert not one.converged and one.growth_error > 1e-4
+    assert any("edge share" in w for w in one.warnings)
+    assert any("largest growth rate changed" in w for w in one.warnings)
+    capped = hill(system, max_harmonics=1)
+    assert not capped.converged and any("budget" in w for w in capped.warnings)
+
+
+def dissimilar_ground_resonance(speed: float) -> PeriodicSystem:
+    """The thesis FE ground-resonance model (studies/models/ground-resonance-fe.toml), 16
+    elements per blade, with an in-plane hinge at the hub centre carrying a stiff spring
+    (1e5 N m/rad) and a lag damper (4067.5 N m s/rad) on three blades, the fourth damper
+    inoperative — dissimilar blades, so no Coleman transform is exact (the lead's generator
+    /work/scratch/models.py::gr16(dissimilar=True, k=1e5)); 390 DOFs."""
+    data = model_data("ground-resonance-fe.toml")
+    rotor = data["rotors"][0]
+    rotor["nodes"]["root"] = [0.0, 0.0, 0.0]
+    rotor["beams"][0]["elements"] = 16
+    rotor["roots"] = [
+        {"node": "root", "hinge": ["rz"], "k": [[1e5]] * 4, "c": [[4067.5]] * 3 + [[0.0]]}
+    ]
+    return fem_system.periodic_system(model_from(data, "gr16"), speed)
+
+
+DISSIMILAR_REDUCTION = Reduction(None, 6, static=True)  # 6 blade modes, static corrections
+
+
+def test_fe_dissimilar_blades_against_floquet():
+    """The model reduced to its stationary coordinates and 6 fixed-interface modes per blade
+    with static corrections (58 DOFs), at 19 rad/s (unstable): Hill's automatic H
+    (shift-invert) is converged and agrees with Floquet (Magnus, 400 steps) to 1e-5 1/s.
+    Measured: Hill 0.3453815140 1/s, Floquet DOP853 (rtol 1e-10) 0.345381514, Magnus 400
+    steps 0.345382334; the 39 in-band exponents are those of the averaged system's poles
+    with |s| ≤ 4Ω (benchmarks/hill.py measures the full 390-DOF model too)."""
+    system = reduce_system(dissimilar_ground_resonance(19.0), DISSIMILAR_REDUCTION).system
+    result = hill(system)
+    assert result.converged and result.solver == "shift-invert", result.warnings
+    reference = floquet(system, integrator="magnus", steps=400, check=False)
+    assert abs(result.max_growth - reference.max_growth) < 1e-5
+    assert result.max_growth == pytest.approx(0.3453815, abs=1e-6)
+    assert result.in_band.sum() == 39
