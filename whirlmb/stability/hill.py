@@ -80,6 +80,7 @@ MAX_HARMONICS = 24  # automatic H stops here (or at the start + 4 steps, if larg
 EDGE_TOLERANCE = 1e-6  # in-band edge share accepted (measured: error/Ω ≤ 1e-4 × it)
 DENSE_LIMIT = 600  # linearised order 2n(2H+1) up to which every eigenvalue is computed
 RESIDUAL_TOLERANCE = 1e-8  # relative backward error of an eigenpair accepted silently
+INITIAL_COUNT = 64  # central-disk count without an estimate
 DUPLICATE_TOLERANCE = 1e-6  # copies: λ − λ' = ikΩ to this × max(max |Re λ|, Ω)
 
 # the rule shared with Floquet (to be unified with whirlmb.stability.convergence)
@@ -283,12 +284,13 @@ def placed_copies(values: np.ndarray, energy: np.ndarray, speed: float) -> dict:
 # --------------------------------------------------------------------------- one H
 
 
-def _central_count(system: PeriodicSystem, harmonics: int) -> int:
+def _central_count(system: PeriodicSystem, harmonics: int) -> int | None:
     """ARPACK's first count for the central disk: the copies expected there, ≈ 2 × (undamped
-    frequencies of the averaged system below (H + ½)Ω) × 2·CENTRAL_RADIUS, plus a margin."""
+    frequencies of the averaged system below (H + ½)Ω) × 2·CENTRAL_RADIUS, plus a margin;
+    None above 2000 coordinates (no dense eigen-analysis of the averaged system)."""
     dofs = system.mass[0].shape[0]
     if dofs > 2000:
-        return 64
+        return None
     mass, stiffness = (
         x.toarray() if hasattr(x, "toarray") else np.asarray(x)
         for x in (system.mass[0], system.stiffness[0])
@@ -296,16 +298,15 @@ def _central_count(system: PeriodicSystem, harmonics: int) -> int:
     try:
         squares = eigh((stiffness + stiffness.T) / 2, (mass + mass.T) / 2, eigvals_only=True)
     except np.linalg.LinAlgError:
-        return 64
+        return None
     limit = ((harmonics + 0.5) * system.speed) ** 2
     low = int(np.count_nonzero(squares <= limit))
     return int(np.ceil(1.15 * 2 * low * 2 * CENTRAL_RADIUS)) + 8
 
 
 def _next_count(count: int | None, harmonics: int) -> int | None:
-    """ARPACK's first count for the central disk at H from the eigenvalues it held at
-    H − HARMONIC_STEP: their number grows with the families having copies there, at most
-    like 2H + 1, plus a margin."""
+    """The central disk's count at H from the eigenvalues it held at H − HARMONIC_STEP,
+    scaled by the ratio of harmonics (a fallback for :func:`_central_count`)."""
     if count is None:
         return None
     return int(np.ceil(count * (2 * harmonics + 1) / (2 * (harmonics - HARMONIC_STEP) + 1))) + 8
@@ -328,8 +329,7 @@ def _solve(
     if dense:
         spectrum = dense_spectrum(matrices)
     else:
-        if count is None:
-            count = _central_count(system, harmonics)
+        count = _central_count(system, harmonics) or count or INITIAL_COUNT
         sides = None
         if previous is not None:
             sides = previous.exponents.real[previous.in_band]

@@ -16,8 +16,8 @@ Solving ``(A − σB)[u; v] = B[x; y]`` gives, by eliminating ``v = x + σu``::
 so one sparse LU of the N × N matrix ``Q(σ)`` serves every product, M̂ is never inverted and
 a singular M̂ only adds eigenvalues at infinity, which shift-invert never sees. ARPACK
 returns the k eigenvalues nearest σ: all eigenvalues closer than the farthest of them (the
-*enumerated radius*) are then known. ``k`` is doubled until that radius reaches the one
-asked for. The outermost ring is dropped, so that a conjugate pair cut by k (both members
+*enumerated radius*) are then known. ``k`` grows until that radius reaches the one asked
+for, in proportion to the radius missing (the copies spread along Im λ). The outermost ring is dropped, so that a conjugate pair cut by k (both members
 are equally far from a real σ) never leaves one member alone.
 
 **Which region** (:func:`window_spectrum`). Every Floquet exponent γ has a copy ``γ + ikΩ``
@@ -53,8 +53,9 @@ from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigs, splu
 from whirlmb.stability.hill_matrices import HillMatrices
 
 CENTRAL_RADIUS = 0.6  # central disk radius / Ω: growth rates |Re| ≤ 0.33 Ω in one factorisation
-PROBE_COUNT = 6  # eigenvalues first asked for by a probe beyond the central disk (doubled)
+PROBE_COUNT = 6  # eigenvalues first asked for by a probe beyond the central disk
 ARNOLDI_VECTORS = 60  # at least this many Arnoldi vectors (ncv): a probe's few, clustered θ
+GROWTH_MARGIN = 1.2  # a count found short grows by this × radius wanted / radius reached
 ARPACK_TOLERANCE = 1e-10  # relative accuracy of θ = 1/(λ − σ), hence of λ − σ
 RING = 1e-9  # eigenvalues this close (relative) to the enumerated radius are dropped
 
@@ -132,7 +133,7 @@ def disk(
     Returns ``(values, vectors, centre, enumerated radius, k)``: the centre actually used
     (σ, unless Q(σ) was singular), the radius within which every eigenvalue is among
     ``values`` (≥ ``radius`` unless the whole spectrum was exhausted) and the last count asked
-    of ARPACK, which starts at ``count`` and doubles.
+    of ARPACK, which starts at ``count`` and grows as needed.
     """
     lu, sigma = _factor(matrices, sigma)
     operator = _operator(matrices, lu, sigma)
@@ -156,7 +157,9 @@ def disk(
         if enumerated >= radius or count >= largest:
             keep = distance < enumerated
             return values[keep], vectors[: matrices.size, keep], sigma, enumerated, count
-        count = min(2 * count, largest)
+        # the count grows about linearly with the radius (copies spread along Im λ)
+        wanted = int(np.ceil(GROWTH_MARGIN * count * radius / max(enumerated, 1e-300)))
+        count = min(max(wanted, count + PROBE_COUNT), largest)
 
 
 def _half_width(radius: float, speed: float) -> float:
