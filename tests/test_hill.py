@@ -256,8 +256,7 @@ def dissimilar_ground_resonance(speed: float) -> PeriodicSystem:
     """The thesis FE ground-resonance model (studies/models/ground-resonance-fe.toml), 16
     elements per blade, with an in-plane hinge at the hub centre carrying a stiff spring
     (1e5 N m/rad) and a lag damper (4067.5 N m s/rad) on three blades, the fourth damper
-    inoperative — dissimilar blades, so no Coleman transform is exact (the lead's generator
-    /work/scratch/models.py::gr16(dissimilar=True, k=1e5)); 390 DOFs."""
+    inoperative — dissimilar blades, so no Coleman transform is exact; 390 DOFs."""
     data = model_data("ground-resonance-fe.toml")
     rotor = data["rotors"][0]
     rotor["nodes"]["root"] = [0.0, 0.0, 0.0]
