@@ -37,7 +37,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from fem.reduction import reduce_system  # noqa: E402
-from tests.test_hill import DISSIMILAR_REDUCTION, dissimilar_ground_resonance  # noqa: E402
+from tests import test_hill  # noqa: E402
 from whirlmb.stability.floquet import floquet  # noqa: E402
 from whirlmb.stability.hill import hill  # noqa: E402
 from whirlmb.stability.hill_first_order import hill_first_order  # noqa: E402
@@ -105,8 +105,8 @@ def main(argv=None) -> dict:
     report: dict = {"cases": [], "load_average": os.getloadavg()}
     reduced_27 = None
     for speed in SPEEDS:
-        full = dissimilar_ground_resonance(speed)
-        reduced = reduce_system(full, DISSIMILAR_REDUCTION).system
+        full = test_hill.dissimilar_ground_resonance(speed)
+        reduced = reduce_system(full, test_hill.DISSIMILAR_REDUCTION).system
         reduced_27 = reduced
         case = {"speed": speed, "reduced": hill_case(reduced)}
         if not args.quick:

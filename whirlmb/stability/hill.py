@@ -11,12 +11,12 @@ m = −H … H (dropping those beyond: the truncation) gives the quadratic eigen
 
     Σ_l [ (λ + ilΩ)² M_{m−l} + (λ + ilΩ) C_{m−l} + K_{m−l} ] c_l = 0,    m = −H … H,
 
-i.e. ``(λ² M̂ + λ Ĉ + K̂) c = 0``, block-banded (only |m − l| ≤ 2), of order n(2H + 1), with
+i.e. ``(λ² M̂ + λ Ĉ + K̂) c = 0``, block-banded (only ``|m − l| ≤ 2``), of order n(2H + 1), with
 exact coefficients — no FFT, no M⁻¹ (assembly: :mod:`whirlmb.stability.hill_matrices`,
 solution: :mod:`whirlmb.stability.hill_spectrum`). It is the first-order Hill matrix of
 ``A(t) = [[0, I], [−M⁻¹K, −M⁻¹C]]`` (:mod:`whirlmb.stability.hill_first_order`, thesis
 eq. 1.31; Lazarus & Thomas, C. R. Mécanique 338, 2010) without the Fourier series of M⁻¹,
-an infinite one; both give the same exponents as H grows (``tests/test_hill.py``).
+an infinite one; both give the same exponents as H grows (tests: ``test_second_order_equals_first_order``).
 
 **Copies and placement.** Each Floquet exponent appears as ``γ + ikΩ`` for every shift k the
 truncation allows; copies whose harmonics reach the truncation edge are inaccurate. Per

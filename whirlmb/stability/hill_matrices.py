@@ -8,7 +8,7 @@
 
     M̂ = T(M),    Ĉ = T(C) + 2 T(M) D,    K̂ = T(K) + T(C) D + T(M) D²,
 
-``T(X)`` the block-Toeplitz matrix of blocks ``X_{m−l}`` (zero for |m − l| > 2) and ``D`` the
+``T(X)`` the block-Toeplitz matrix of blocks ``X_{m−l}`` (zero for ``|m − l| > 2``) and ``D`` the
 block diagonal of ``ilΩ I``. Block-banded, exact, no M⁻¹.
 
 **Real basis.** The same equations written for the real coefficients ``(a_0, a_l, b_l)`` of

@@ -33,7 +33,7 @@ every exponent with ``|Re γ| ≤ reach`` with three factorisations. A single di
 ``|Re λ| ≤ reach`` would hold ``2·reach/Ω`` copies of every exponent of the bulk instead
 (≈ 500 eigenvalues instead of ≈ 100 on the 390-DOF ground-resonance model at H = 8). A side
 disk is usually (nearly) empty: its nearest eigenvalues are the bulk's, far and alike in
-|θ|, which Arnoldi separates slowly; few are asked for (``PROBE_COUNT``) with a generous
+``|θ|``, which Arnoldi separates slowly; few are asked for (``PROBE_COUNT``) with a generous
 subspace (``ARNOLDI_VECTORS``): 2–5 s per side disk there, against > 500 s with k = 16 and
 ARPACK's default subspace. When a solution at a finer H follows one at a coarser H, the side
 disks are replaced by small disks at the growth rates the coarser one found beyond the
