@@ -147,6 +147,8 @@ class HillResult(ExponentSummary):
         without a refinement.
     growth_errors : ndarray (m,) or None
         The same per exponent (``inf`` for an exponent without a partner).
+    frequency_errors : ndarray (m,) or None
+        The change of ``Im γ`` per exponent (rad/s), likewise.
     history : tuple of (int, float)
         (H, largest in-band growth rate) of every solution computed, in order.
     solver : str
@@ -172,6 +174,7 @@ class HillResult(ExponentSummary):
     warnings: tuple[str, ...] = field(default_factory=tuple)
     growth_error: float | None = None
     growth_errors: np.ndarray | None = None
+    frequency_errors: np.ndarray | None = None
     history: tuple[tuple[int, float], ...] = ()
     solver: str = "dense"
     residual: float = 0.0
@@ -366,13 +369,15 @@ def _result(
 
 
 def exponent_changes(fine: HillResult, coarse: HillResult) -> np.ndarray:
-    """Per exponent of ``fine``: ``|Δ Re γ|`` to its partner in ``coarse`` (optimal
-    assignment on ``|γ − γ'|``; ``inf`` without a partner)."""
+    """Per exponent of ``fine``, complex: ``|Δ Re γ| + i |Δ Im γ|`` to its partner in
+    ``coarse`` (optimal assignment on ``|γ − γ'|``; ``inf`` without a partner) — the errors
+    of :func:`whirlmb.stability.convergence.judge` (Re: growth, Im: frequency)."""
     cost = np.abs(fine.exponents[:, None] - coarse.exponents[None, :])
-    changes = np.full(fine.exponents.size, np.inf)
+    changes = np.full(fine.exponents.size, np.inf + 1j * np.inf)
     if cost.size:
         rows, cols = linear_sum_assignment(cost)
-        changes[rows] = np.abs(fine.exponents[rows].real - coarse.exponents[cols].real)
+        difference = fine.exponents[rows] - coarse.exponents[cols]
+        changes[rows] = np.abs(difference.real) + 1j * np.abs(difference.imag)
     return changes
 
 
@@ -393,6 +398,7 @@ def verdict(result: HillResult, changes: np.ndarray | None) -> tuple[bool, list[
         reasons.append(f"eigenpair backward error {result.residual:.1e} (ARPACK inaccurate)")
     if changes is None:
         return not reasons, reasons, None
+    changes = np.asarray(changes).real  # the growth errors: the rule judges those alone
     tolerance = growth_tolerance(result.speed)
     critical = inside[np.argmax(result.exponents.real[inside])]
     growth_error = float(changes[critical])
@@ -420,7 +426,8 @@ def _judged(result: HillResult, coarse: HillResult | None, notes: list[str], his
         converged=bool(converged),
         warnings=tuple(reasons + notes),
         growth_error=growth_error,
-        growth_errors=changes,
+        growth_errors=None if changes is None else changes.real,
+        frequency_errors=None if changes is None else changes.imag,
         history=tuple(history),
     )
 
