@@ -13,7 +13,7 @@ import scipy.sparse as sp
 from fem import coupling, prestress, system
 from fem.periodic import SPARSE_SIZE, PeriodicSystem
 from tests.helpers import model_data, model_from, offset_tilted_blade
-from tests.test_ground_resonance import hammond_fe
+from tests.models import hammond_fe
 
 ROUND_OFF = 1e-13  # relative to the largest entry of each coefficient array
 
