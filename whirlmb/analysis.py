@@ -177,7 +177,7 @@ def run_modes(model: Model, count: int | None = None) -> ModesResult:
     return ModesResult(model.name, modes.frequency_hz, modes.shapes, rest.labels)
 
 
-METHODS = ("auto", "floquet", "coleman", "lti")
+METHODS = ("auto", "floquet", "coleman", "lti", "hill")
 
 
 @single_blas_thread()

@@ -348,7 +348,7 @@ def _add_stability(sub):
         choices=METHODS,
         default="auto",
         help="auto (default: the exact method the system allows — eigen-analysis, coleman "
-        "or floquet — chosen per speed and reported), floquet, coleman or lti",
+        "or floquet — chosen per speed and reported), floquet, coleman, lti or hill",
     )
     p.add_argument(
         "--integrator",
