@@ -430,12 +430,18 @@ def estimate_error(
         ours = band_poles(reduced, band)
         ours = ours[ours.imag >= 0]
         theirs = band_poles(full, (1.0 + BAND_MARGIN) * band) if ours.size else ours
+    return pole_error(ours, theirs, reduced.speed)
+
+
+def pole_error(ours: np.ndarray, theirs: np.ndarray, speed: float) -> float:
+    """Largest distance of the poles ``ours`` from the nearest of ``theirs``, relative to
+    ``max(|s|, speed)`` (0 without poles of ours, ``inf`` without poles of theirs)."""
     if ours.size == 0:
         return 0.0
     if theirs.size == 0:
         return float("inf")
     distance = np.min(np.abs(ours[:, None] - theirs[None, :]), axis=1)
-    return float(np.max(distance / np.maximum(np.abs(ours), reduced.speed)))
+    return float(np.max(distance / np.maximum(np.abs(ours), speed)))
 
 
 def reduce_system(

@@ -481,25 +481,30 @@ def _floquet_point(ps, speed, settings: PointSettings):
 def _hill_point(ps, speed, settings: PointSettings):
     from whirlmb.stability.hill import hill
 
-    result = hill(ps, band=settings.band)
-    resolved = getattr(result, "in_band", None)
-    resolved = np.ones(result.exponents.size, bool) if resolved is None else resolved
-    checks = [
+    target, checks = ps, []
+    if settings.reduction is not None:
+        from fem.reduction import reduce_system
+
+        reduced = reduce_system(ps, settings.reduction)
+        target = reduced.system
+        checks += [("reduction_error", reduced.error), ("reduced_size", target.size)]
+    result = hill(target, band=settings.band)
+    checks += [
         ("harmonics", int(result.harmonics)),
         ("edge_share", float(np.max(result.edge_share))),
+        ("solver", result.solver),
     ]
-    warnings = getattr(result, "warnings", ())
-    if warnings:
-        checks.append(("warnings", list(warnings)))
+    if result.warnings:
+        checks.append(("warnings", list(result.warnings)))
     return StabilityPoint(
         speed,
-        _sorted(result.exponents[resolved]),
+        _sorted(result.exponents[result.in_band]),
         tuple(checks),
-        parasitic=result.exponents[~resolved],
+        parasitic=result.exponents[~result.in_band],
         method="hill",
-        converged=getattr(result, "converged", None),
-        growth_error=getattr(result, "growth_error", None),
-        band=getattr(result, "band", None),
+        converged=result.converged,
+        growth_error=result.growth_error,
+        band=result.band,
     )
 
 

@@ -31,14 +31,18 @@ Units: rad/s, 1/s.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-import numpy as np
-import scipy.linalg as la
-
-from fem import modal
 from fem.periodic import PeriodicSystem
-from fem.reduction import ReducedSystem, Reduction, blocks, reduce_system
+from fem.reduction import (
+    BAND_MARGIN,
+    ReducedSystem,
+    Reduction,
+    band_poles,
+    pole_error,
+    reduce_onto,
+    reduce_system,
+)
 from whirlmb.stability.convergence import band_limit
 from whirlmb.stability.floquet import TIME_INVARIANT, FloquetResult, floquet
 
@@ -103,42 +107,23 @@ class DefaultFloquet:
         return self.full_size if self.reduced is None else self.reduced.system.size
 
 
-def cutoff_reduction(system: PeriodicSystem, cutoff: float) -> Reduction:
-    """Mode counts that keep every block mode with frequency ≤ ``cutoff`` (rad/s; at least
-    one per block), with static corrections."""
-    counts = {"stationary": None, "blade": None}
-    for rotor, _, index in blocks(system):
-        M, K = system.mass[0][index, index], system.stiffness[0][index, index]
-        values = la.eigh(0.5 * (K + K.T), 0.5 * (M + M.T), eigvals_only=True)
-        kept = max(1, int(np.sum(np.sqrt(np.clip(values, 0.0, None)) <= cutoff)))
-        key = "stationary" if rotor < 0 else "blade"
-        counts[key] = max(counts[key] or 0, kept)
-    return Reduction(counts["stationary"], counts["blade"], static=True, estimate=False)
-
-
-def band_error(reduced: PeriodicSystem, full: PeriodicSystem, band: float) -> float:
-    """Largest distance of the reduced time-averaged poles with ``|s| ≤ band`` from the
-    nearest pole of the full averaged system, relative to ``max(|s|, Ω)``."""
-    ours = modal.poles(*reduced.averaged()).values
-    ours = ours[(np.abs(ours) <= band) & (ours.imag >= 0)]
-    if not ours.size:
-        return 0.0
-    theirs = modal.poles(*full.averaged()).values
-    distance = np.min(np.abs(ours[:, None] - theirs[None, :]), axis=1)
-    return float(np.max(distance / np.maximum(np.abs(ours), full.speed)))
-
-
 def reduce_for_band(system: PeriodicSystem, band: float) -> tuple[ReducedSystem | None, str]:
-    """The smallest reduction of ``CUTOFF_FACTORS`` whose band error is within
-    ``REDUCTION_TOLERANCE`` (``None`` and why when none is)."""
-    error = float("nan")
+    """The smallest reduction of ``CUTOFF_FACTORS`` (every block mode up to the factor × band,
+    static corrections) whose band error is within ``REDUCTION_TOLERANCE`` (``None`` and
+    why when none is). The error is that of :func:`fem.reduction.estimate_error` with a
+    band; the unreduced poles are computed once for all the cutoffs."""
+    error, theirs = float("nan"), None
     for factor in CUTOFF_FACTORS:
-        reduction = cutoff_reduction(system, factor * band)
-        reduced = reduce_system(system, reduction)
-        error = band_error(reduced.system, system, band)
+        reduction = Reduction(cutoff=factor * band, static=True, estimate=False)
+        reduced, basis = reduce_onto(system, reduction)
+        ours = band_poles(reduced, band)
+        ours = ours[ours.imag >= 0]
+        if theirs is None and ours.size:
+            theirs = band_poles(system, (1.0 + BAND_MARGIN) * band)
+        error = pole_error(ours, theirs if ours.size else ours, system.speed)
         if error <= REDUCTION_TOLERANCE:
-            return replace(reduced, error=error), (
-                f"reduced {system.size} → {reduced.system.size} coordinates (modes to "
+            return ReducedSystem(reduced, basis, error, band), (
+                f"reduced {system.size} → {reduced.size} coordinates (modes to "
                 f"{factor:g} × band and static corrections; band error {error:.1e})"
             )
     return None, (
