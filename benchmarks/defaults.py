@@ -41,12 +41,13 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from benchmarks.blocks import markers, write_block  # noqa: E402
 from fem import system  # noqa: E402
 from tests.helpers import model_data, model_from  # noqa: E402
 from tests.stability.fe_models import disk_on_shaft, ground_resonance_16  # noqa: E402
 from whirlmb.analysis import METHODS, run_stability  # noqa: E402
 
-BEGIN, END = "<!-- defaults:begin -->", "<!-- defaults:end -->"
+BEGIN, END = markers("defaults")
 
 
 def timed(function, *args, **kwargs):
@@ -225,18 +226,6 @@ def markdown(results: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_section(path: Path, text: str):
-    """Replace this script's block of ``path`` (or append it)."""
-    current = path.read_text() if path.exists() else ""
-    if BEGIN in current and END in current:
-        head, rest = current.split(BEGIN, 1)
-        tail = rest.split(END, 1)[1].lstrip("\n")
-        updated = head + text + ("\n" + tail if tail else "")
-    else:
-        updated = current.rstrip("\n") + "\n\n" + text
-    path.write_text(updated)
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer speeds (a smoke run)")
@@ -257,7 +246,7 @@ def main(argv=None):
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1, default=float))
     if args.markdown:
-        write_section(Path(args.markdown), markdown(results))
+        write_block(Path(args.markdown), "defaults", markdown(results))
 
 
 if __name__ == "__main__":

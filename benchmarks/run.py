@@ -47,6 +47,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from benchmarks.baseline import ThesisBaseline, check_matrices  # noqa: E402
+from benchmarks.blocks import read_block, write_atomic  # noqa: E402
 from fem import modal, system  # noqa: E402
 from fem.reduction import Reduction, reduce_system  # noqa: E402
 from whirlmb.analysis import run_stability  # noqa: E402
@@ -400,11 +401,13 @@ def markdown(results: dict) -> str:
         "  do not depend on either (tests/whirlmb/test_sweep.py).",
         "- With `--json OUT`, finished speeds go to `OUT.partial.jsonl` at once; after a crash or",
         "  Ctrl-C the same command with `--resume` computes only the missing speeds.",
-        "- FE models: reduce before Floquet (`[reduction]` in the model or `--reduce S,B`), and",
-        "  use a fixed-step integrator (`--integrator magnus --steps 120` here). The stiff modes",
-        "  of a fine mesh (10⁴–10⁵ rad/s: axial blade modes, penalty springs) make the adaptive",
-        "  default (DOP853) take tiny steps; the reduction removes them. Check `reduction_error`",
-        "  and `converged` in the JSON.",
+        "- `whirlmb stability MODEL --speeds A:B:N` needs no options: `--method auto` runs the exact",
+        "  eigen-analysis or Coleman system where one is exact, and otherwise the default Floquet",
+        "  path, which reduces the model when its own band error estimate allows it, chooses the",
+        "  scheme from the system's stiffness (implicit Newmark on stiff FE models) and the steps",
+        "  from the band, and refines until the in-band exponents converge (docs/integrators.md,",
+        '  "The default path"). `--integrator`, `--steps` and `--reduce S,B` override each choice.',
+        "  Read `verdict`, `converged` and `reduction` in the JSON.",
         "",
         "## Machine",
         "",
@@ -560,6 +563,9 @@ def markdown(results: dict) -> str:
     return "\n".join(lines)
 
 
+OTHER_BLOCKS = ("defaults", "scale")  # blocks of docs/performance.md other scripts own
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer speeds (a smoke run)")
@@ -602,10 +608,9 @@ def main(argv=None):
     if args.json:
         Path(args.json).write_text(text + "\n")
     if args.markdown:
-        from benchmarks.scale import scale_section
-
-        kept = scale_section(Path(args.markdown))  # the scale benchmark's own section
-        Path(args.markdown).write_text(markdown(results) + ("\n" + kept if kept else ""))
+        path = Path(args.markdown)  # the blocks of benchmarks/defaults.py and scale.py kept
+        kept = "".join("\n" + block for name in OTHER_BLOCKS if (block := read_block(path, name)))
+        write_atomic(path, markdown(results) + kept.rstrip("\n") + "\n")
 
 
 if __name__ == "__main__":

@@ -54,6 +54,8 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from benchmarks.blocks import markers, write_block  # noqa: E402
+
 MODELS = REPO / "studies" / "models"
 SIZES = (1000, 2000, 5000, 10000, 20000, 50000)
 QUICK_SIZES = (1000, 2000, 5000)
@@ -69,7 +71,7 @@ FLOQUET_STEPS = 200  # Newmark steps per period of the reduced system
 CASE_LIMIT = 240.0  # s, one case at most (a case predicted above this is skipped)
 BUDGET = 900.0  # s, the whole run (~15 minutes)
 GOLAND_CLI_ELEMENTS = 2000
-MARK_BEGIN, MARK_END = "<!-- scale:begin -->", "<!-- scale:end -->"
+MARK_BEGIN, MARK_END = markers("scale")
 
 
 # --- models ------------------------------------------------------------------------------
@@ -426,26 +428,6 @@ def markdown(results: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_markdown(path: Path, section: str) -> None:
-    """Put ``section`` between the scale markers of ``path`` (appended when absent)."""
-    text = path.read_text() if path.exists() else ""
-    if MARK_BEGIN in text and MARK_END in text:
-        head, rest = text.split(MARK_BEGIN, 1)
-        tail = rest.split(MARK_END, 1)[1].lstrip("\n")
-        text = head + section + tail
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    path.write_text(text)
-
-
-def scale_section(path: Path) -> str:
-    """The scale section of ``path`` (markers included), or '' (for benchmarks/run.py)."""
-    text = path.read_text() if path.exists() else ""
-    if MARK_BEGIN not in text or MARK_END not in text:
-        return ""
-    return MARK_BEGIN + text.split(MARK_BEGIN, 1)[1].split(MARK_END, 1)[0] + MARK_END + "\n"
-
-
 def merge_json(path: Path, results: dict) -> None:
     """``results`` under the key "scale" of the JSON at ``path``, other keys kept."""
     data = json.loads(path.read_text()) if path.exists() else {}
@@ -493,7 +475,7 @@ def main(argv=None):
             f"all {'—' if every is None else f'{every:.2f}'}"
         )
     if args.markdown:
-        write_markdown(Path(args.markdown), markdown(results))
+        write_block(Path(args.markdown), "scale", markdown(results))
     if args.json:
         merge_json(Path(args.json), results)
 

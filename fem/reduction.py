@@ -61,6 +61,7 @@ from fem.assembly import StructureError
 from fem.periodic import SPARSE_SIZE, PeriodicSystem
 
 DEFAULT_TRACK = 8  # averaged-system poles (Im s > 0, lowest |s|) the estimate follows
+DENSE_BAND_SIZE = 150  # coordinates: up to this, band poles by one dense eig (faster, measured)
 BAND_MARGIN = 0.25  # the unreduced poles of a band estimate are found to (1 + this) × band
 
 
@@ -409,8 +410,8 @@ def lowest_poles(system: PeriodicSystem, count: int) -> np.ndarray:
 def band_poles(system: PeriodicSystem, band: float) -> np.ndarray:
     """Every pole of the averaged system with ``|s| ≤ band`` (rad/s): the shift-invert disk
     search of :func:`fem.modal.poles_within` (dense or sparse storage); dense eig of all
-    poles for small systems, as :func:`lowest_poles`."""
-    if 2 * system.size <= 200:
+    poles up to ``DENSE_BAND_SIZE`` coordinates."""
+    if system.size <= DENSE_BAND_SIZE:
         return modal.poles(*system.averaged(), bound=band).values
     return modal.poles_within(*system.averaged(), band).values
 

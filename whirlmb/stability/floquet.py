@@ -469,7 +469,12 @@ def periodic_parts(
     """``p_k(t_j) = Φ(t_j) v_k e^{−γ_k t_j}`` at the sample times, shape (m, 2n, modes)."""
     decay = np.exp(-np.outer(result.sample_times, exponents))  # (m, modes)
     m, k, _ = result.samples.shape  # one 2-D product: numpy's stacked complex matmul is slow
-    return (result.samples.reshape(m * k, k) @ vectors).reshape(m, k, -1) * decay[:, None, :]
+    flat = result.samples.reshape(m * k, k)
+    if np.isrealobj(flat):  # two real products: half the flops of one complex product
+        product = (flat @ vectors.real) + 1j * (flat @ vectors.imag)
+    else:
+        product = flat @ vectors
+    return product.reshape(m, k, -1) * decay[:, None, :]
 
 
 def harmonic_participation(parts: np.ndarray, dofs: int) -> tuple[np.ndarray, np.ndarray]:
