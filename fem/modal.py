@@ -319,6 +319,9 @@ def poles(
     (measured: 1e-9 1/s instead of 2e-2 1/s from the unbalanced pencil on the rotating
     shaft's Coleman matrices). A singular M falls back to the generalized pencil.
     """
+    mass, damping, stiffness = (
+        a if sp.issparse(a) else np.asarray(a) for a in (mass, damping, stiffness)
+    )
     n = mass.shape[0]
     sparse = any(sp.issparse(a) for a in (mass, damping, stiffness))
     if count is None and bound is None:

@@ -7,6 +7,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from whirlmb.model import parse_model
 
@@ -45,3 +46,10 @@ def random_rotation(seed: int) -> np.ndarray:
     q, r = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
     q = q @ np.diag(np.sign(np.diag(r)))
     return q if np.linalg.det(q) > 0 else -q
+
+
+def matched_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest distance after optimal one-to-one matching of two sets of complex values."""
+    cost = np.abs(a[:, None] - b[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    return float(cost[rows, cols].max())

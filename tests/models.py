@@ -125,3 +125,7 @@ def goland(elements=20, **strip):
     data["beams"][0]["elements"] = elements
     data["aero"]["strips"][0].update(strip)
     return model_from(data)
+
+
+# Hammond's rotor with one of the four lag dampers inoperative (thesis §3.4.1.1)
+ONE_DAMPER_OFF = dict(S_b=289.1, c_b=[4067.5] * 3 + [0.0], c_x=51078.7, c_y=25539.3)

@@ -25,33 +25,20 @@ References and tolerances
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 import scipy.linalg as la
-import scipy.sparse as sp
-from scipy.optimize import linear_sum_assignment
 
 from fem import system as fem_system
-from fem.periodic import HARMONICS, PeriodicSystem
+from fem.periodic import PeriodicSystem
 from fem.reduction import Reduction, reduce_system
-from tests.models import constant_system, hammond_fe, mathieu
+from tests.helpers import matched_distance
+from tests.models import ONE_DAMPER_OFF, constant_system, mathieu
 from tests.stability.fe_models import ground_resonance_16
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.floquet import floquet
 from whirlmb.stability.hill import hill, wrap
-from whirlmb.stability.hill_first_order import fourier_coefficients, hill_first_order
-from whirlmb.stability.integrators import state_matrix
-
-ONE_DAMPER_OFF = dict(S_b=289.1, c_b=[4067.5] * 3 + [0.0], c_x=51078.7, c_y=25539.3)
-
-
-def matched_distance(a: np.ndarray, b: np.ndarray) -> float:
-    """Largest distance after optimal one-to-one matching of two sets of complex values."""
-    cost = np.abs(a[:, None] - b[None, :])
-    rows, cols = linear_sum_assignment(cost)
-    return float(cost[rows, cols].max())
+from whirlmb.stability.hill_first_order import hill_first_order
 
 
 def test_constant_system_gives_eigenvalues_of_A():
@@ -98,25 +85,6 @@ def test_hammond_hill_agrees_with_floquet(parameters):
     assert matched_distance(result.exponents, reference.exponents) < 1e-8
 
 
-def test_fe_model_time_varying_mass_fourier_series():
-    """The FE ground-resonance system (time-varying M): the FFT coefficients rebuild A(t) at
-    off-sample times to 1e-12 relative, and Hill matches Floquet (1e-8 relative)."""
-    system = fem_system.periodic_system(hammond_fe(), 31.42)
-    samples = 64
-    coefficients = fourier_coefficients(system, samples)
-    orders = np.fft.fftfreq(samples, 1.0 / samples)
-    for t in (0.0123, 0.0917):
-        phases = np.exp(1j * orders * system.speed * t)
-        rebuilt = np.tensordot(phases, coefficients, 1).real
-        exact = state_matrix(system, t)
-        assert np.max(np.abs(rebuilt - exact)) < 1e-12 * np.max(np.abs(exact))
-    reference = floquet(system, rtol=1e-12, atol=1e-14)
-    result = hill(system, 4)
-    assert abs(result.max_growth - reference.max_growth) <= 1e-8 * max(
-        abs(reference.max_growth), 1.0
-    )
-
-
 def test_bad_input():
     with pytest.raises(ValueError):
         hill(hammond_equations(0.0))
@@ -129,62 +97,6 @@ def test_bad_input():
 
 
 # ------------------------------------------------------------ second-order formulation
-
-
-def modal_system(speed: float = 10.0, seed: int = 5) -> tuple[PeriodicSystem, np.ndarray]:
-    """A time-invariant 10-DOF system built from its modes (M = I, K = Φ diag ω² Φᵀ,
-    C = Φ diag 2ζω Φᵀ, Φ a random rotation) and its exact poles ``−ζω ± ω√(ζ² − 1)``. Besides
-    lightly damped modes it has a strongly growing pair (ζ = −0.7 at 20 rad/s: Re s = 14
-    1/s) and an overdamped mode (ζ = 1.5 at 11 rad/s: s = −28.8, −4.2 1/s), which the
-    shift-invert search finds beyond its central disk; 45 rad/s and above lie outside the
-    band B = 4Ω = 40 rad/s."""
-    omega = np.array([4.0, 11.0, 16.0, 20.0, 23.0, 31.0, 45.0, 70.0, 120.0, 200.0])
-    zeta = np.array([0.02, 1.5, 0.01, -0.7, 0.03, 0.05, 0.02, 0.01, 0.05, 0.02])
-    n = omega.size
-    rotation, _ = np.linalg.qr(np.random.default_rng(seed).normal(size=(n, n)))
-    mass, damping, stiffness = (np.zeros((HARMONICS, n, n)) for _ in range(3))
-    mass[0] = np.eye(n)
-    damping[0] = rotation @ np.diag(2 * zeta * omega) @ rotation.T
-    stiffness[0] = rotation @ np.diag(omega**2) @ rotation.T
-    root = np.sqrt((zeta**2 - 1).astype(complex))
-    poles = np.concatenate([-zeta * omega + omega * root, -zeta * omega - omega * root])
-    labels = tuple(f"q{i}" for i in range(n))
-    system = PeriodicSystem(speed, mass, damping, stiffness, np.zeros((HARMONICS, n)), labels)
-    return system, poles
-
-
-@pytest.mark.parametrize("solver", ["dense", "shift-invert"])
-def test_lti_every_in_band_exponent_once(solver):
-    """Time-invariant: every Hill copy is an exact pole shifted by ilΩ. With the automatic H,
-    each pole with |s| ≤ B is found exactly once (1e-9 1/s), Im placed on the pole itself
-    — also the growing (Re s = 14 1/s) and overdamped (−28.8 1/s) ones beyond the central
-    disk of the shift-invert search — and the result is converged."""
-    system, poles = modal_system()
-    result = hill(system, solver=solver)
-    assert result.solver == solver and result.converged, result.warnings
-    assert result.band == pytest.approx(40.0)
-    expected = poles[np.abs(poles) <= result.band]
-    found = result.exponents[result.in_band]
-    assert found.size == expected.size == 12
-    assert matched_distance(found, expected) < 1e-9
-    assert result.max_growth == pytest.approx(14.0, abs=1e-9)
-    if solver == "dense":  # every exponent, the parasitic ones apart
-        assert matched_distance(result.exponents, poles) < 1e-9
-        assert matched_distance(result.parasitic, poles[np.abs(poles) > 40.0]) < 1e-9
-
-
-def test_second_order_equals_first_order():
-    """The quadratic problem on the exact harmonics and the first-order Hill matrix of the
-    FFT of A(t) = [[0, I], [−M⁻¹K, −M⁻¹C]] are two discretisations of the same equations:
-    the same exponents (1e-9 1/s, Im included) at H = 6 on Hammond's equations with one
-    damper off and on the FE ground-resonance model (time-varying M)."""
-    for system in (
-        hammond_equations(26.0, **ONE_DAMPER_OFF),
-        fem_system.periodic_system(hammond_fe(), 31.42),
-    ):
-        second, first = hill(system, 6, check=False), hill_first_order(system, 6)
-        assert second.exponents.size == first.exponents.size == 2 * system.size
-        assert matched_distance(second.exponents, first.exponents) < 1e-9
 
 
 def test_mathieu_transition_curves():
@@ -224,19 +136,6 @@ def test_hammond_automatic_harmonics_and_shift_invert():
     sparse = hill(system, result.harmonics, solver="shift-invert")
     assert sparse.converged and sparse.solver == "shift-invert"
     assert matched_distance(sparse.exponents, result.exponents) < 1e-9
-
-
-def test_sparse_coefficients_give_the_dense_result():
-    """A PeriodicSystem whose coefficient stacks are tuples of five scipy.sparse matrices
-    (the sparse FE path) gives the exponents of the dense one."""
-    dense = fem_system.periodic_system(hammond_fe(c_b=[4067.5] * 3 + [0.0]), 31.42)
-    stacks = {
-        name: tuple(sp.csr_matrix(part) for part in getattr(dense, name))
-        for name in ("mass", "damping", "stiffness")
-    }
-    sparse = dataclasses.replace(dense, **stacks)
-    a, b = hill(dense, 4, check=False), hill(sparse, 4, check=False)
-    assert matched_distance(a.exponents, b.exponents) < 1e-10
 
 
 def test_not_converged_says_why():

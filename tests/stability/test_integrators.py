@@ -38,7 +38,7 @@ from scipy.integrate import solve_ivp
 from fem import system as fem_system
 from fem.periodic import derivative_coefficients, harmonic_weights
 from tests.helpers import MODELS
-from tests.models import constant_system, hammond_fe, mathieu
+from tests.models import ONE_DAMPER_OFF, constant_system, hammond_fe, mathieu
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.floquet import (
     exponent_differences,
@@ -59,7 +59,6 @@ from whirlmb.stability.integrators import (
 
 FIXED = ["newmark", "newmark-premultiplied", "generalized-alpha", "magnus"]
 SECOND_ORDER = ["newmark", "newmark-premultiplied", "generalized-alpha"]
-ONE_DAMPER_OFF = dict(S_b=289.1, c_b=[4067.5] * 3 + [0.0], c_x=51078.7, c_y=25539.3)
 
 
 def relative(a, b) -> float:
