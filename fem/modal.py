@@ -377,7 +377,7 @@ class QuadraticShiftInvert:
     ``K_ii/ω²`` for a massless coordinate; ``ω`` = ``frequency``, rad/s, the size of the poles
     wanted): the diagonal similarity that LAPACK's balancing finds for the dense path. Without
     it, poles far from σ of a stiff conservative system got real parts of 5e-6 1/s (rotating
-    shaft, Coleman matrices, |s| ≤ 2e4); with it 1e-9, as the dense path."""
+    shaft, Coleman matrices, ``|s| ≤ 2e4``); with it 1e-9, as the dense path."""
 
     def __init__(self, mass, damping, stiffness, shift: complex, frequency: float = 1.0):
         dtype = complex if np.imag(shift) != 0 else float

@@ -30,7 +30,7 @@ SPARSE_SIZE = 2000
 
 
 def max_abs(matrix) -> float:
-    """Largest |entry| of a dense or sparse matrix (0 for an empty one)."""
+    """Largest absolute entry of a dense or sparse matrix (0 for an empty one)."""
     if sp.issparse(matrix):
         return float(abs(matrix).max()) if matrix.nnz else 0.0
     return float(np.max(np.abs(matrix), initial=0.0))

@@ -1,7 +1,7 @@
 """The shift-invert eigen-solvers of fem/modal.py (sparse or large input) against the
 dense LAPACK path on the same matrices, analytic values and analytic properties.
 
-References: analytic Euler–Bernoulli cantilever frequencies (REFERENCE_VALUES.md, as in
+References: analytic Euler–Bernoulli cantilever frequencies (docs/contract/reference-values.md, as in
 tests/validation/test_cantilever.py); the dense solution of mid-size models (eigh / balanced geev, every
 eigenvalue); conservative gyroscopic systems have every pole on the imaginary axis.
 """
@@ -27,7 +27,7 @@ def nearest_distance(values, reference, scale):
 
 
 def test_sparse_cantilever_matches_analytic_frequencies():
-    """REFERENCE_VALUES.md Euler–Bernoulli cantilever, 200 elements (1200 DOFs), stored
+    """docs/contract/reference-values.md Euler–Bernoulli cantilever, 200 elements (1200 DOFs), stored
     sparse: the shift-invert modes give the first four bending frequencies of both planes
     within 1e-6 of the analytic values (the dense path reaches 2e-6 here: its round-off,
     eps × ω_max², grows with the mesh; at 20 elements tests/validation/test_cantilever.py allows 1e-3)."""
