@@ -26,9 +26,11 @@ import scipy.sparse as sp
 from scipy.optimize import linear_sum_assignment
 from scipy.sparse.linalg import LinearOperator, eigs, eigsh, splu
 
-SHIFT_INVERT_SIZE = 2000
+SHIFT_INVERT_SIZE = 500
 """Coordinates above which dense input also goes to the shift-invert path when only some
-modes or poles are asked for (sparse input always does)."""
+modes or poles are asked for (sparse input always does). Measured on a beam chain, one BLAS
+thread, 16 modes: dense ``eigh`` 0.11 s at 500 coordinates, 1.2 s at 1200, shift-invert
+0.03–0.08 s; at 300 both take 0.03 s."""
 
 DENSE_POLES_SIZE = 200
 """Coordinates above which :func:`poles` asked for some poles (``count`` or ``bound``) of
