@@ -55,6 +55,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from benchmarks.blocks import markers, write_block  # noqa: E402
+from fem.periodic import SPARSE_SIZE  # noqa: E402
 
 MODELS = REPO / "studies" / "models"
 SIZES = (1000, 2000, 5000, 10000, 20000, 50000)
@@ -230,12 +231,14 @@ def run_all(sizes, budget: float) -> dict:
             points = []
             for dofs in sizes:
                 elapsed = time.perf_counter() - start
-                guess = predicted(points, dofs)
+                # extrapolated only within one storage (dense costs do not predict sparse ones)
+                alike = [(n, t) for n, t, sparse in points if sparse == (dofs > SPARSE_SIZE)]
+                guess = predicted(alike, dofs)
                 remaining = budget - elapsed
                 if guess > min(CASE_LIMIT, remaining):
                     reason = (
                         f"predicted {guess:.0f} s from the smaller sizes (slope "
-                        f"{slope(points) or 1:.2f}) > limit {min(CASE_LIMIT, remaining):.0f} s"
+                        f"{slope(alike) or 1:.2f}) > limit {min(CASE_LIMIT, remaining):.0f} s"
                     )
                     skipped.append(
                         {"family": family, "analysis": analysis, "dofs": dofs, "reason": reason}
@@ -254,7 +257,7 @@ def run_all(sizes, budget: float) -> dict:
                 case = json.loads(text)
                 case.update(process_seconds=wall, peak_rss_mb=rss, load=os.getloadavg()[0])
                 cases.append(case)
-                points.append((case["dofs"], case["seconds"]))
+                points.append((case["dofs"], case["seconds"], case["sparse"]))
                 print(
                     f"scale: {family} {analysis} {case['dofs']} DOFs: {case['seconds']:.2f} s "
                     f"({case['assembly_seconds']:.2f} assembly), {rss:.0f} MB",

@@ -15,6 +15,7 @@ from fem import system
 from studies import rotating_shaft
 from tests.helpers import model_data, model_from
 from whirlmb.model import load_model
+from whirlmb.stability import coleman as coleman_module
 from whirlmb.stability.coleman import (
     coleman,
     floquet_residual,
@@ -75,6 +76,28 @@ def test_sparse_coleman_eigenpairs_are_floquet_eigenpairs():
     thin = floquet_residual(ps, result, 16, coleman(ps.sparse(), bound=3000.0))
     assert dense < 0.02
     np.testing.assert_allclose(thin, dense, rtol=1e-6)
+
+
+def test_large_dense_system_is_averaged_sparse_and_returned_dense(monkeypatch):
+    """A dense system above DENSE_BASIS_SIZE (the limit lowered here to reach it with a small
+    model) is transformed in sparse storage and handed back dense: the same averaged
+    matrices (1e-13), periodicity and poles (1e-12) as the dense transform, dense arrays."""
+    data = model_data("hammond-rigid.toml")
+    data["rotors"][0]["roots"][0]["c"] = [[4067.5], [4067.5], [4067.5], [0.0]]
+    ps = system.periodic_system(model_from(data), 27.0)
+    reference = coleman(ps)
+    monkeypatch.setattr(coleman_module, "DENSE_BASIS_SIZE", 2)
+    large = coleman(ps)
+    assert isinstance(large.mass, np.ndarray) and isinstance(large.state_basis, np.ndarray)
+    for a, b in zip(
+        (reference.mass, reference.damping, reference.stiffness),
+        (large.mass, large.damping, large.stiffness),
+    ):
+        np.testing.assert_allclose(b, a, atol=1e-13 * np.max(np.abs(a)))
+    np.testing.assert_allclose(large.state_basis, reference.state_basis, atol=1e-15)
+    np.testing.assert_allclose(large.periodicity, reference.periodicity, rtol=1e-12)
+    distance, found, expected = in_band_distance(large.exponents, reference.exponents, np.inf, 27.0)
+    assert found == expected and distance < 1e-12
 
 
 @pytest.mark.parametrize("blades", [3, 4, 5, 6])

@@ -31,7 +31,7 @@ are sparse, and ``periodicity`` is measured on the sparse samples. The poles are
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -184,7 +184,13 @@ def coleman(
                     entries.append((rows, blades[j], *multiblade_weight(harmonic, kind, psi, k)))
         return _basis_matrices(n, fixed, entries)
 
-    return _transform(system, basis, max_harmonic, "coleman", count, bound)
+    if system.is_sparse or system.size <= DENSE_BASIS_SIZE:
+        return _transform(system, basis, max_harmonic, "coleman", count, bound)
+    # a large dense system: averaged in sparse storage (its products and the shift-invert LU
+    # stay sparse: 2000 coordinates 33 s → about 1 s measured), handed back dense
+    result = _transform(system.sparse(), basis, max_harmonic, "coleman", count, bound)
+    dense = {k: getattr(result, k).toarray() for k in ("mass", "damping", "stiffness")}
+    return replace(result, state_basis=result.state_basis.toarray(), **dense)
 
 
 def floquet_residual(
