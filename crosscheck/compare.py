@@ -193,6 +193,12 @@ def reference_exponents(
       and then equals Floquet modulo Ω (tests/stability/test_coleman.py checks it); the
       choice for stiff flexible models whose period integration is slow; refused
       (ValueError) when the transform leaves periodic terms;
+    * ``"default-floquet"`` — the exponents of the default Floquet path, what
+      ``whirlmb stability MODEL --method floquet`` computes
+      (``whirlmb.analysis.run_stability(model, [Ω], "floquet")``: reduction checked against
+      the full model, scheme and steps from the system, refined until converged;
+      ``floquet_options`` do not apply): the same exponents within its error estimate, in
+      seconds where the full ``"floquet"`` of a stiff beam model takes a minute;
     * ``"none"`` — no reference (``floquet_max_growth`` is NaN): for models whose Floquet
       analysis is too slow to repeat, compared with a value computed apart;
     * ``"fixed-hub-lti"`` — the poles of each distinct blade's time-invariant
@@ -201,17 +207,21 @@ def reference_exponents(
 
     With an airspeed ``velocity`` (m/s) the quasi-steady aerodynamic terms
     ``whirlmb.aero.aero_terms(model, velocity, Ω)`` are added to the periodic system
-    (not to ``"fixed-hub-lti"``, which then raises ValueError).
+    (not to ``"fixed-hub-lti"`` or ``"default-floquet"``, which then raise ValueError).
     """
     if method is None:
         method = "fixed-hub-lti" if _hubs_fixed(model) else "floquet"
     if method == "none":  # simulate and identify only (a reference known apart)
         return np.zeros(0, dtype=complex), method
+    if velocity is not None and method in ("fixed-hub-lti", "default-floquet"):
+        name = "fixed-hub" if method == "fixed-hub-lti" else method
+        raise ValueError(f"the {name} reference has no aerodynamic loads: use coleman or floquet")
+    if method == "default-floquet":
+        from whirlmb.analysis import run_stability
+
+        (point,) = run_stability(model, [speed], "floquet").points
+        return np.asarray(point.exponents), method
     if method == "fixed-hub-lti":
-        if velocity is not None:
-            raise ValueError(
-                "the fixed-hub reference has no aerodynamic loads: use coleman or floquet"
-            )
         values = []
         for ri, rotor in enumerate(model.rotors):
             distinct = {}
@@ -237,7 +247,9 @@ def reference_exponents(
             )
         return np.asarray(result.exponents), method
     if method != "floquet":
-        raise ValueError(f"reference {method!r}: choose floquet, coleman, fixed-hub-lti or none")
+        raise ValueError(
+            f"reference {method!r}: choose floquet, default-floquet, coleman, fixed-hub-lti or none"
+        )
     from whirlmb.stability.floquet import floquet
 
     result = floquet(ps, **(floquet_options or {}))

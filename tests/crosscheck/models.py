@@ -19,3 +19,32 @@ def hung_mass():
     data["masses"].append({"node": "base", "m": 100.0})
     data["rigid"] = [{"from": "hub", "to": "base"}]
     return model_from(data)
+
+
+DISSIMILAR_SPEED = 27.0  # rad/s, near the peak of the dissimilar model's instability
+DISSIMILAR_REVOLUTIONS = 20  # one stroboscopic sample per revolution
+
+
+def dissimilar_crosscheck(speed: float = DISSIMILAR_SPEED, elements: int = 16):
+    """The Exudyn cross-check of the dissimilar-blade FE ground-resonance model
+    (:func:`tests.stability.fe_models.ground_resonance_16` with ``dissimilar=True``: a stiff
+    in-plane hinge spring and a damper at every root, blade 4's damper inoperative, Coleman
+    not exact) against the default Floquet path (``reference="default-floquet"``).
+
+    The blades differ, so the record is sampled once per revolution (Δ = T, no blade
+    relabelling); the growth is identified from the hub's x, y and each blade tip's lag
+    displacement (``blade_dofs=("y",)``, ``blade_nodes=1``: 6 channels, 12 per lifted
+    snapshot, fewer than the record's 20 snapshots). Default step 1 ms, generalized-α 0.9,
+    perturbation 1e-3 (docs/crosscheck.md "Dissimilar flexible blades").
+    """
+    from crosscheck.compare import run_crosscheck
+    from tests.stability.fe_models import ground_resonance_16
+
+    return run_crosscheck(
+        ground_resonance_16(elements, dissimilar=True),
+        speed,
+        revolutions=DISSIMILAR_REVOLUTIONS,
+        blade_dofs=("y",),
+        blade_nodes=1,
+        reference="default-floquet",
+    )

@@ -161,6 +161,21 @@ def test_reference_refuses_what_it_cannot_compute(thesis_model):
         reference_exponents(hammond(c_b=[4067.5, 4067.5, 4067.5, 0.0]), 26.0, method="coleman")
 
 
+def test_default_floquet_reference_is_the_stability_default_path(thesis_model):
+    """``reference="default-floquet"``: the exponents of ``run_stability(model, [Ω],
+    "floquet")`` (the default path), the full Floquet's growth within its error estimate;
+    no aerodynamic loads (ValueError with an airspeed)."""
+    from whirlmb.analysis import run_stability
+
+    exponents, method = reference_exponents(thesis_model, 26.0, method="default-floquet")
+    (point,) = run_stability(thesis_model, [26.0], "floquet").points
+    assert method == "default-floquet"
+    np.testing.assert_array_equal(exponents, point.exponents)
+    assert np.max(exponents.real) == pytest.approx(1.8513, abs=1e-4)
+    with pytest.raises(ValueError, match="default-floquet reference has no aerodynamic loads"):
+        reference_exponents(thesis_model, 26.0, method="default-floquet", velocity=10.0)
+
+
 # --- result and output ------------------------------------------------------------------
 def test_result_json_version_and_rotor_turns(result_26):
     """The JSON has docs/contract/model-format.md's keys and the Exudyn version; the rotor
