@@ -14,7 +14,8 @@ one BLAS thread, assembly included). Cases:
    speed and growth-rate difference.
 2. ``dissimilar`` — the same model with an in-plane hinge, a stiff spring and a damper at
    every root, one damper inoperative (Coleman not exact): the default Floquet per speed,
-   its ``converged``, Hill's method at the same speeds.
+   its ``converged``, Hill's method at the same speeds; with Exudyn installed, the Exudyn
+   cross-check at 27 rad/s (growth ± uncertainty, seconds).
 3. ``wing_propeller`` — the wing–propeller model with 20 wing and 4 × 8 blade elements,
    full coupling, no reduction keys: the default Floquet sweep of 11 speeds against the LTI
    eigen-sweep of the same speeds.
@@ -106,7 +107,40 @@ def dissimilar(speeds) -> dict:
             row["seconds"]["hill"] = t_hill
             row["difference"] = abs(floquet.max_growth - hill.max_growth)
         rows.append(row)
-    return {"load": load(), "rows": rows}
+    return {"load": load(), "rows": rows, "exudyn": dissimilar_exudyn()}
+
+
+def dissimilar_exudyn() -> dict | None:
+    """The Exudyn cross-check of the dissimilar model at 27 rad/s against the default Floquet
+    path (:func:`tests.crosscheck.models.dissimilar_crosscheck`, as in
+    tests/crosscheck/test_dissimilar_blades.py); None without Exudyn."""
+    try:
+        import exudyn  # noqa: F401
+    except ImportError:
+        return None
+    from tests.crosscheck.models import (
+        DISSIMILAR_MESH_ERROR,
+        DISSIMILAR_REVOLUTIONS,
+        dissimilar_crosscheck,
+    )
+
+    result, seconds = timed(dissimilar_crosscheck)
+    tolerance = result.uncertainty + DISSIMILAR_MESH_ERROR
+    return {
+        "speed": result.speed,
+        "growth": result.simulated_growth,
+        "uncertainty": result.uncertainty,
+        "reference": result.floquet_max_growth,
+        "difference": result.difference,
+        "mesh_error": DISSIMILAR_MESH_ERROR,
+        "agrees": bool(abs(result.difference) < tolerance),
+        "seconds": seconds,
+        "simulation_seconds": result.wall_time,
+        "revolutions": DISSIMILAR_REVOLUTIONS,
+        "duration": result.duration,
+        "step": result.step,
+        "exudyn_version": result.exudyn_version,
+    }
 
 
 def wing_propeller_model():
@@ -204,6 +238,18 @@ def markdown(results: dict) -> str:
             f"| {r['speed']:g} | {r['floquet']:.6f} | {r['converged']} | "
             f"{r['seconds']['floquet']:.2f} | {hill} | {diff} |"
         )
+    x = d.get("exudyn")
+    if x:
+        lines += [
+            "",
+            f"Exudyn cross-check at {x['speed']:g} rad/s (Exudyn {x['exudyn_version']}, "
+            f"{x['revolutions']} revolutions = {x['duration']:.2f} s at "
+            f"{x['step'] * 1e3:.2f} ms, 16 linear beam elements per blade): growth "
+            f"{x['growth']:.4f} ± {x['uncertainty']:.4f} 1/s against the default Floquet "
+            f"{x['reference']:.6f} (difference {x['difference']:+.4f}; acceptance: within the "
+            f"uncertainty plus the 16-element twin's mesh error {x['mesh_error']} 1/s, "
+            f"docs/crosscheck.md: {x['agrees']}), {x['seconds']:.0f} s.",
+        ]
     w = results["wing_propeller"]
     s = results["disk_on_shaft"]
     lines += [

@@ -23,6 +23,9 @@ def hung_mass():
 
 DISSIMILAR_SPEED = 27.0  # rad/s, near the peak of the dissimilar model's instability
 DISSIMILAR_REVOLUTIONS = 20  # one stroboscopic sample per revolution
+# 1/s: discretisation error of the twin's 16 linear beam elements per blade at 27 rad/s, from
+# the 16 → 32 refinement (second order): (0.9941 − 0.9827) · 4/3 (docs/crosscheck.md)
+DISSIMILAR_MESH_ERROR = 0.015
 
 
 def dissimilar_crosscheck(speed: float = DISSIMILAR_SPEED, elements: int = 16):

@@ -24,11 +24,14 @@ import pytest
 
 from crosscheck.builder import build
 from crosscheck.perturbation import default_perturbation
-from tests.crosscheck.models import DISSIMILAR_SPEED, dissimilar_crosscheck
+from tests.crosscheck.models import (
+    DISSIMILAR_MESH_ERROR,
+    DISSIMILAR_SPEED,
+    dissimilar_crosscheck,
+)
 from tests.stability.fe_models import ground_resonance_16
 
 DEFAULT_FLOQUET_27 = 0.998454  # 1/s, default Floquet path; Hill 0.998453
-MESH_ERROR = 0.015  # 1/s, the 16-element twin's discretisation error (module docstring)
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +63,7 @@ def test_dissimilar_blades_growth_at_27_matches_default_floquet(at_27):
     assert at_27.reference == "default-floquet"
     assert at_27.floquet_max_growth == pytest.approx(DEFAULT_FLOQUET_27, abs=1e-3)
     assert at_27.uncertainty < 0.03, at_27.uncertainty
-    assert abs(at_27.difference) < at_27.uncertainty + MESH_ERROR, at_27.simulated_growth
+    assert abs(at_27.difference) < at_27.uncertainty + DISSIMILAR_MESH_ERROR, at_27.simulated_growth
     assert at_27.simulated_growth < at_27.floquet_max_growth + at_27.uncertainty  # from below
 
 
