@@ -16,7 +16,7 @@ Exudyn twin's 16 linear geometrically exact elements, 0.015 1/s. The twin conver
 below (8, 16, 32 elements: 0.9153, 0.9827, 0.9941 1/s; frequency 8.107, 7.913, 7.855 against
 the FE's 7.815 rad/s), and the 16 → 32 refinement with second-order convergence gives
 (0.9941 − 0.9827) · 4/3 = 0.015 for the 16-element twin (Richardson: 0.9979 for the
-converged twin, against the converged FE 0.9974). A 32-element run takes ~170 s, too slow
+converged twin, against the converged FE 0.9973). A 32-element run takes ~170 s, too slow
 for the suite, hence the allowance instead.
 """
 
