@@ -63,10 +63,12 @@ def register(sub):
     )
     p.add_argument(
         "--reference",
-        choices=("floquet", "coleman"),
+        choices=("floquet", "coleman", "default-floquet"),
         default=None,
-        help="linear reference: Floquet (default) or the exact Coleman system "
-        "(identical blades; fast for stiff flexible models)",
+        help="linear reference: Floquet (default), the exact Coleman system "
+        "(identical blades; fast for stiff flexible models) or default-floquet (the "
+        "default Floquet path of 'whirlmb stability': reduced, scheme and steps chosen, "
+        "fast on any FE model)",
     )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     add_output_options(p, cmd_crosscheck)
