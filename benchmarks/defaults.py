@@ -49,6 +49,7 @@ from tests.stability.fe_models import disk_on_shaft, ground_resonance_16  # noqa
 from whirlmb.analysis import METHODS, run_stability  # noqa: E402
 
 BEGIN, END = markers("defaults")
+REPEAT = 3  # ground resonance: each method timed three times, the least kept
 
 
 def timed(function, *args, **kwargs):
@@ -61,18 +62,19 @@ def load() -> float:
     return os.getloadavg()[0]
 
 
-def sweep(model, speeds, method):
-    """(points, seconds per speed) of ``run_stability`` by ``method``."""
-    result, seconds = timed(run_stability, model, list(speeds), method)
-    return result.points, seconds / len(speeds)
+def sweep(model, speeds, method, repeat=1):
+    """(points, seconds per speed) of ``run_stability`` by ``method``; the least time of
+    ``repeat`` runs (the machine is shared: the least is the cost, the rest is waiting)."""
+    runs = [timed(run_stability, model, list(speeds), method) for _ in range(repeat)]
+    return runs[0][0].points, min(seconds for _, seconds in runs) / len(speeds)
 
 
 def ground_resonance(speeds) -> dict:
     model, rows = ground_resonance_16(), []
     for speed in speeds:
-        (coleman,), t_coleman = sweep(model, [speed], "coleman")
-        (floquet,), t_floquet = sweep(model, [speed], "floquet")
-        (auto,), t_auto = sweep(model, [speed], "auto")
+        (coleman,), t_coleman = sweep(model, [speed], "coleman", REPEAT)
+        (floquet,), t_floquet = sweep(model, [speed], "floquet", REPEAT)
+        (auto,), t_auto = sweep(model, [speed], "auto", REPEAT)
         rows.append(
             {
                 "speed": speed,
@@ -209,7 +211,7 @@ def markdown(results: dict) -> str:
         f"{results['started']} in {results['seconds']:.0f} s.",
         "",
         f"**Thesis FE ground resonance** ({g['coordinates']} coordinates, 4 × 16 elements, "
-        f"partial coupling; load {g['load']:.1f}). Acceptance: default Floquet ≤ 3 × Coleman "
+        f"partial coupling; load {g['load']:.1f}; each time the least of {REPEAT} runs). Acceptance: default Floquet ≤ 3 × Coleman "
         "per speed, `auto` ≤ Coleman, growth within 1e-3 1/s of Coleman.",
         "",
         "| Ω (rad/s) | Coleman (1/s) | default Floquet (1/s) | difference | Floquet / Coleman | "
