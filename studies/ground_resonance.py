@@ -8,8 +8,10 @@
 3. Time responses at a stable and an unstable speed (Figs. 3.9–3.12) with the Floquet
    envelope.
 4. The FE model with flexible clamped steel blades (Table 3.2), partial coupling, undamped
-   and damped (Figs. 3.16–3.19), with Newmark and generalized-α converged in the step and
-   checked against DOP853 — the verdict on the thesis's Newmark-vs-RK disagreement.
+   and damped (Figs. 3.16–3.19): the default analysis (Coleman, exact here) on a 0.25 rad/s
+   grid, every band edge located to 0.05 rad/s (studies/bands.py), Hill's method and Exudyn
+   at an unstable speed; Newmark and generalized-α converged in the step and checked
+   against Magnus at a few speeds — the verdict on the thesis's Newmark-vs-RK disagreement.
 5. The RK tolerance study (Figs. 3.22–3.24) on the FE model.
 6. The Exudyn cross-check of the rigid model.
 """
@@ -19,13 +21,16 @@ from __future__ import annotations
 import time
 import tomllib
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from fem import system
 from studies import MODELS
+from studies.bands import BandSearch, find_bands
 from studies.common import pyplot, run, save, table
+from whirlmb.analysis import run_stability
 from whirlmb.model import load_model, parse_model
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.coleman import coleman
@@ -57,10 +62,13 @@ class GroundResonanceResult:
     responses: dict  # speed -> (t, hub x, blade-1 lag, growth, amplitude)
     flexible_speeds: np.ndarray
     flexible: dict  # (case, integrator, steps) -> max growth per speed
-    flexible_reference: dict  # (case, speed) -> DOP853 max growth
+    flexible_reference: dict  # (case, speed) -> Magnus max growth
     tolerance_study: list  # (rtol, max growth, nfev, seconds)
     crosscheck: list  # CrosscheckResult.to_dict() items
     seconds: dict = field(default_factory=dict)
+    fine: dict = field(default_factory=dict)  # case -> FineSweep
+    hill: object | None = None  # HillCheck
+    flexible_crosscheck: list = field(default_factory=list)  # CrosscheckResult.to_dict()
 
 
 def _sweeps(model, speeds, schemes):
@@ -142,6 +150,14 @@ def flexible_model(damped: bool, elements: int | None = None):
 
 
 FLEXIBLE_SCHEMES = (("newmark", 100), ("newmark", 200), ("generalized-alpha", 200))
+SCHEME_SPEEDS = (22.5, 27.0, 32.5)  # rad/s: in the first band, between the bands, in the second
+MAGNUS_STEPS = 200  # per revolution
+FINE_RANGE = (5.0, 40.0)  # rad/s
+FINE_STEP = 0.25  # rad/s
+EDGE_XTOL = 0.05  # rad/s: band edges located to this
+# 141 Coleman points of the 194-coordinate model: 95 s on 1 worker, 31 s on 2 (load ~2.5)
+SWEEP_WORKERS = 2
+EXUDYN_FLEXIBLE = dict(revolutions=12, blade_dofs=("y",), blade_nodes=2)  # docs/crosscheck.md
 
 
 def flexible_sweeps(speeds, reference_speeds):
@@ -154,9 +170,103 @@ def flexible_sweeps(speeds, reference_speeds):
             out[(case, name, steps)] = growth
         for s in reference_speeds:
             reference[(case, s)] = floquet(
-                system.periodic_system(model, s), integrator="magnus", steps=400, check=False
+                system.periodic_system(model, s),
+                integrator="magnus",
+                steps=MAGNUS_STEPS,
+                check=False,
             ).max_growth
     return out, reference
+
+
+@dataclass(frozen=True)
+class FineSweep:
+    """The default analysis (``run_stability``, method auto) of one flexible case on the fine
+    grid: speeds (rad/s), largest growth rates (1/s), verdicts, the method chosen, the bands
+    located from them and the seconds of the sweep and of the band search."""
+
+    case: str
+    speeds: np.ndarray
+    growth: np.ndarray
+    verdicts: tuple[str, ...]
+    method: str
+    search: BandSearch
+    seconds: tuple[float, float]
+
+    @property
+    def unstable(self) -> np.ndarray:
+        return np.array([v == "unstable" for v in self.verdicts], dtype=bool)
+
+
+def _point(model, speed: float):
+    """The default analysis at one speed (the band search's evaluation)."""
+    return run_stability(model, [speed]).points[0]
+
+
+def fine_sweep(damped: bool, speeds, workers: int | None = SWEEP_WORKERS) -> FineSweep:
+    """Sweep ``flexible_model(damped)`` by the default method at ``speeds`` (rad/s) on
+    ``workers`` processes and locate every band edge to ``EDGE_XTOL`` (studies.bands)."""
+    model = flexible_model(damped)
+    start = time.perf_counter()
+    sweep = run_stability(model, speeds, workers=workers)
+    middle = time.perf_counter()
+    search = find_bands(
+        sweep.speeds, sweep.points, partial(_point, model), xtol=EDGE_XTOL, peak_xtol=EDGE_XTOL
+    )
+    return FineSweep(
+        "damped" if damped else "undamped",
+        sweep.speeds,
+        sweep.max_growth,
+        tuple(p.verdict for p in sweep.points),
+        ", ".join(sorted({p.method for p in sweep.points})),
+        search,
+        (middle - start, time.perf_counter() - middle),
+    )
+
+
+@dataclass(frozen=True)
+class HillCheck:
+    """Hill's method (default H, band and convergence check) against the default analysis
+    at one speed (rad/s) of one case: growth rates (1/s), Hill's verdict on itself."""
+
+    case: str
+    speed: float
+    reference: float
+    reference_method: str
+    growth: float
+    converged: bool
+    growth_error: float | None
+    harmonics: int
+    solver: str
+    warnings: tuple[str, ...]
+    seconds: float
+
+    @property
+    def difference(self) -> float:
+        return self.growth - self.reference
+
+
+def hill_check(damped: bool, speed: float, band: float | None = None) -> HillCheck:
+    """:func:`whirlmb.stability.hill.hill` on the full periodic system of
+    ``flexible_model(damped)`` at ``speed`` beside the default analysis there."""
+    from whirlmb.stability.hill import hill
+
+    model = flexible_model(damped)
+    reference = _point(model, speed)
+    start = time.perf_counter()
+    result = hill(system.periodic_system(model, speed), band=band)
+    return HillCheck(
+        "damped" if damped else "undamped",
+        float(speed),
+        reference.max_growth,
+        reference.method,
+        result.max_growth,
+        bool(result.converged),
+        result.growth_error,
+        int(result.harmonics),
+        result.solver,
+        tuple(result.warnings),
+        time.perf_counter() - start,
+    )
 
 
 TOLERANCE_ELEMENTS = 2  # per blade: keeps the explicit integration to seconds
@@ -182,6 +292,27 @@ def exudyn_crosscheck(speeds=(10.0, 17.0, 26.0, 38.0)):
     return [run_crosscheck(model, s).to_dict() for s in speeds]
 
 
+def exudyn_flexible(speeds) -> list:
+    """Exudyn against Coleman on the undamped flexible model (8 elements per blade, the
+    in-plane channels of docs/crosscheck.md) at ``speeds`` (rad/s), each with the default
+    analysis of the 16-element FE model (``fe16_growth``, 1/s); [] without Exudyn."""
+    try:
+        from crosscheck import run_crosscheck
+
+        model, fine_mesh = flexible_model(False), flexible_model(False, 16)
+        return [
+            run_crosscheck(model, s, reference="coleman", **EXUDYN_FLEXIBLE).to_dict()
+            | {"fe16_growth": _point(fine_mesh, s).max_growth}
+            for s in speeds
+        ]
+    except ImportError:  # Exudyn is not installed
+        return []
+
+
+QUICK_SPEEDS = (21.0, 24.0, 0.5)  # rad/s: the first undamped band (the quick test)
+EXUDYN_EXTRA = 34.0  # rad/s: the speed of docs/crosscheck.md's mesh study
+
+
 def compute(quick: bool = False) -> GroundResonanceResult:
     clock = {}
     start = time.perf_counter()
@@ -192,12 +323,24 @@ def compute(quick: bool = False) -> GroundResonanceResult:
     h_floquet, h_coleman = hammond_case(hammond_speeds)
     responses = {s: time_response(s) for s in (10.0, 26.0)}
     clock["hammond"] = time.perf_counter() - start - clock["rigid"]
-    flex_speeds = np.array([27.0]) if quick else np.arange(6.0, 40.5, 4.0)
+    if quick:
+        low, high, step = QUICK_SPEEDS
+        fine = {"undamped": fine_sweep(False, np.arange(low, high + 1e-9, step), None)}
+    else:
+        grid = np.arange(FINE_RANGE[0], FINE_RANGE[1] + 1e-9, FINE_STEP)
+        fine = {c.case: c for c in (fine_sweep(False, grid), fine_sweep(True, grid))}
+    clock["flexible sweep and bands"] = time.perf_counter() - start - sum(clock.values())
+    flex_speeds = np.array([27.0]) if quick else np.array(SCHEME_SPEEDS)
     flexible, reference = flexible_sweeps(flex_speeds, () if quick else (27.0,))
-    clock["flexible"] = time.perf_counter() - start - sum(clock.values())
+    clock["flexible schemes"] = time.perf_counter() - start - sum(clock.values())
+    critical = _critical_band(fine["undamped"])
+    check_speed = None if quick or critical is None else round(critical.peak_speed, 2)
+    hill = None if check_speed is None else hill_check(False, check_speed)
+    clock["hill"] = time.perf_counter() - start - sum(clock.values())
     tolerances = tolerance_study(tolerances=(1e-3, 1e-6)) if quick else tolerance_study()
     clock["tolerance"] = time.perf_counter() - start - sum(clock.values())
     checks = [] if quick else exudyn_crosscheck()
+    flexible_checks = [] if check_speed is None else exudyn_flexible((check_speed, EXUDYN_EXTRA))
     clock["exudyn"] = time.perf_counter() - start - sum(clock.values())
     return GroundResonanceResult(
         speeds,
@@ -213,7 +356,16 @@ def compute(quick: bool = False) -> GroundResonanceResult:
         tolerances,
         checks,
         clock,
+        fine,
+        hill,
+        flexible_checks,
     )
+
+
+def _critical_band(fine: FineSweep):
+    """The band of the largest growth rate (``None`` without bands)."""
+    bands = fine.search.bands
+    return max(bands, key=lambda b: b.peak_growth) if bands else None
 
 
 # --- figures ------------------------------------------------------------------------------
@@ -265,30 +417,7 @@ def figures(result: GroundResonanceResult, out) -> dict:
             ax.grid(True, alpha=0.3)
     names["responses"] = save(figure, out / "time-responses.png")
 
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=False)
-    for ax, case in zip(axes, ("undamped", "damped")):
-        for (c, name, steps), growth in result.flexible.items():
-            if c == case:
-                ax.plot(
-                    result.flexible_speeds,
-                    growth,
-                    "o-",
-                    ms=3,
-                    lw=1,
-                    label=f"{name}, {steps} steps/rev",
-                )
-        for (c, s), g in result.flexible_reference.items():
-            if c == case:
-                ax.plot([s], [g], "k*", ms=10, label="Magnus, 400 steps/rev")
-        ax.axhline(0, color="0.4", lw=0.8)
-        ax.set(
-            xlabel="rotor speed Ω (rad/s)",
-            ylabel="largest growth rate Re γ (1/s)",
-            title=f"Flexible steel blades, {case}",
-        )
-        ax.legend(fontsize=7)
-        ax.grid(True, alpha=0.3)
-    names["flexible"] = save(figure, out / "flexible-blades.png")
+    names["flexible"] = save(_flexible_figure(plt, result), out / "flexible-blades.png")
 
     figure, ax = plt.subplots(figsize=(6, 4))
     rows = np.array([(r[0], r[1]) for r in result.tolerance_study])
@@ -303,6 +432,95 @@ def figures(result: GroundResonanceResult, out) -> dict:
     ax.grid(True, which="both", alpha=0.3)
     names["tolerance"] = save(figure, out / "tolerance-study.png")
     return names
+
+
+def _flexible_figure(plt, result: GroundResonanceResult):
+    """Fine growth-rate curves of the flexible cases, bands shaded and edges marked, with the
+    scheme comparison, Magnus, Hill and Exudyn on top."""
+    cases = [c for c in ("undamped", "damped") if c in result.fine]
+    figure, axes = plt.subplots(1, len(cases), figsize=(6 * len(cases), 4.8), squeeze=False)
+    for ax, case in zip(axes[0], cases):
+        fine = result.fine[case]
+        ax.plot(fine.speeds, fine.growth, "-", color="k", lw=1.2, label=_fine_label(fine))
+        for k, band in enumerate(fine.search.bands):
+            ax.axvspan(
+                band.start,
+                band.end,
+                color="#d62728",
+                alpha=0.12,
+                lw=0,
+                label="unstable band" if k == 0 else None,
+            )
+            for edge, is_open in ((band.start, band.open_start), (band.end, band.open_end)):
+                if not is_open:
+                    ax.axvline(edge, color="#d62728", lw=0.8, ls="--")
+                    ax.annotate(
+                        f"{edge:.2f}",
+                        (edge, 0),
+                        xytext=(2, 4),
+                        textcoords="offset points",
+                        fontsize=7,
+                        color="#d62728",
+                        rotation=90,
+                    )
+            ax.plot(
+                [band.peak_speed],
+                [band.peak_growth],
+                "v",
+                color="#d62728",
+                ms=6,
+                label="band peak" if k == 0 else None,
+            )
+        markers = iter("osD")
+        for (c, name, steps), growth in result.flexible.items():
+            if c == case:
+                ax.plot(
+                    result.flexible_speeds,
+                    growth,
+                    next(markers, "x"),
+                    mfc="none",
+                    ms=7,
+                    label=f"Floquet, {name} {steps}/rev",
+                )
+        for (c, speed), growth in result.flexible_reference.items():
+            if c == case:
+                ax.plot([speed], [growth], "k*", ms=10, label=f"Floquet, magnus {MAGNUS_STEPS}/rev")
+        if result.hill is not None and result.hill.case == case:
+            ax.plot(
+                [result.hill.speed],
+                [result.hill.growth],
+                "P",
+                color="C4",
+                ms=9,
+                mfc="none",
+                label=f"Hill (H = {result.hill.harmonics})",
+            )
+        if case == "undamped":
+            for k, check in enumerate(result.flexible_crosscheck):
+                ax.errorbar(
+                    [check["speed"]],
+                    [check["simulated_growth"]],
+                    yerr=[check["uncertainty"] or 0.0],
+                    fmt="^",
+                    color="C2",
+                    ms=6,
+                    capsize=3,
+                    label="Exudyn (8 elements)" if k == 0 else None,
+                )
+        ax.axhline(0, color="0.4", lw=0.8)
+        ax.set(
+            xlabel="rotor speed Ω (rad/s)",
+            ylabel="largest growth rate Re γ (1/s)",
+            title=f"Flexible steel blades, {case}",
+        )
+        ax.legend(fontsize=7, loc="upper left")
+        ax.grid(True, alpha=0.3)
+    return figure
+
+
+def _fine_label(fine: FineSweep) -> str:
+    step = fine.speeds[1] - fine.speeds[0] if fine.speeds.size > 1 else 0.0
+    return f"default analysis ({fine.method}), {step:g} rad/s grid"
 
 
 def _shade(ax, speeds, growth, tolerance=1e-6):
@@ -338,18 +556,7 @@ def report(result: GroundResonanceResult, figures) -> str:
         ("equations model", *(f"{_at(result.speeds, result.equations, s):.5f}" for s in probe), "—")
     )
     band = result.hammond_speeds[result.hammond_floquet > 1e-6]
-    flex_rows = []
-    for (case, name, steps), growth in result.flexible.items():
-        flex_rows.append(
-            (
-                case,
-                f"{name}, {steps}",
-                f"{np.max(growth):.2e}",
-                f"{result.flexible_speeds[int(np.argmax(growth))]:g}",
-            )
-        )
-    for (case, s), g in result.flexible_reference.items():
-        flex_rows.append((case, "magnus, 400", f"{g:.2e}", f"{s:g}"))
+    flex_rows = _scheme_rows(result)
     tol_rows = [
         (f"{r:.0e}", f"{g:.4f}", n, f"{sec:.1f}") for r, g, n, sec in result.tolerance_study
     ]
@@ -393,12 +600,37 @@ def report(result: GroundResonanceResult, figures) -> str:
         "integrated in time (DOP853, rtol 1e-9) from the same periodic system; the red line "
         "is the envelope e^(γt) with γ from Floquet.",
         f"![responses]({figures['responses']})",
-        "## 4. Flexible blades (thesis Figs. 3.16–3.19): the Newmark-vs-RK verdict",
+        "## 4. Flexible blades (thesis Figs. 3.16–3.19): unstable bands, Newmark vs RK",
         "Clamped steel rods d = 0.026 m from the hinge offset to R = 5.64 m, 8 elements each "
         "(194 DOF); damped case: hub dampers and 0.01 % modal damping.",
-        table(["case", "integrator, steps/rev", "largest growth (1/s)", "at Ω (rad/s)"], flex_rows),
-        _flexible_verdict(result),
+        _fine_text(result),
+        table(
+            [
+                "case",
+                "band [start, end] (rad/s)",
+                "width (rad/s)",
+                "peak growth (1/s)",
+                "at Ω (rad/s)",
+                "critical frequency (rad/s)",
+            ],
+            _band_rows(result),
+        ),
         f"![flexible]({figures['flexible']})",
+        "*Figure: largest growth rate of the flexible-blade model against rotor speed, "
+        "undamped (left) and damped (right), from the default analysis on the fine grid "
+        "(line); unstable bands shaded, their edges (located to "
+        f"{EDGE_XTOL:g} rad/s) dashed and labelled, band peaks ▼; the fixed-step Floquet "
+        "schemes (open markers), Magnus (★), Hill (✚) and Exudyn (▲, with the identification's "
+        "uncertainty) at single speeds.*",
+        "### Cross-checks at an unstable speed",
+        _hill_text(result.hill),
+        _exudyn_flexible_text(result.flexible_crosscheck),
+        "### The thesis's Newmark-vs-RK question",
+        table(
+            ["case", "analysis", *(f"Ω = {s:g}" for s in result.flexible_speeds)],
+            flex_rows,
+        ),
+        _flexible_verdict(result),
         "## 5. Tolerance study (thesis Figs. 3.22–3.24)",
         table(["rtol", "largest growth (1/s)", "RHS evaluations", "CPU s"], tol_rows),
         _tolerance_verdict(result.tolerance_study),
@@ -411,41 +643,180 @@ def report(result: GroundResonanceResult, figures) -> str:
     return "\n\n".join(parts) + "\n"
 
 
+def _fine_text(result: GroundResonanceResult) -> str:
+    """How the bands were found, from the sweeps themselves."""
+    if not result.fine:
+        return "No fine sweep in this configuration."
+    first = next(iter(result.fine.values()))
+    step = first.speeds[1] - first.speeds[0]
+    parts = [
+        f"The default analysis (`run_stability`, method auto: {first.method}, exact for four "
+        f"identical blades) on a {step:g} rad/s grid from {first.speeds[0]:g} to "
+        f"{first.speeds[-1]:g} rad/s ({first.speeds.size} speeds per case, {SWEEP_WORKERS} "
+        "workers); every change of the points' verdict between neighbours is a band edge, "
+        "located by brentq on the growth rate (on its margin over the neutral band where the "
+        f"neighbour is neutral, studies/bands.py) to {EDGE_XTOL:g} rad/s, and each band's "
+        "peak refined by a bounded search."
+    ]
+    for fine in result.fine.values():
+        parts.append(
+            f"{fine.case.capitalize()}: sweep {fine.seconds[0]:.0f} s, band search "
+            f"{fine.search.evaluations} further analyses in {fine.seconds[1]:.0f} s."
+        )
+    parts.append(
+        "A band end written ≥ (≤) is the sweep's limit: the band goes on. The critical "
+        "frequency is |Im γ| of the growing exponent at the peak, in the fixed frame (Coleman)."
+    )
+    return " ".join(parts)
+
+
+def _band_rows(result: GroundResonanceResult) -> list:
+    rows = []
+    for fine in result.fine.values():
+        for band in fine.search.bands:
+            rows.append(
+                (
+                    fine.case,
+                    band.label(),
+                    f"{band.width:.2f}",
+                    f"{band.peak_growth:.4f}",
+                    f"{band.peak_speed:.2f}",
+                    f"{band.frequency:.3f} ({band.frequency / (2 * np.pi):.4f} Hz)",
+                )
+            )
+        if not fine.search.bands:
+            rows.append((fine.case, "none", "—", f"{np.max(fine.growth):.1e}", "—", "—"))
+    return rows
+
+
+def _scheme_rows(result: GroundResonanceResult) -> list:
+    """Per case: the default analysis and every fixed-step scheme at the scheme speeds."""
+    speeds = result.flexible_speeds
+    rows = []
+    for case in ("undamped", "damped"):
+        if case in result.fine:
+            fine = result.fine[case]
+            rows.append(
+                (
+                    case,
+                    f"default ({fine.method})",
+                    *(f"{_at(fine.speeds, fine.growth, s):.5f}" for s in speeds),
+                )
+            )
+        for (c, name, steps), growth in result.flexible.items():
+            if c == case:
+                rows.append((case, f"Floquet, {name} {steps}/rev", *(f"{g:.5f}" for g in growth)))
+        for (c, speed), growth in result.flexible_reference.items():
+            if c == case:
+                cells = [f"{growth:.5f}" if s == speed else "—" for s in speeds]
+                rows.append((case, f"Floquet, magnus {MAGNUS_STEPS}/rev", *cells))
+    return rows
+
+
+def _hill_text(check) -> str:
+    if check is None:
+        return "Hill's method: not run in this configuration."
+    notes = f"; its warnings: {'; '.join(check.warnings)}" if check.warnings else ""
+    error = "none" if check.growth_error is None else f"{check.growth_error:.1e} 1/s"
+    return (
+        f"**Hill's method** (`whirlmb.stability.hill.hill`, second order on the exact "
+        f"harmonics: default band, automatic H) on the full 194-coordinate periodic system at "
+        f"Ω = {check.speed:.2f} rad/s ({check.case}, the peak of the strongest band): "
+        f"{check.growth:.6f} 1/s against {check.reference:.6f} 1/s from the default analysis "
+        f"({check.reference_method}), a difference of {check.difference:.1e} 1/s. Hill's own "
+        f"check: {'converged' if check.converged else 'NOT converged'} at H = "
+        f"{check.harmonics} ({check.solver}), estimated growth error {error}{notes} "
+        f"({check.seconds:.0f} s)."
+    )
+
+
+def _exudyn_flexible_text(checks: list) -> str:
+    if not checks:
+        return "Exudyn cross-check of the flexible blades: not run in this configuration."
+    rows = [
+        (
+            f"{c['speed']:g}",
+            f"{c['floquet_max_growth']:.4f}",
+            f"{c['fe16_growth']:.4f}",
+            f"{c['simulated_growth']:.4f} ± {c['uncertainty']:.3f}",
+            f"{c['simulated_growth'] - c['floquet_max_growth']:+.4f}",
+            f"{abs(c['simulated_growth'] - c['floquet_max_growth']) / c['uncertainty']:.1f}",
+        )
+        for c in checks
+    ]
+    within = [
+        abs(c["simulated_growth"] - c["floquet_max_growth"]) <= c["uncertainty"] for c in checks
+    ]
+    off = ", ".join(f"{c['speed']:g}" for c, w in zip(checks, within) if not w)
+    verdict = (
+        "Both agree within the identification's uncertainty."
+        if all(within)
+        else "They do **not** agree within the identification's uncertainty "
+        f"(at {off} rad/s), "
+        "and the reason is the discretisation of the two beams, not the stability analysis: "
+        "inside these narrow bands the growth rate depends steeply on the blades' lag "
+        "frequency (the regressing lag mode Ω − ω_lag crosses a hub mode), and the two beam "
+        "models approach it from opposite sides — the FE's cubic Hermite element from below, "
+        "Exudyn's linear geometrically exact beam from above (its flap frequency +1.0 % at 8 "
+        "elements, +0.29 % at 16). A band of Exudyn's at higher speeds than the FE's "
+        "gives a lower growth at the FE's peak and a higher one above it. The FE column with 16 elements shows "
+        "the FE's own mesh sensitivity; docs/crosscheck.md's mesh study at 34 rad/s "
+        "(FE 0.452, 0.555, 0.585, 0.595 with 4, 8, 16, 32 elements; Exudyn 0.737, 0.666, "
+        "0.620 with 8, 16, 32) brings the two to 4 % apart at 32 elements."
+    )
+    return "\n\n".join(
+        [
+            '**Exudyn** (`crosscheck.run_crosscheck(model, Ω, reference="coleman")`: '
+            "nonlinear time simulation of the same undamped model, 8 geometrically exact beam "
+            "elements per blade, generalized-α, 12 revolutions, growth identified from the "
+            "in-plane motion; the uncertainty is the spread between the record's halves):",
+            table(
+                [
+                    "Ω (rad/s)",
+                    "Coleman, 8 el. (1/s)",
+                    "Coleman, 16 el. (1/s)",
+                    "Exudyn, 8 el. (1/s)",
+                    "Exudyn − Coleman",
+                    "|Δ| / uncertainty",
+                ],
+                rows,
+            ),
+            verdict,
+        ]
+    )
+
+
 def _flexible_verdict(result: GroundResonanceResult) -> str:
     """What the converged integrators say about the flexible blades, from the numbers."""
     sentences = []
     for case in ("undamped", "damped"):
         runs = [g for (c, _, _), g in result.flexible.items() if c == case]
+        if not runs:
+            continue
         spread = max(float(np.max(np.abs(a - b))) for a in runs for b in runs)
-        worst = np.max(runs, axis=0)
-        band = result.flexible_speeds[worst > 1e-3]
-        if band.size:
-            sentences.append(
-                f"{case.capitalize()}: unstable at {', '.join(f'{s:g}' for s in band)} rad/s, "
-                f"up to {worst.max():.3f} 1/s at {result.flexible_speeds[int(np.argmax(worst))]:g} "
-                f"rad/s; Newmark at 100 and 200 steps and generalized-α agree to "
-                f"{spread:.1e} 1/s (converged)."
-            )
-        else:
-            sentences.append(
-                f"{case.capitalize()}: stable or neutral everywhere (largest "
-                f"{worst.max():.1e} 1/s; schemes agree to {spread:.1e} 1/s)."
-            )
+        text = (
+            f"{case.capitalize()}: Newmark at 100 and 200 steps and generalized-α agree to "
+            f"{spread:.1e} 1/s"
+        )
+        if case in result.fine:
+            fine = result.fine[case]
+            exact = np.array([_at(fine.speeds, fine.growth, s) for s in result.flexible_speeds])
+            worst = max(float(np.max(np.abs(g - exact))) for g in runs)
+            text += f" and with the default analysis to {worst:.1e} 1/s"
+        sentences.append(text + " (converged).")
     for (case, speed), growth in result.flexible_reference.items():
-        sentences.append(f"Magnus (4th order) at {speed:g} rad/s, {case}: {growth:.4f} 1/s.")
+        sentences.append(f"Magnus (4th order) at {speed:g} rad/s, {case}: {growth:.5f} 1/s.")
     sentences.append(
-        "The flexible blades do have ground-resonance bands: their regressing lag mode meets "
-        "the hub modes at the unstable speeds above (narrow bands on this 4 rad/s grid; "
-        "`whirlmb stability` sweeps finer at a few seconds a speed). With hub dampers and "
-        "only 0.01 % blade damping the instability spreads — a dissipation-induced instability: the regressing lag mode carries "
-        "negative energy in the fixed frame, and hub damping without blade lag damping "
-        "destabilises it (Coleman's classical requirement of damping on both). Hill's method, "
-        "which integrates nothing, gave the same 0.07265 1/s at 27 rad/s damped when run "
-        "separately (H = 2; too slow for this study). So neither of "
-        "the thesis's verdicts holds as stated: its Newmark monodromy put the time-varying mass "
-        "in the kinematic update and converges to wrong multipliers (docs/integrators.md); a "
-        "correct Newmark converges at second order to what generalized-α, Magnus, DOP853 and "
-        "Hill give, and that answer is 'unstable in a band', not 'stable everywhere'."
+        "The flexible blades do have ground-resonance bands: undamped, two narrow ones where "
+        "the regressing lag mode meets the hub modes. With hub dampers and only 0.01 % blade "
+        "damping the instability spreads over most of the range — a dissipation-induced "
+        "instability: the regressing lag mode carries negative energy in the fixed frame, and "
+        "hub damping without blade lag damping destabilises it (Coleman's classical "
+        "requirement of damping on both). So neither of the thesis's verdicts holds as "
+        "stated: its Newmark monodromy put the time-varying mass in the kinematic update and "
+        "converges to wrong multipliers (docs/integrators.md); a correct Newmark converges at "
+        "second order to what generalized-α, Magnus, Coleman and Hill give, and that answer "
+        "is 'unstable in bands', not 'stable everywhere'."
     )
     return " ".join(sentences)
 
