@@ -89,13 +89,16 @@ class _Memo:
         return self.cache[key]
 
 
-def find_bands(speeds, points, evaluate, xtol: float = 0.05, peak_xtol: float = 0.01) -> BandSearch:
+def find_bands(
+    speeds, points, evaluate, xtol: float = 0.05, peak_xtol: float | None = 0.01
+) -> BandSearch:
     """The unstable bands of a sweep (``points`` at ``speeds``, rad/s, ascending).
 
     ``evaluate(speed)`` returns the :class:`~whirlmb.analysis.StabilityPoint` at one speed
     (the same method as the sweep). Each verdict change between neighbours is an edge,
     located by brentq on :func:`margin` to ``xtol``; each band's peak is refined from its
-    largest grid point by a bounded scalar search to ``peak_xtol`` (rad/s).
+    largest grid point by a bounded scalar search to ``peak_xtol`` (rad/s; None: the grid's
+    largest point is the peak).
     """
     speeds = np.asarray(speeds, dtype=float)
     memo = _Memo(evaluate)
@@ -152,7 +155,7 @@ def _peak(memo, speeds, points, inside, start, end, xtol):
     best = points[max(inside, key=lambda i: points[i].max_growth)]
     step = float(np.min(np.diff(speeds))) if speeds.size > 1 else 0.0
     low, high = max(start, best.speed - step), min(end, best.speed + step)
-    if high - low <= xtol:
+    if xtol is None or high - low <= xtol:
         return best
     found = minimize_scalar(
         lambda s: -memo(s).max_growth, bounds=(low, high), method="bounded", options={"xatol": xtol}

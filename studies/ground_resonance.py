@@ -35,6 +35,7 @@ from whirlmb.model import load_model, parse_model
 from whirlmb.reference_models import hammond_equations
 from whirlmb.stability.coleman import coleman
 from whirlmb.stability.floquet import floquet
+from whirlmb.sweep import run_sweep
 
 RIGID = MODELS / "hammond-rigid.toml"
 FLEXIBLE = MODELS / "ground-resonance-fe.toml"
@@ -157,25 +158,43 @@ FINE_STEP = 0.25  # rad/s
 EDGE_XTOL = 0.05  # rad/s: band edges located to this
 # 141 Coleman points of the 194-coordinate model: 95 s on 1 worker, 31 s on 2 (load ~2.5)
 SWEEP_WORKERS = 2
+# Hill's band: the hub modes and the regressing lag mode (the critical exponent, ~12–20 rad/s
+# in the fixed frame) three times over; the default 8 Ω (260 rad/s at 32 rad/s) needs H = 12
+# and gives the same growth (measured: 47 s against 3 s here under load, both 4e-11 from Coleman)
+HILL_BAND = 60.0
 EXUDYN_FLEXIBLE = dict(revolutions=12, blade_dofs=("y",), blade_nodes=2)  # docs/crosscheck.md
 
 
-def flexible_sweeps(speeds, reference_speeds):
-    """Newmark and generalized-α sweeps; Magnus (4th order, exponential — unaffected by the
-    stiff axial modes that make explicit RK crawl) at ``reference_speeds`` as the check."""
+def flexible_sweeps(speeds, reference_speeds, workers: int | None = SWEEP_WORKERS):
+    """Newmark and generalized-α at ``speeds``; Magnus (4th order, exponential — unaffected
+    by the stiff axial modes that make explicit RK crawl) at ``reference_speeds`` as the
+    check. The (case, speed) points run on ``workers`` processes (whirlmb.sweep)."""
+    items = [(damped, float(s)) for damped in (False, True) for s in speeds]
+    points = run_sweep(
+        partial(_scheme_point, reference_speeds=tuple(reference_speeds)), items, workers=workers
+    )
     out, reference = {}, {}
-    for damped in (False, True):
-        model, case = flexible_model(damped), "damped" if damped else "undamped"
-        for (name, steps), growth in _sweeps(model, speeds, FLEXIBLE_SCHEMES).items():
-            out[(case, name, steps)] = growth
-        for s in reference_speeds:
-            reference[(case, s)] = floquet(
-                system.periodic_system(model, s),
-                integrator="magnus",
-                steps=MAGNUS_STEPS,
-                check=False,
-            ).max_growth
-    return out, reference
+    for (damped, speed), growth in zip(items, points):
+        case = "damped" if damped else "undamped"
+        for name, steps in FLEXIBLE_SCHEMES:
+            out.setdefault((case, name, steps), []).append(growth[f"{name} {steps}"])
+        if "magnus" in growth:
+            reference[(case, speed)] = growth["magnus"]
+    return {key: np.array(g) for key, g in out.items()}, reference
+
+
+def _scheme_point(item, reference_speeds=()) -> dict:
+    """Largest growth rate (1/s) of every fixed-step scheme at one (damped, speed) item, and
+    of Magnus when the speed is one of ``reference_speeds``; one periodic system for all."""
+    damped, speed = item
+    ps = system.periodic_system(flexible_model(damped), speed)
+    out = {
+        f"{name} {steps}": floquet(ps, integrator=name, steps=steps, check=False).max_growth
+        for name, steps in FLEXIBLE_SCHEMES
+    }
+    if speed in reference_speeds:
+        out["magnus"] = floquet(ps, integrator="magnus", steps=MAGNUS_STEPS, check=False).max_growth
+    return out
 
 
 @dataclass(frozen=True)
@@ -196,21 +215,35 @@ class FineSweep:
     def unstable(self) -> np.ndarray:
         return np.array([v == "unstable" for v in self.verdicts], dtype=bool)
 
+    def curve(self) -> tuple[np.ndarray, np.ndarray]:
+        """Speeds and largest growth rates of the grid and of the band search, by speed."""
+        speeds = np.concatenate([self.speeds, self.search.speeds])
+        growth = np.concatenate([self.growth, [p.max_growth for p in self.search.points]])
+        order = np.argsort(speeds, kind="stable")
+        return speeds[order], growth[order]
+
 
 def _point(model, speed: float):
     """The default analysis at one speed (the band search's evaluation)."""
     return run_stability(model, [speed]).points[0]
 
 
-def fine_sweep(damped: bool, speeds, workers: int | None = SWEEP_WORKERS) -> FineSweep:
+def fine_sweep(
+    damped: bool, speeds, workers: int | None = SWEEP_WORKERS, peak: bool = True
+) -> FineSweep:
     """Sweep ``flexible_model(damped)`` by the default method at ``speeds`` (rad/s) on
-    ``workers`` processes and locate every band edge to ``EDGE_XTOL`` (studies.bands)."""
+    ``workers`` processes and locate every band edge to ``EDGE_XTOL`` (studies.bands), each
+    band's peak too (``peak``; else the grid's largest point)."""
     model = flexible_model(damped)
     start = time.perf_counter()
     sweep = run_stability(model, speeds, workers=workers)
     middle = time.perf_counter()
     search = find_bands(
-        sweep.speeds, sweep.points, partial(_point, model), xtol=EDGE_XTOL, peak_xtol=EDGE_XTOL
+        sweep.speeds,
+        sweep.points,
+        partial(_point, model),
+        xtol=EDGE_XTOL,
+        peak_xtol=EDGE_XTOL if peak else None,
     )
     return FineSweep(
         "damped" if damped else "undamped",
@@ -225,11 +258,12 @@ def fine_sweep(damped: bool, speeds, workers: int | None = SWEEP_WORKERS) -> Fin
 
 @dataclass(frozen=True)
 class HillCheck:
-    """Hill's method (default H, band and convergence check) against the default analysis
-    at one speed (rad/s) of one case: growth rates (1/s), Hill's verdict on itself."""
+    """Hill's method (automatic H and convergence check, band B) against the default
+    analysis at one speed (rad/s) of one case: growth rates (1/s), Hill's verdict on itself."""
 
     case: str
     speed: float
+    band: float
     reference: float
     reference_method: str
     growth: float
@@ -245,9 +279,10 @@ class HillCheck:
         return self.growth - self.reference
 
 
-def hill_check(damped: bool, speed: float, band: float | None = None) -> HillCheck:
+def hill_check(damped: bool, speed: float, band: float | None = HILL_BAND) -> HillCheck:
     """:func:`whirlmb.stability.hill.hill` on the full periodic system of
-    ``flexible_model(damped)`` at ``speed`` beside the default analysis there."""
+    ``flexible_model(damped)`` at ``speed`` beside the default analysis there; ``band``
+    (rad/s) as :func:`~whirlmb.stability.hill.hill`'s (None: its default, 8 Ω)."""
     from whirlmb.stability.hill import hill
 
     model = flexible_model(damped)
@@ -257,6 +292,7 @@ def hill_check(damped: bool, speed: float, band: float | None = None) -> HillChe
     return HillCheck(
         "damped" if damped else "undamped",
         float(speed),
+        float(result.band),
         reference.max_growth,
         reference.method,
         result.max_growth,
@@ -325,13 +361,15 @@ def compute(quick: bool = False) -> GroundResonanceResult:
     clock["hammond"] = time.perf_counter() - start - clock["rigid"]
     if quick:
         low, high, step = QUICK_SPEEDS
-        fine = {"undamped": fine_sweep(False, np.arange(low, high + 1e-9, step), None)}
+        fine = {"undamped": fine_sweep(False, np.arange(low, high + 1e-9, step), None, False)}
     else:
         grid = np.arange(FINE_RANGE[0], FINE_RANGE[1] + 1e-9, FINE_STEP)
         fine = {c.case: c for c in (fine_sweep(False, grid), fine_sweep(True, grid))}
     clock["flexible sweep and bands"] = time.perf_counter() - start - sum(clock.values())
     flex_speeds = np.array([27.0]) if quick else np.array(SCHEME_SPEEDS)
-    flexible, reference = flexible_sweeps(flex_speeds, () if quick else (27.0,))
+    flexible, reference = flexible_sweeps(
+        flex_speeds, () if quick else (27.0,), None if quick else SWEEP_WORKERS
+    )
     clock["flexible schemes"] = time.perf_counter() - start - sum(clock.values())
     critical = _critical_band(fine["undamped"])
     check_speed = None if quick or critical is None else round(critical.peak_speed, 2)
@@ -441,7 +479,7 @@ def _flexible_figure(plt, result: GroundResonanceResult):
     figure, axes = plt.subplots(1, len(cases), figsize=(6 * len(cases), 4.8), squeeze=False)
     for ax, case in zip(axes[0], cases):
         fine = result.fine[case]
-        ax.plot(fine.speeds, fine.growth, "-", color="k", lw=1.2, label=_fine_label(fine))
+        ax.plot(*fine.curve(), "-", color="k", lw=1.2, label=_fine_label(fine))
         for k, band in enumerate(fine.search.bands):
             ax.axvspan(
                 band.start,
@@ -520,7 +558,7 @@ def _flexible_figure(plt, result: GroundResonanceResult):
 
 def _fine_label(fine: FineSweep) -> str:
     step = fine.speeds[1] - fine.speeds[0] if fine.speeds.size > 1 else 0.0
-    return f"default analysis ({fine.method}), {step:g} rad/s grid"
+    return f"default analysis ({fine.method}): {step:g} rad/s grid and band search"
 
 
 def _shade(ax, speeds, growth, tolerance=1e-6):
@@ -720,7 +758,9 @@ def _hill_text(check) -> str:
     error = "none" if check.growth_error is None else f"{check.growth_error:.1e} 1/s"
     return (
         f"**Hill's method** (`whirlmb.stability.hill.hill`, second order on the exact "
-        f"harmonics: default band, automatic H) on the full 194-coordinate periodic system at "
+        f"harmonics, automatic H, band {check.band:g} rad/s: the hub and lag modes; its "
+        f"default 8 Ω gives the same growth at H = 12, measured) on the full 194-coordinate "
+        f"periodic system at "
         f"Ω = {check.speed:.2f} rad/s ({check.case}, the peak of the strongest band): "
         f"{check.growth:.6f} 1/s against {check.reference:.6f} 1/s from the default analysis "
         f"({check.reference_method}), a difference of {check.difference:.1e} 1/s. Hill's own "
