@@ -211,10 +211,6 @@ class FineSweep:
     search: BandSearch
     seconds: tuple[float, float]
 
-    @property
-    def unstable(self) -> np.ndarray:
-        return np.array([v == "unstable" for v in self.verdicts], dtype=bool)
-
     def curve(self) -> tuple[np.ndarray, np.ndarray]:
         """Speeds and largest growth rates of the grid and of the band search, by speed."""
         speeds = np.concatenate([self.speeds, self.search.speeds])
