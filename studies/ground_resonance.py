@@ -13,7 +13,7 @@
    at an unstable speed; Newmark and generalized-α converged in the step and checked
    against Magnus at a few speeds — the verdict on the thesis's Newmark-vs-RK disagreement.
 5. The RK tolerance study (Figs. 3.22–3.24) on the FE model.
-6. The Exudyn cross-check of the rigid model.
+6. The Exudyn cross-check of the rigid model (the flexible one is in section 4).
 """
 
 from __future__ import annotations
@@ -609,7 +609,7 @@ def report(result: GroundResonanceResult, figures) -> str:
         "partial coupling. All growth rates are Floquet exponents Re γ (1/s) — positive is "
         "unstable. Computed in "
         + ", ".join(f"{k} {v:.0f} s" for k, v in result.seconds.items())
-        + ".",
+        + f" (total {sum(result.seconds.values()):.0f} s).",
         "## 1. Rigid blades with every integrator (thesis Figs. 3.5–3.8)",
         "Fixed-step schemes at "
         + ", ".join(f"{k} {v} steps/rev" for k, v in INTEGRATOR_STEPS.items() if v)
@@ -669,7 +669,8 @@ def report(result: GroundResonanceResult, figures) -> str:
         table(["rtol", "largest growth (1/s)", "RHS evaluations", "CPU s"], tol_rows),
         _tolerance_verdict(result.tolerance_study),
         f"![tolerance]({figures['tolerance']})",
-        "## 6. Exudyn cross-check",
+        "## 6. Exudyn cross-check of the rigid model",
+        "Exudyn against Floquet on the rigid-blade model (the flexible blades: section 4).",
         table(["Ω (rad/s)", "Floquet (1/s)", "Exudyn simulated (1/s)", "uncertainty"], cross)
         if cross
         else "Not run in this configuration.",
