@@ -162,6 +162,22 @@ SWEEP_WORKERS = 2
 # in the fixed frame) three times over; the default 8 Ω (260 rad/s at 32 rad/s) needs H = 12
 # and gives the same growth (measured: 47 s against 3 s here under load, both 4e-11 from Coleman)
 HILL_BAND = 60.0
+# Exudyn scan of the undamped 8-element model with EXUDYN_FLEXIBLE, reference coleman,
+# measured once on this branch (not rerun: ~8 s a speed): speed, simulated growth, uncertainty
+EXUDYN_SCAN = (
+    (33.0, 0.6948, 0.0135),
+    (33.5, 0.7345, 0.0098),
+    (34.0, 0.7371, 0.0080),
+    (34.5, 0.7045, 0.0078),
+    (35.0, 0.6261, 0.0222),
+    (35.5, 0.4865, 0.0299),
+)
+EXUDYN_SCAN_TEXT = (
+    ", ".join(f"{g:.3f} ± {u:.3f} at {s:g}" for s, g, u in EXUDYN_SCAN)
+    + " rad/s (1/s; Coleman: 0 at 35 and 35.5) — Exudyn's peak, about 0.74 1/s near "
+    "33.5–34 rad/s, is 5 % below the FE's and 1–1.5 rad/s higher, and it is still unstable "
+    "at 35.5 rad/s, 0.8 rad/s beyond the FE's band"
+)
 EXUDYN_FLEXIBLE = dict(revolutions=12, blade_dofs=("y",), blade_nodes=2)  # docs/crosscheck.md
 
 
@@ -796,7 +812,9 @@ def _exudyn_flexible_text(checks: list) -> str:
         "models approach it from opposite sides — the FE's cubic Hermite element from below, "
         "Exudyn's linear geometrically exact beam from above (its flap frequency +1.0 % at 8 "
         "elements, +0.29 % at 16). A band of Exudyn's at higher speeds than the FE's "
-        "gives a lower growth at the FE's peak and a higher one above it. The FE column with 16 elements shows "
+        "gives a lower growth at the FE's peak and a higher one above it, and that is what "
+        f"a separate Exudyn scan of this model measured: {EXUDYN_SCAN_TEXT}. The FE column "
+        "with 16 elements shows "
         "the FE's own mesh sensitivity; docs/crosscheck.md's mesh study at 34 rad/s "
         "(FE 0.452, 0.555, 0.585, 0.595 with 4, 8, 16, 32 elements; Exudyn 0.737, 0.666, "
         "0.620 with 8, 16, 32) brings the two to 4 % apart at 32 elements."
