@@ -29,7 +29,7 @@ NEUTRAL_WALK = 2  # neutral grid points crossed to reach a stable one (a damped 
 class Band:
     """One unstable band: ``[start, end]`` (rad/s, each within ``xtol`` of the edge; an end
     at the sweep's limit is ``open_start`` / ``open_end``: the band may go on), its largest
-    growth rate ``peak_growth`` (1/s) at ``peak_speed`` (rad/s) and the frequency |Im γ|
+    growth rate ``peak_growth`` (1/s) at ``peak_speed`` (rad/s) and the frequency ``|Im γ|``
     (rad/s) of that critical exponent."""
 
     start: float
@@ -72,7 +72,7 @@ def margin(point) -> float:
 
 
 def critical_frequency(point) -> float:
-    """|Im γ| (rad/s) of the exponent with the largest growth rate."""
+    """``|Im γ|`` (rad/s) of the exponent with the largest growth rate."""
     return float(abs(point.exponents[int(np.argmax(point.exponents.real))].imag))
 
 
