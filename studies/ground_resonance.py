@@ -794,7 +794,7 @@ def _exudyn_flexible_text(checks: list) -> str:
             f"{c['fe16_growth']:.4f}",
             f"{c['simulated_growth']:.4f} ± {c['uncertainty']:.3f}",
             f"{c['simulated_growth'] - c['floquet_max_growth']:+.4f}",
-            f"{abs(c['simulated_growth'] - c['floquet_max_growth']) / c['uncertainty']:.1f}",
+            f"{(c['simulated_growth'] - c['floquet_max_growth']) / c['uncertainty']:+.1f}",
         )
         for c in checks
     ]
@@ -833,7 +833,7 @@ def _exudyn_flexible_text(checks: list) -> str:
                     "Coleman, 16 el. (1/s)",
                     "Exudyn, 8 el. (1/s)",
                     "Exudyn − Coleman",
-                    "|Δ| / uncertainty",
+                    "(Exudyn − Coleman) / uncertainty",
                 ],
                 rows,
             ),
