@@ -156,8 +156,8 @@ MAGNUS_STEPS = 200  # per revolution
 FINE_RANGE = (5.0, 40.0)  # rad/s
 FINE_STEP = 0.25  # rad/s
 EDGE_XTOL = 0.05  # rad/s: band edges located to this
-# 141 Coleman points of the 194-coordinate model, measured back to back with the other core
-# busy (load 2.4): 27.7 s on 1 worker, 28.3 s on 2; 2 workers pay only with a free core
+# 141 Coleman points of the 194-coordinate model, measured back to back: with both cores free
+# 26.0 s on 1 worker, 13.6 s on 2; with the other core busy (load 2.4) 27.7 s and 28.3 s
 SWEEP_WORKERS = 2
 # Hill's band: the hub modes and the regressing lag mode (the critical exponent, ~12–20 rad/s
 # in the fixed frame) three times over; the default 8 Ω (260 rad/s at 32 rad/s) needs H = 12
