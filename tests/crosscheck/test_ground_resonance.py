@@ -24,7 +24,7 @@ from crosscheck.compare import run_crosscheck
 from whirlmb.model import parse_model
 
 MODEL = "studies/models/ground-resonance-fe.toml"
-FLOQUET_34 = 0.5548  # 1/s, 8 elements, Newmark 200 steps (studies/ground_resonance.py)
+FLOQUET_34 = 0.5548  # 1/s, 8 elements, Newmark 200 steps (the exact Coleman system: 0.5553)
 # The damped variant Exudyn represents: the study's hub dampers without its 0.01 % modal
 # damping. FE Floquet, 8 elements, Newmark 200 steps per revolution (docs/crosscheck.md:
 # 0.18256 1/s; 24 s to compute, so cited here).
