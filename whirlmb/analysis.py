@@ -493,6 +493,7 @@ def _hill_point(ps, speed, settings: PointSettings):
         ("harmonics", int(result.harmonics)),
         ("edge_share", float(np.max(result.edge_share))),
         ("solver", result.solver),
+        ("scheme", f"{result.solver} solver, harmonics from the edge participation"),
     ]
     if result.warnings:
         checks.append(("warnings", list(result.warnings)))
