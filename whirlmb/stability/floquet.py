@@ -391,9 +391,13 @@ def _monodromy(system, integrator, steps, rtol, atol, method, samples, reduced):
         for _ in range(N):
             powers.append(reduced_matrix @ powers[-1])
         matrix = powers[N]
-        perm_powers = [np.linalg.matrix_power(P, k) for k in range(N)]
+        # Pᵏ X is a row permutation of X: indexed, not multiplied (P is a permutation matrix)
+        rows = [np.arange(P.shape[0])]
+        source = np.argmax(P, axis=1)  # (P X)[i] = X[source[i]]
+        for _ in range(1, N):
+            rows.append(rows[-1][source])
         values = np.array(
-            [perm_powers[k] @ transition.samples[w] @ powers[k] for k, w in zip(sector, where)]
+            [transition.samples[w][rows[k]] @ powers[k] for k, w in zip(sector, where)]
         ).reshape(samples, *matrix.shape)
     result = MonodromyResult(
         matrix=matrix,
@@ -470,11 +474,32 @@ def periodic_parts(
     decay = np.exp(-np.outer(result.sample_times, exponents))  # (m, modes)
     m, k, _ = result.samples.shape  # one 2-D product: numpy's stacked complex matmul is slow
     flat = result.samples.reshape(m * k, k)
-    if np.isrealobj(flat):  # two real products: half the flops of one complex product
-        product = (flat @ vectors.real) + 1j * (flat @ vectors.imag)
-    else:
-        product = flat @ vectors
+    if not np.isrealobj(flat):
+        return (flat @ vectors).reshape(m, k, -1) * decay[:, None, :]
+    # real samples: two real products (half the flops of one complex product), and a column
+    # that is the exact conjugate of the one before (LAPACK's pairs) is conjugated, not computed
+    partner = conjugate_partners(vectors, exponents)
+    own = np.flatnonzero(partner < 0)
+    product = np.empty((m * k, vectors.shape[1]), dtype=complex)
+    product[:, own] = (flat @ vectors[:, own].real) + 1j * (flat @ vectors[:, own].imag)
+    paired = np.flatnonzero(partner >= 0)
+    product[:, paired] = np.conj(product[:, partner[paired]])
     return product.reshape(m, k, -1) * decay[:, None, :]
+
+
+def conjugate_partners(vectors: np.ndarray, exponents: np.ndarray) -> np.ndarray:
+    """Per column, the index of the column before it when it is that column's exact complex
+    conjugate (vector and exponent), else −1."""
+    partner = np.full(vectors.shape[1], -1)
+    for j in range(1, vectors.shape[1]):
+        if (
+            partner[j - 1] < 0
+            and exponents[j].imag != 0.0
+            and exponents[j] == np.conj(exponents[j - 1])
+            and np.array_equal(vectors[:, j], np.conj(vectors[:, j - 1]))
+        ):
+            partner[j] = j - 1
+    return partner
 
 
 def harmonic_participation(parts: np.ndarray, dofs: int) -> tuple[np.ndarray, np.ndarray]:
