@@ -156,3 +156,40 @@ def test_results_are_frozen():
         result.method = "x"
     with pytest.raises(dataclasses.FrozenInstanceError):
         result.monodromy.period = 1.0
+
+
+def test_periodic_parts_are_the_sampled_transition_times_the_eigenvectors():
+    """p_k(t_j) = Φ(t_j) v_k e^{−γ_k t_j} by definition: the computed parts (real products,
+    conjugate columns conjugated, T/N samples by row permutation) equal the direct complex
+    product to round-off on Hammond's four-bladed rotor with one damper off (complex pairs,
+    T/N reduction)."""
+    from tests.models import ONE_DAMPER_OFF
+    from whirlmb.reference_models import hammond_equations
+    from whirlmb.stability.floquet import conjugate_partners, periodic_parts
+
+    system = hammond_equations(26.0, **ONE_DAMPER_OFF)
+    result = monodromy(system, integrator="magnus", steps=96, samples=16)
+    values, vectors = np.linalg.eig(result.base_matrix)
+    exponents = np.log(values.astype(complex)) / result.base_period
+    assert np.sum(conjugate_partners(vectors, exponents) >= 0) >= 2
+    direct = (
+        np.einsum("jab,bk->jak", result.samples, vectors)
+        * np.exp(-np.outer(result.sample_times, exponents))[:, None, :]
+    )
+    parts = periodic_parts(result, vectors, exponents)
+    assert np.max(np.abs(parts - direct)) <= 1e-12 * np.max(np.abs(direct))
+
+
+def test_transition_samples_from_the_T_over_N_interval_equal_the_full_period():
+    """Φ(t_j) over a whole period from the [0, T/N] integration (Φ(s + kτ) = Pᵏ Φ(s) Ψᵏ, the
+    Pᵏ as row permutations) equals the integration over the whole period (Magnus, the same
+    step) to round-off: Hammond's rotor assembled from its model file, four identical blades."""
+    from fem import system as fem_system
+    from tests.models import hammond_fe
+
+    system = fem_system.periodic_system(hammond_fe(), 26.0)
+    assert system.permutation is not None and system.blades == 4
+    folded = monodromy(system, integrator="magnus", steps=256, samples=16)
+    whole = monodromy(system, integrator="magnus", steps=256, samples=16, reduced=False)
+    np.testing.assert_allclose(folded.sample_times, whole.sample_times)
+    assert np.max(np.abs(folded.samples - whole.samples)) <= 1e-12 * np.max(np.abs(whole.samples))
