@@ -15,6 +15,7 @@ Units: s, rad/s, 1/s. Nothing is printed; no window opens.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,11 +41,57 @@ from crosscheck.record import (
     identify_halves,
     simulate_record,
 )
+from crosscheck.simulate import SimulationFailed, default_solver
 from crosscheck.system import DOFS
+from crosscheck.verdict import (
+    DEFAULT_MAX_SECONDS,
+    INCONCLUSIVE,
+    LENGTHENING,
+    RecordPlan,
+    decide,
+    plan_record,
+    uncertainty_target,
+)
 from fem import system as fem_system
+from whirlmb.errors import ModelError
 
 DEFAULT_STEP = 1e-3  # s; the field notes' "about 1 ms" (see docs/crosscheck.md)
 DEFAULT_REVOLUTIONS = 10
+LONGEST_RECORD = 16  # an adaptive record is at most this × the first (and max_seconds)
+
+
+class CrosscheckFailed(ModelError):
+    """The simulation failed even after the retries (a smaller step, the other solver):
+    one line naming the model file, the time reached and what to try (exit 2 in the CLI)."""
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One simulated record of an adaptive cross-check: its length (``revolutions``,
+    ``duration`` s), perturbation ``amplitude_scale`` (× the given perturbation),
+    identified ``growth`` ± ``uncertainty`` (1/s), ``solver`` and ``step`` (s) it ran with,
+    and ``seconds`` of wall time (simulation and identification)."""
+
+    revolutions: float
+    duration: float
+    amplitude_scale: float
+    growth: float
+    uncertainty: float
+    solver: str
+    step: float
+    seconds: float
+
+    def to_dict(self) -> dict:
+        return {
+            "revolutions": self.revolutions,
+            "duration": self.duration,
+            "amplitude_scale": self.amplitude_scale,
+            "simulated_growth": finite_or_none(self.growth),
+            "uncertainty": finite_or_none(self.uncertainty),
+            "solver": self.solver,
+            "step": self.step,
+            "seconds": self.seconds,
+        }
 
 
 @dataclass(frozen=True)
@@ -100,6 +147,20 @@ class CrosscheckResult(SimulationRecord):
     fit_residual: float
     reference: str = "floquet"
     velocity: float | None = None  # airspeed (m/s) of the aerodynamic loads, if any
+    agrees: bool | str = (
+        INCONCLUSIVE  # the verdict (crosscheck.verdict): True, False, "inconclusive"
+    )
+    reason: str = ""
+    target: float = math.nan  # uncertainty target (1/s)
+    tolerance: float = math.nan  # agreement tolerance, allowance included (1/s)
+    allowance: float = 0.0  # model-error allowance (1/s)
+    revolutions: float = math.nan  # length of the record identified
+    adaptive: bool = False
+    stopped: str = ""  # why the record is not longer: "converged", or the limit
+    cap_reached: bool = False
+    max_seconds: float = DEFAULT_MAX_SECONDS
+    attempts: tuple[Attempt, ...] = ()
+    seconds: float = 0.0  # wall time of the whole cross-check (reference included)
 
     @property
     def difference(self) -> float:
@@ -132,6 +193,22 @@ class CrosscheckResult(SimulationRecord):
             "wall_time": self.wall_time,
             "reference": self.reference,
             "velocity": self.velocity,
+            "agrees": self.agrees,
+            "reason": self.reason,
+            "reference_method": self.reference,
+            "revolutions": self.revolutions,
+            "record_length": self.duration,
+            "adaptation": {
+                "adaptive": self.adaptive,
+                "target": finite_or_none(self.target),
+                "tolerance": finite_or_none(self.tolerance),
+                "allowance": self.allowance,
+                "max_seconds": self.max_seconds,
+                "cap_reached": self.cap_reached,
+                "stopped": self.stopped,
+                "seconds": self.seconds,
+                "attempts": [a.to_dict() for a in self.attempts],
+            },
         }
         if history:
             out["history"] = {
@@ -278,6 +355,9 @@ def run_crosscheck(
     stationary_nodes: tuple = (),
     tolerances: tuple = (1e-6, 1e-8),
     max_rank: int | None = None,
+    adapt: bool | None = None,
+    max_seconds: float = DEFAULT_MAX_SECONDS,
+    allowance: float = 0.0,
 ) -> CrosscheckResult:
     """Cross-check the Floquet analysis of ``model`` at ``speed`` (rad/s) against an Exudyn
     simulation.
@@ -326,58 +406,126 @@ def run_crosscheck(
     max_rank : int, optional
         Largest DMD rank (default twice the number of recorded coordinates). A record with
         few snapshots per channel needs a smaller one, or the fit takes noise for modes.
+    adapt : bool, optional
+        Size and lengthen the record (default: when ``revolutions`` is not given). The
+        reference is computed first; the first record holds at least a few cycles of the
+        reference mode and stays in the linear range (the perturbation scaled down for
+        fast growth: :func:`crosscheck.verdict.plan_record`); while the uncertainty is above
+        :func:`crosscheck.verdict.uncertainty_target` the record is lengthened
+        (×2) up to the linear limit, 16 × the first and ``max_seconds``.
+    max_seconds : float
+        Run-time cap (s) of the whole cross-check (reference and simulations; default
+        120): no longer record is started when it would end after it.
+    allowance : float
+        Model-error allowance (1/s) added to the verdict's tolerance, for a documented
+        difference between the twin and the FE model (e.g. a beam mesh error).
+
+    The verdict (:func:`crosscheck.verdict.decide`) is in ``agrees`` and ``reason``. If the
+    solver fails, the record is retried with half the step and then with the other
+    solver; :class:`CrosscheckFailed` (one line: model, time reached, what to try) if all
+    fail.
 
     Raises
     ------
     crosscheck.builder.UnsupportedModel
         For models outside the builder's scope (see :mod:`crosscheck.builder`).
     """
+    started = time.perf_counter()
     speed = float(speed)
-    if perturbation is None:
-        perturbation = default_perturbation(model, amplitude)
+    exponents, method = reference_exponents(model, speed, floquet_options, reference, velocity)
+    if max_frequency is not None:
+        exponents = exponents[np.abs(exponents.imag) <= max_frequency]
+    reference_growth = float(np.max(exponents.real)) if len(exponents) else math.nan
+    adapt = revolutions is None if adapt is None else bool(adapt)
     if revolutions is None:
         revolutions = DEFAULT_REVOLUTIONS if _identical_blades(model) or _hubs_fixed(model) else 30
-    duration = revolutions * 2.0 * np.pi / speed
-    interval, per_interval, reduced, step = _sampling(model, speed, step, phases, duration)
-    run = simulate_record(
-        model,
-        speed,
-        perturbation=perturbation,
-        step=step,
-        duration=duration,
+    if perturbation is None:
+        perturbation = default_perturbation(model, amplitude)
+    if adapt:
+        dominant = exponents[np.argmax(exponents.real)] if len(exponents) else math.nan
+        plan = plan_record(
+            speed,
+            reference_growth,
+            float(fold_frequency(np.imag(dominant), speed)),
+            revolutions,
+            most=LONGEST_RECORD * revolutions,
+        )
+    else:
+        plan = RecordPlan(revolutions, revolutions, 0.0)
+    target = uncertainty_target(reference_growth)
+    options = dict(
+        phases=phases,
         solver=solver,
         spectral_radius=spectral_radius,
         shear_factor=shear_factor,
         velocity=velocity,
         tolerances=tolerances,
-    )
-    labels, response = run.labels, run.response
-    columns = identification_channels(run.system, labels, blade_dofs, blade_nodes, stationary_nodes)
-    used = tuple(labels[i] for i in columns)
-    relabel = blade_relabelling(used, model.rotors[0].blades, reduced)
-    estimate = stroboscopic_growth(
-        response[:, columns],
-        step,
-        per_interval,
-        phases=phases,
-        relabel=relabel,
-        max_rank=max_rank or 2 * len(labels),
+        channels=(blade_dofs, blade_nodes, stationary_nodes),
+        max_rank=max_rank,
         threshold=threshold,
     )
+    attempts, revs, stopped, cap = [], plan.revolutions, "converged", False
+    while True:
+        scale = plan.amplitude_scale(revs, speed) if adapt else 1.0
+        kick = {label: scale * value for label, value in perturbation.items()}
+        began = time.perf_counter()
+        run, estimate, sampling = _identified_record(model, speed, revs, step, kick, options)
+        seconds = time.perf_counter() - began
+        attempts.append(
+            Attempt(
+                revs,
+                run.duration,
+                scale,
+                estimate.growth,
+                estimate.uncertainty,
+                run.history.solver,
+                run.history.step,
+                seconds,
+            )
+        )
+        if not math.isfinite(estimate.uncertainty) or estimate.uncertainty <= target:
+            break
+        if not adapt:
+            stopped = f"the record is fixed at {revs:g} revolutions (revolutions=)"
+            break
+        longer = min(LENGTHENING * revs, plan.max_revolutions)
+        if longer <= revs * (1.0 + 1e-9):
+            stopped = (
+                f"a record longer than {revs:g} revolutions would leave the linear range "
+                f"(reference growth {plan.growth:.3g} 1/s) or exceed {LONGEST_RECORD} × the first"
+                if plan.growth > 0
+                else f"the record reached its longest, {revs:g} revolutions"
+            )
+            break
+        spent = time.perf_counter() - started
+        if spent + seconds * longer / revs > max_seconds:
+            stopped = (
+                f"the run-time cap max_seconds = {max_seconds:g} s was reached ({spent:.0f} s "
+                f"spent, a {longer:g}-revolution record would take ~{seconds * longer / revs:.0f} s)"
+            )
+            cap = True
+            break
+        revs = longer
+    interval = sampling[0]
+    columns = sampling[1]
     try:
         envelope, envelope_error = envelope_growth(
-            run.history.time, response[:, columns], max(interval, 2.0 * np.pi / speed)
+            run.history.time, run.response[:, columns], max(interval, 2.0 * np.pi / speed)
         )
     except ValueError:
         envelope, envelope_error = math.nan, math.nan
-    exponents, method = reference_exponents(model, speed, floquet_options, reference, velocity)
-    if max_frequency is not None:
-        exponents = exponents[np.abs(exponents.imag) <= max_frequency]
     ident = estimate.identification
     modes = _match_modes(ident, exponents, speed, threshold)
+    verdict = decide(
+        estimate.growth,
+        estimate.uncertainty,
+        reference_growth,
+        allowance=allowance,
+        limit="" if stopped == "converged" else stopped,
+    )
     return CrosscheckResult(
         **run.record(),
-        floquet_max_growth=float(np.max(exponents.real)) if len(exponents) else math.nan,
+        floquet_max_growth=reference_growth,
         simulated_growth=estimate.growth,
         uncertainty=estimate.uncertainty,
         envelope_growth=envelope,
@@ -389,7 +537,80 @@ def run_crosscheck(
         fit_residual=ident.residual,
         reference=method,
         velocity=None if velocity is None else float(velocity),
+        agrees=verdict.agrees,
+        reason=verdict.reason,
+        target=verdict.target,
+        tolerance=verdict.tolerance,
+        allowance=float(allowance),
+        revolutions=float(revs),
+        adaptive=adapt,
+        stopped=stopped,
+        cap_reached=cap,
+        max_seconds=float(max_seconds),
+        attempts=tuple(attempts),
+        seconds=time.perf_counter() - started,
     )
+
+
+def _retries(model, solver: str | None, step: float) -> list[tuple[str, float]]:
+    """The (solver, step) sequence a failing record is retried with: as asked, half the
+    step, then the other solver at half the step."""
+    first = default_solver(model) if solver is None else solver
+    other = "trapezoidal" if first == "generalized-alpha" else "generalized-alpha"
+    return [(first, step), (first, 0.5 * step), (other, 0.5 * step)]
+
+
+def _identified_record(model, speed, revolutions, step, perturbation, options):
+    """Simulate ``revolutions`` of ``model`` at ``speed`` and identify the dominant growth:
+    ``(run, estimate, (interval Δ, identification columns))``, retried on solver failure
+    (:func:`_retries`); :class:`CrosscheckFailed` when every retry fails."""
+    duration = revolutions * 2.0 * np.pi / speed
+    failures = []
+    for solver, target_step in _retries(model, options["solver"], step):
+        interval, per_interval, reduced, used_step = _sampling(
+            model, speed, target_step, options["phases"], duration
+        )
+        try:
+            run = simulate_record(
+                model,
+                speed,
+                perturbation=perturbation,
+                step=used_step,
+                duration=duration,
+                solver=solver,
+                spectral_radius=options["spectral_radius"],
+                shear_factor=options["shear_factor"],
+                velocity=options["velocity"],
+                tolerances=options["tolerances"],
+            )
+        except SimulationFailed as exc:
+            failures.append(exc)
+            continue
+        break
+    else:
+        reached = max(f.reached for f in failures)
+        tried = ", ".join(f"{f.solver} {f.step * 1e3:.3g} ms" for f in failures)
+        raise CrosscheckFailed(
+            getattr(model, "path", None) or model.name,
+            "",
+            f"Exudyn's solver stopped at t = {reached:.3g} s of {duration:.3g} s at "
+            f"{speed:g} rad/s (tried {tried}): try a smaller step, a shorter record or "
+            "fewer unstable modes (a lower speed)",
+        ) from failures[-1]
+    labels, response = run.labels, run.response
+    columns = identification_channels(run.system, labels, *options["channels"])
+    used = tuple(labels[i] for i in columns)
+    relabel = blade_relabelling(used, model.rotors[0].blades, reduced)
+    estimate = stroboscopic_growth(
+        response[:, columns],
+        run.history.step,
+        per_interval,
+        phases=options["phases"],
+        relabel=relabel,
+        max_rank=options["max_rank"] or 2 * len(labels),
+        threshold=options["threshold"],
+    )
+    return run, estimate, (interval, columns)
 
 
 def _match_modes(ident, floquet_exponents, speed, threshold) -> tuple[ModeComparison, ...]:

@@ -45,6 +45,27 @@ def default_solver(model) -> str:
     )
 
 
+class SimulationFailed(RuntimeError):
+    """Exudyn's solver stopped (``exudyn.SolverError``, e.g. Newton did not converge):
+    ``solver`` and ``step`` (s) of the run, the simulated time ``reached`` (s) of
+    ``duration`` (s)."""
+
+    def __init__(self, solver: str, step: float, reached: float, duration: float):
+        self.solver, self.step, self.reached, self.duration = solver, step, reached, duration
+        super().__init__(
+            f"Exudyn's {solver} solver stopped at t = {reached:.3g} s of {duration:.3g} s "
+            f"(step {step * 1e3:.3g} ms)"
+        )
+
+
+def _time_reached(system: ExudynSystem) -> float:
+    """The simulated time (s) where a failed run stopped (NaN if Exudyn does not say)."""
+    try:
+        return float(system.mbs.systemData.GetTime(exu.ConfigurationType.Current))
+    except (AttributeError, RuntimeError, TypeError, ValueError):
+        return float("nan")
+
+
 @dataclass(frozen=True)
 class TimeHistory:
     """Stored node states: ``time`` (K,) s and, per ``(node, quantity)``, arrays (K, 3) or
@@ -75,7 +96,8 @@ def simulate(
     """Integrate ``system`` from its initial state over ``duration`` s with constant ``step``
     (s); every step is stored. ``solver``: ``"trapezoidal"`` (TrapezoidalIndex2) or
     ``"generalized-alpha"`` (index 3, ``spectral_radius`` ρ∞ < 1); default
-    :func:`default_solver` of the system's model."""
+    :func:`default_solver` of the system's model. Raises :class:`SimulationFailed` when
+    Exudyn's solver stops."""
     if solver is None:
         solver = default_solver(system.model)
     if solver not in SOLVERS:
@@ -100,7 +122,12 @@ def simulate(
     settings.show.statistics = False
     settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     started = _time.perf_counter()
-    system.mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, SOLVERS[solver]))
+    try:
+        system.mbs.SolveDynamic(
+            settings, solverType=getattr(exu.DynamicSolverType, SOLVERS[solver])
+        )
+    except exu.SolverError as exc:
+        raise SimulationFailed(solver, step, _time_reached(system), steps * step) from exc
     wall = _time.perf_counter() - started
     states, times = {}, None
     for (node, quantity), sensor in system.sensors.items():

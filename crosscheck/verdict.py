@@ -1,0 +1,156 @@
+"""The cross-check's verdict and the sizing of its record (numpy only, no Exudyn).
+
+**Verdict rule** (docs/crosscheck.md "Verdict"). With the reference growth rate ``g_ref``
+(the largest growth of the compared linear exponents, 1/s), the simulated growth ``g_sim``
+and its uncertainty ``u`` (half-record spread, 1/s):
+
+* the **target** uncertainty is ``max(0.02 1/s, 10 % · |g_ref|)``
+  (:func:`uncertainty_target`);
+* the **tolerance** is the same ``max(0.02, 0.10 |g_ref|)`` plus a documented model-error
+  ``allowance`` (1/s; default 0: the two models are meant to be the same);
+* **agrees** (``True``) when ``u ≤ target`` and ``|g_sim − g_ref| ≤ u + tolerance``; a
+  neutral reference (``|g_ref| ≤ 0.02``) is the case ``|g_sim| ≤ u + 0.02``: the
+  simulation finds no growth or decay beyond the resolution;
+* **disagrees** (``False``) when ``u ≤ target`` and the difference exceeds ``u + tolerance``;
+* **inconclusive** (``"inconclusive"``, with the reason) otherwise: no reference, no mode
+  identified, or ``u`` above the target — the record could not be made long enough within
+  the run-time cap, or a longer one would leave the linear range, or its length was fixed.
+
+**Record sizing** (:func:`plan_record`): a growing response must stay linear, so over the
+record the reference mode may grow by at most :data:`LINEAR_GROWTH` at the default
+amplitude; beyond that the perturbation amplitude is scaled down (to at most
+:data:`MIN_AMPLITUDE_SCALE` of the default, where the start-up kick and Newton's tolerance
+become comparable with it), and the record is not lengthened past what that allows. It holds
+at least :data:`MIN_CYCLES` cycles of a growing reference mode's folded frequency (as far as
+the linear range allows) so that the frequency is resolved.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+UNCERTAINTY_FLOOR = 0.02  # 1/s: the absolute uncertainty target and tolerance
+RELATIVE_TARGET = 0.10  # of |reference growth|: the relative target and tolerance
+DEFAULT_MAX_SECONDS = 120.0  # s: run-time cap of one cross-check (reference + simulations)
+LINEAR_GROWTH = (
+    200.0  # largest growth factor of the response over a record at the default amplitude
+)
+MIN_AMPLITUDE_SCALE = 1e-2  # smallest perturbation amplitude, relative to the default
+MIN_CYCLES = 2.0  # cycles of a growing reference mode's folded frequency in the first record
+LENGTHENING = 2.0  # factor by which an inconclusive record is lengthened
+INCONCLUSIVE = "inconclusive"
+
+
+def uncertainty_target(reference_growth: float) -> float:
+    """The uncertainty (1/s) below which a cross-check is conclusive:
+    ``max(0.02, 0.10 |reference_growth|)`` (0.02 without a reference)."""
+    g = abs(reference_growth) if math.isfinite(reference_growth) else 0.0
+    return max(UNCERTAINTY_FLOOR, RELATIVE_TARGET * g)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """``agrees``: True, False or ``"inconclusive"``; ``reason`` in words; the ``target``
+    uncertainty and the ``tolerance`` (allowance included) it was judged by (1/s)."""
+
+    agrees: bool | str
+    reason: str
+    target: float
+    tolerance: float
+
+    @property
+    def conclusive(self) -> bool:
+        return self.agrees != INCONCLUSIVE
+
+
+def decide(
+    simulated: float,
+    uncertainty: float,
+    reference: float,
+    *,
+    allowance: float = 0.0,
+    limit: str = "",
+) -> Verdict:
+    """The verdict (module docstring) on a simulated growth ``simulated`` ± ``uncertainty``
+    against the ``reference`` growth (1/s; NaN: no reference), with a model-error
+    ``allowance`` (1/s); ``limit`` says why the record is not longer (for the reason of an
+    inconclusive verdict)."""
+    target = uncertainty_target(reference)
+    tolerance = target + allowance
+    if not math.isfinite(reference):
+        return Verdict(
+            INCONCLUSIVE, "inconclusive, because there is no linear reference", target, tolerance
+        )
+    if not (math.isfinite(simulated) and math.isfinite(uncertainty)):
+        return Verdict(
+            INCONCLUSIVE, "inconclusive, because no mode was identified", target, tolerance
+        )
+    if uncertainty > target:
+        why = f": {limit}" if limit else ""
+        return Verdict(
+            INCONCLUSIVE,
+            f"inconclusive, because the uncertainty {uncertainty:.3g} 1/s is above the target "
+            f"{target:.3g} 1/s{why}",
+            target,
+            tolerance,
+        )
+    difference = simulated - reference
+    bound = uncertainty + tolerance
+    neutral = abs(reference) <= UNCERTAINTY_FLOOR
+    what = "neutral reference" if neutral else "reference"
+    extra = f" (model-error allowance {allowance:.3g} 1/s)" if allowance else ""
+    if abs(difference) <= bound:
+        return Verdict(
+            True,
+            f"agrees with the {what} {reference:.4g} 1/s: |{simulated:.4g} − {reference:.4g}| = "
+            f"{abs(difference):.3g} ≤ uncertainty + tolerance = {bound:.3g} 1/s{extra}",
+            target,
+            tolerance,
+        )
+    return Verdict(
+        False,
+        f"disagrees with the {what} {reference:.4g} 1/s: |{simulated:.4g} − {reference:.4g}| = "
+        f"{abs(difference):.3g} > uncertainty + tolerance = {bound:.3g} 1/s{extra}",
+        target,
+        tolerance,
+    )
+
+
+@dataclass(frozen=True)
+class RecordPlan:
+    """The first record of an adaptive cross-check: ``revolutions`` (≥ the requested),
+    the longest record the linear range allows, ``max_revolutions``, and the growth rate
+    (1/s) it was sized for."""
+
+    revolutions: float
+    max_revolutions: float
+    growth: float
+
+    def amplitude_scale(self, revolutions: float, speed: float) -> float:
+        """Factor on the default perturbation amplitude for a record of ``revolutions`` at
+        ``speed`` (rad/s): 1 while the reference mode grows by at most
+        :data:`LINEAR_GROWTH`, else that much smaller (≥ :data:`MIN_AMPLITUDE_SCALE`)."""
+        if not self.growth > 0:
+            return 1.0
+        rise = self.growth * revolutions * 2.0 * math.pi / speed
+        return max(MIN_AMPLITUDE_SCALE, min(1.0, LINEAR_GROWTH * math.exp(-rise)))
+
+
+def plan_record(
+    speed: float, growth: float, frequency: float, revolutions: float, *, most: float = math.inf
+) -> RecordPlan:
+    """Size the first record for a reference mode of ``growth`` (1/s) and folded
+    ``frequency`` (rad/s) at ``speed`` (rad/s), starting from ``revolutions``: at least
+    :data:`MIN_CYCLES` cycles of the frequency when the mode grows beyond the
+    neutral band, at most the linear limit
+    ``ln(LINEAR_GROWTH / MIN_AMPLITUDE_SCALE) / growth`` (and ``most`` revolutions)."""
+    period = 2.0 * math.pi / speed
+    longest = most
+    if math.isfinite(growth) and growth > 0:
+        longest = min(longest, math.log(LINEAR_GROWTH / MIN_AMPLITUDE_SCALE) / growth / period)
+    first = revolutions
+    if growth > UNCERTAINTY_FLOOR and math.isfinite(frequency) and frequency > 0:
+        first = max(first, MIN_CYCLES * speed / frequency)
+    first = min(first, longest)
+    return RecordPlan(first, max(first, longest), growth if math.isfinite(growth) else 0.0)
