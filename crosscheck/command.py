@@ -35,18 +35,34 @@ def cmd_crosscheck(args) -> dict:
         options["velocity"] = args.velocity
     if args.reference is not None:
         options["reference"] = args.reference
+    for option, value in (("--max-seconds", args.max_seconds), ("--step", args.step)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise UsageError(option, "", f"must be a positive number of seconds, got {value}")
+    if args.max_seconds is not None:
+        options["max_seconds"] = args.max_seconds
+    if args.step is not None:
+        options["step"] = args.step
+    if args.solver is not None:
+        options["solver"] = args.solver
     from crosscheck import plot_crosscheck, run_crosscheck
 
     result = run_crosscheck(model, args.speed, **options)
     if args.plot:
         plot_crosscheck(result, args.plot)
     if not args.quiet:
-        print(
-            f"{model.name} at {args.speed:g} rad/s (Exudyn {result.exudyn_version}): "
-            f"Floquet growth {result.floquet_max_growth:.6g} 1/s, simulated "
-            f"{result.simulated_growth:.6g} ± {result.uncertainty:.2g} 1/s"
-        )
+        print(terminal_line(model.name, args.speed, result))
     return result.to_dict()
+
+
+def terminal_line(name: str, speed: float, result) -> str:
+    """The command's one line: reference and simulated growth, the record and the verdict
+    (its reason starts with "agrees", "disagrees" or "inconclusive, because")."""
+    return (
+        f"{name} at {speed:g} rad/s (Exudyn {result.exudyn_version}): "
+        f"{result.reference} growth {result.floquet_max_growth:.6g} 1/s, simulated "
+        f"{result.simulated_growth:.6g} ± {result.uncertainty:.2g} 1/s over "
+        f"{result.duration:.3g} s ({result.revolutions:g} revolutions): {result.reason}"
+    )
 
 
 def register(sub):
@@ -69,6 +85,22 @@ def register(sub):
         "(identical blades; fast for stiff flexible models) or default-floquet (the "
         "default Floquet path of 'whirlmb stability': reduced, scheme and steps chosen, "
         "fast on any FE model)",
+    )
+    p.add_argument(
+        "--max-seconds",
+        type=float,
+        default=None,
+        help="run-time cap (s) of the adaptive record (default 120): the verdict says "
+        "'inconclusive' when it is reached before the uncertainty target",
+    )
+    p.add_argument(
+        "--step", type=float, default=None, help="time step (s) of the simulation (default 1e-3)"
+    )
+    p.add_argument(
+        "--solver",
+        choices=("trapezoidal", "generalized-alpha"),
+        default=None,
+        help="Exudyn solver (default: generalized-alpha with beams, else trapezoidal)",
     )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     add_output_options(p, cmd_crosscheck)

@@ -1,0 +1,69 @@
+"""The cross-check's verdict and its failures through ``whirlmb crosscheck``: the JSON keys
+and terminal line of the verdict, the solver retries (a smaller step, then the other
+solver) and, when every retry fails, one error line with exit status 2 and no traceback."""
+
+import json
+
+import crosscheck.compare as compare
+from crosscheck.simulate import SimulationFailed
+from tests.helpers import MODELS
+from whirlmb.cli import main
+
+HAMMOND = str(MODELS / "hammond-rigid.toml")
+FE_MODEL = str(MODELS / "ground-resonance-fe.toml")
+
+
+def run(argv, capsys):
+    status = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_verdict_in_json_and_terminal(tmp_path, capsys):
+    """Hammond's rigid rotor at 26 rad/s (Floquet 1.85129 1/s): agrees, conclusive at the
+    first record of 10 revolutions; the contract's keys stay, the verdict's are added."""
+    out_json = tmp_path / "x.json"
+    status, out, err = run(["crosscheck", HAMMOND, "--speed", "26", "--json", out_json], capsys)
+    assert status == 0, err
+    data = json.loads(out_json.read_text())
+    for key in ("speed", "floquet_max_growth", "simulated_growth", "uncertainty"):
+        assert data[key] is not None
+    assert data["agrees"] is True and data["reason"].startswith("agrees with the reference")
+    assert data["reference_method"] == "floquet" and data["revolutions"] == 10
+    assert data["record_length"] == data["duration"]
+    adaptation = data["adaptation"]
+    assert adaptation["adaptive"] and not adaptation["cap_reached"]
+    assert adaptation["stopped"] == "converged" and len(adaptation["attempts"]) == 1
+    assert adaptation["target"] == 0.1 * data["floquet_max_growth"]
+    assert out.strip().endswith(data["reason"]) and "(10 revolutions)" in out
+
+
+def test_failing_solver_is_retried(monkeypatch, thesis_model):
+    """A failed record is simulated again with half the step, then with the other solver."""
+    calls = []
+    real = compare.simulate_record
+
+    def flaky(model, speed, **options):
+        calls.append((options["solver"], options["step"]))
+        if len(calls) < 3:
+            raise SimulationFailed(options["solver"], options["step"], 0.1, options["duration"])
+        return real(model, speed, **options)
+
+    monkeypatch.setattr(compare, "simulate_record", flaky)
+    result = compare.run_crosscheck(thesis_model, 26.0, revolutions=3)
+    assert [s for s, _ in calls] == ["trapezoidal", "trapezoidal", "generalized-alpha"]
+    assert calls[1][1] < 0.6 * calls[0][1] and calls[2][1] == calls[1][1]
+    assert result.solver == "generalized-alpha" and result.attempts[0].step == calls[2][1]
+
+
+def test_absurd_step_fails_with_one_line_and_exit_2(capsys):
+    """A 20 ms trapezoidal step on the flexible-blade ground-resonance model stops Exudyn's
+    Newton iteration (after ~0.26 s), and so do the retries: one line naming the model file,
+    the time reached and what to try; exit status 2, no traceback."""
+    argv = ["crosscheck", FE_MODEL, "--speed", "27", "--reference", "coleman"]
+    status, _, err = run([*argv, "--step", "0.02", "--solver", "trapezoidal"], capsys)
+    assert status == 2, err
+    (line,) = err.splitlines()
+    assert line.startswith("whirlmb: error: ") and "Traceback" not in err
+    assert "ground-resonance-fe.toml" in line and "stopped at t = " in line
+    assert "try a smaller step" in line and "generalized-alpha" in line
