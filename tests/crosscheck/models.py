@@ -26,6 +26,10 @@ DISSIMILAR_REVOLUTIONS = 20  # one stroboscopic sample per revolution
 # 1/s: discretisation error of the twin's 16 linear beam elements per blade at 27 rad/s, from
 # the 16 → 32 refinement (second order): (0.9941 − 0.9827) · 4/3 (docs/crosscheck.md)
 DISSIMILAR_MESH_ERROR = 0.015
+# 1/s: the two meshes' errors in the undamped growth of studies/models/ground-resonance-fe.toml
+# at 34 rad/s with 16 elements on both sides, against the converged ≈ 0.60 (FE 16, 32:
+# 0.5848, 0.5953; Exudyn 16, 32: 0.666, 0.620; docs/crosscheck.md): twin +0.066, FE −0.015
+GROUND_RESONANCE_MESH_ERROR_34 = 0.08
 
 
 def dissimilar_crosscheck(speed: float = DISSIMILAR_SPEED, elements: int = 16):

@@ -73,3 +73,11 @@ def test_dissimilar_blades_dominant_frequency_at_27(at_27):
     dominant = max(at_27.frequencies, key=lambda m: m.simulated_growth)
     assert dominant.floquet_growth == pytest.approx(at_27.floquet_max_growth, abs=1e-9)
     assert dominant.simulated_frequency == pytest.approx(dominant.floquet_frequency, rel=0.02)
+
+
+def test_dissimilar_blades_verdict_at_27(at_27):
+    """The fixed 20-revolution record is conclusive (uncertainty below 10 % of the reference
+    growth) and agrees within the 10 % tolerance, without the mesh allowance."""
+    assert at_27.agrees is True, at_27.reason
+    assert at_27.uncertainty < at_27.target and not at_27.adaptive
+    assert at_27.to_dict()["reference_method"] == "default-floquet"

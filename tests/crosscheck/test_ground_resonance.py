@@ -21,10 +21,13 @@ import tomllib
 import pytest
 
 from crosscheck.compare import run_crosscheck
+from crosscheck.verdict import decide
+from tests.crosscheck.models import GROUND_RESONANCE_MESH_ERROR_34
 from whirlmb.model import parse_model
 
 MODEL = "studies/models/ground-resonance-fe.toml"
 FLOQUET_34 = 0.5548  # 1/s, 8 elements, Newmark 200 steps (the exact Coleman system: 0.5553)
+FLOQUET_34_16 = 0.5848  # 1/s, 16 elements (docs/crosscheck.md mesh study)
 # The damped variant Exudyn represents: the study's hub dampers without its 0.01 % modal
 # damping. FE Floquet, 8 elements, Newmark 200 steps per revolution (docs/crosscheck.md:
 # 0.18256 1/s; 24 s to compute, so cited here).
@@ -68,6 +71,24 @@ def test_flexible_blades_on_a_moving_hub_go_unstable_at_34(at_34):
 def test_mesh_refinement_moves_exudyn_towards_floquet(at_34):
     """The linear beam converges from above: 8 elements > 16 elements > Floquet (8)."""
     assert at_34[8].simulated_growth > at_34[16].simulated_growth > FLOQUET_34
+
+
+def test_verdict_at_34_names_the_mesh_gap(at_34):
+    """The verdict is honest about the known Exudyn/FE mesh gap at 34 rad/s (16 elements on
+    both sides, measured 0.666 ± 0.007 against 0.5848, +14 %): without an allowance it
+    *disagrees*; with the documented allowance for the two meshes' errors it agrees and
+    says so. Without a reference (``reference="none"``) it is inconclusive."""
+    fine = at_34[16]
+    assert fine.agrees == "inconclusive" and fine.reason.endswith("no linear reference")
+    plain = decide(fine.simulated_growth, fine.uncertainty, FLOQUET_34_16)
+    assert plain.agrees is False and plain.reason.startswith("disagrees")
+    allowed = decide(
+        fine.simulated_growth,
+        fine.uncertainty,
+        FLOQUET_34_16,
+        allowance=GROUND_RESONANCE_MESH_ERROR_34,
+    )
+    assert allowed.agrees is True and "model-error allowance" in allowed.reason
 
 
 def test_neutral_at_27_undamped():

@@ -67,3 +67,20 @@ def test_absurd_step_fails_with_one_line_and_exit_2(capsys):
     assert line.startswith("whirlmb: error: ") and "Traceback" not in err
     assert "ground-resonance-fe.toml" in line and "stopped at t = " in line
     assert "try a smaller step" in line and "generalized-alpha" in line
+
+
+def test_unresolved_record_at_the_cap_is_inconclusive(tmp_path, capsys):
+    """The issue's symptom: the flexible-blade model at a neutral speed with the default
+    identification channels (four nodes, three directions per blade) is not resolved by a
+    10-revolution record; with a 5 s cap no longer record is started, and the JSON and the
+    terminal line say "inconclusive, because" the uncertainty is above the target and the
+    cap was reached — not a growth rate that reads like a finding."""
+    out_json = tmp_path / "x.json"
+    argv = ["crosscheck", FE_MODEL, "--speed", "27", "--reference", "coleman"]
+    status, out, err = run([*argv, "--max-seconds", "5", "--json", out_json], capsys)
+    assert status == 0, err
+    data = json.loads(out_json.read_text())
+    assert data["agrees"] == "inconclusive" and data["adaptation"]["cap_reached"]
+    assert data["uncertainty"] > data["adaptation"]["target"] == 0.02
+    assert "max_seconds = 5 s was reached" in data["reason"]
+    assert "inconclusive, because the uncertainty" in out
