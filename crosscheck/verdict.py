@@ -103,14 +103,14 @@ def decide(
     if abs(difference) <= bound:
         return Verdict(
             True,
-            f"agrees with the {what} {reference:.4g} 1/s: |{simulated:.4g} − {reference:.4g}| = "
+            f"agrees with the {what} {reference:.6g} 1/s: |{simulated:.6g} − {reference:.6g}| = "
             f"{abs(difference):.3g} ≤ uncertainty + tolerance = {bound:.3g} 1/s{extra}",
             target,
             tolerance,
         )
     return Verdict(
         False,
-        f"disagrees with the {what} {reference:.4g} 1/s: |{simulated:.4g} − {reference:.4g}| = "
+        f"disagrees with the {what} {reference:.6g} 1/s: |{simulated:.6g} − {reference:.6g}| = "
         f"{abs(difference):.3g} > uncertainty + tolerance = {bound:.3g} 1/s{extra}",
         target,
         tolerance,
