@@ -362,6 +362,11 @@ def run_crosscheck(
     """Cross-check the Floquet analysis of ``model`` at ``speed`` (rad/s) against an Exudyn
     simulation.
 
+    The verdict (:func:`crosscheck.verdict.decide`) is in ``agrees`` and ``reason``. If the
+    solver fails, the record is retried with half the step and then with the other
+    solver; :class:`CrosscheckFailed` (one line: model, time reached, what to try) if all
+    fail.
+
     Parameters
     ----------
     step : float
@@ -419,11 +424,6 @@ def run_crosscheck(
     allowance : float
         Model-error allowance (1/s) added to the verdict's tolerance, for a documented
         difference between the twin and the FE model (e.g. a beam mesh error).
-
-    The verdict (:func:`crosscheck.verdict.decide`) is in ``agrees`` and ``reason``. If the
-    solver fails, the record is retried with half the step and then with the other
-    solver; :class:`CrosscheckFailed` (one line: model, time reached, what to try) if all
-    fail.
 
     Raises
     ------
