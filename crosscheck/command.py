@@ -44,6 +44,19 @@ def cmd_crosscheck(args) -> dict:
         options["step"] = args.step
     if args.solver is not None:
         options["solver"] = args.solver
+    if args.blade_dofs is not None:
+        dofs = tuple(d for d in args.blade_dofs.split(",") if d and d != "none")
+        if any(d not in ("x", "y", "z") for d in dofs):
+            raise UsageError(
+                "--blade-dofs",
+                "",
+                f"must be a comma list of x, y, z (or none), got {args.blade_dofs!r}",
+            )
+        options["blade_dofs"] = dofs
+    if args.blade_nodes is not None:
+        if args.blade_nodes < 1:
+            raise UsageError("--blade-nodes", "", f"must be at least 1, got {args.blade_nodes}")
+        options["blade_nodes"] = args.blade_nodes
     from crosscheck import plot_crosscheck, run_crosscheck
 
     result = run_crosscheck(model, args.speed, **options)
@@ -101,6 +114,20 @@ def register(sub):
         choices=("trapezoidal", "generalized-alpha"),
         default=None,
         help="Exudyn solver (default: generalized-alpha with beams, else trapezoidal)",
+    )
+    p.add_argument(
+        "--blade-dofs",
+        default=None,
+        metavar="x,y,z",
+        help="rotating-frame translations of flexible blades used for identification "
+        "(default x,y,z; 'y' = in-plane lag, the choice for ground resonance)",
+    )
+    p.add_argument(
+        "--blade-nodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="nodes per flexible blade used for identification, tip first (default 4)",
     )
     p.add_argument("--plot", default=None, metavar="OUT.png")
     add_output_options(p, cmd_crosscheck)

@@ -42,6 +42,10 @@ def test_options_and_handler():
         (("--speed", "0"), "--speed", "positive rotor speed"),
         (("--speed", "nan"), "--speed", "positive rotor speed"),
         (("--speed", "26", "--velocity", "-1"), "--velocity", "airspeed >= 0"),
+        (("--speed", "26", "--max-seconds", "0"), "--max-seconds", "positive number"),
+        (("--speed", "26", "--step", "0"), "--step", "positive number"),
+        (("--speed", "26", "--blade-dofs", "y,q"), "--blade-dofs", "comma list"),
+        (("--speed", "26", "--blade-nodes", "0"), "--blade-nodes", "at least 1"),
     ],
 )
 def test_bad_speeds_name_the_option(argv, option, mention):
