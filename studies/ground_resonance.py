@@ -617,6 +617,7 @@ def report(result: GroundResonanceResult, figures) -> str:
             f"{c['floquet_max_growth']:.4f}",
             f"{c['simulated_growth']:.4f}",
             f"{c.get('uncertainty', float('nan')):.1e}",
+            verdict_text(c),
         )
         for c in result.crosscheck
     ]
@@ -688,7 +689,10 @@ def report(result: GroundResonanceResult, figures) -> str:
         f"![tolerance]({figures['tolerance']})",
         "## 6. Exudyn cross-check of the rigid model",
         "Exudyn against Floquet on the rigid-blade model (the flexible blades: section 4).",
-        table(["Ω (rad/s)", "Floquet (1/s)", "Exudyn simulated (1/s)", "uncertainty"], cross)
+        table(
+            ["Ω (rad/s)", "Floquet (1/s)", "Exudyn simulated (1/s)", "uncertainty", "verdict"],
+            cross,
+        )
         if cross
         else "Not run in this configuration.",
     ]
@@ -784,6 +788,14 @@ def _hill_text(check) -> str:
     )
 
 
+def verdict_text(check: dict) -> str:
+    """The cross-check's verdict in one word: agrees / disagrees / inconclusive."""
+    agrees = check.get("agrees")
+    if agrees is True:
+        return "agrees"
+    return "disagrees" if agrees is False else "inconclusive"
+
+
 def _exudyn_flexible_text(checks: list) -> str:
     if not checks:
         return "Exudyn cross-check of the flexible blades: not run in this configuration."
@@ -795,18 +807,17 @@ def _exudyn_flexible_text(checks: list) -> str:
             f"{c['simulated_growth']:.4f} ± {c['uncertainty']:.3f}",
             f"{c['simulated_growth'] - c['floquet_max_growth']:+.4f}",
             f"{(c['simulated_growth'] - c['floquet_max_growth']) / c['uncertainty']:+.1f}",
+            verdict_text(c),
         )
         for c in checks
     ]
-    within = [
-        abs(c["simulated_growth"] - c["floquet_max_growth"]) <= c["uncertainty"] for c in checks
-    ]
+    within = [c.get("agrees") is True for c in checks]
     off = ", ".join(f"{c['speed']:g}" for c, w in zip(checks, within) if not w)
     verdict = (
-        "Both agree within the identification's uncertainty."
+        "The cross-check's verdict is 'agrees' at every speed."
         if all(within)
-        else "They do **not** agree within the identification's uncertainty "
-        f"(at {off} rad/s), "
+        else "The cross-check does **not** say 'agrees' "
+        f"(at {off} rad/s: {'; '.join(c.get('reason', '') for c, w in zip(checks, within) if not w)}), "
         "and the reason is the discretisation of the two beams, not the stability analysis: "
         "inside these narrow bands the growth rate depends steeply on the blades' lag "
         "frequency (the regressing lag mode Ω − ω_lag crosses a hub mode), and the two beam "
@@ -834,6 +845,7 @@ def _exudyn_flexible_text(checks: list) -> str:
                     "Exudyn, 8 el. (1/s)",
                     "Exudyn − Coleman",
                     "(Exudyn − Coleman) / uncertainty",
+                    "verdict",
                 ],
                 rows,
             ),
