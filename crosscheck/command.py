@@ -94,10 +94,10 @@ def register(sub):
         "--reference",
         choices=("floquet", "coleman", "default-floquet"),
         default=None,
-        help="linear reference: Floquet (default), the exact Coleman system "
-        "(identical blades; fast for stiff flexible models) or default-floquet (the "
-        "default Floquet path of 'whirlmb stability': reduced, scheme and steps chosen, "
-        "fast on any FE model)",
+        help="linear reference (default: the exact method the system allows — coleman "
+        "for N ≥ 3 identical blades, default-floquet otherwise): floquet (the full "
+        "period integration), coleman, or default-floquet (the default Floquet path of "
+        "'whirlmb stability': reduced, scheme and steps chosen, fast on any FE model)",
     )
     p.add_argument(
         "--max-seconds",

@@ -254,6 +254,24 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     return interval, per_phase * phases, reduced, interval / (per_phase * phases)
 
 
+def _default_reference(model, speed: float, floquet_options, velocity) -> str:
+    """The reference :func:`reference_exponents` takes when none is named (its docstring)."""
+    if _hubs_fixed(model):
+        return "fixed-hub-lti"
+    if floquet_options:
+        return "floquet"
+    from whirlmb.stability.auto import choose_method
+
+    added = None
+    if velocity is not None:
+        from whirlmb.aero import aero_terms
+
+        added = aero_terms(model, float(velocity), speed)
+    if choose_method(fem_system.periodic_system(model, speed, added=added)).method == "coleman":
+        return "coleman"
+    return "floquet" if velocity is not None else "default-floquet"
+
+
 def reference_exponents(
     model,
     speed: float,
@@ -262,7 +280,10 @@ def reference_exponents(
     velocity: float | None = None,
 ) -> tuple[np.ndarray, str]:
     """The linear analysis to compare with (``method``; default: ``"fixed-hub-lti"`` when
-    all hubs are fixed, else ``"floquet"``):
+    all hubs are fixed, ``"floquet"`` when ``floquet_options`` are given, else the exact
+    method the system allows — ``"coleman"`` where the multi-blade system is exact (N ≥ 3
+    identical blades, :func:`whirlmb.stability.auto.choose_method`), otherwise
+    ``"default-floquet"`` (``"floquet"`` with an airspeed)):
 
     * ``"floquet"`` — Floquet exponents of ``periodic_system(model, Ω)``;
     * ``"coleman"`` — eigenvalues of the Coleman (multi-blade) transform of the same
@@ -287,7 +308,7 @@ def reference_exponents(
     (not to ``"fixed-hub-lti"`` or ``"default-floquet"``, which then raise ValueError).
     """
     if method is None:
-        method = "fixed-hub-lti" if _hubs_fixed(model) else "floquet"
+        method = _default_reference(model, speed, floquet_options, velocity)
     if method == "none":  # simulate and identify only (a reference known apart)
         return np.zeros(0, dtype=complex), method
     if velocity is not None and method in ("fixed-hub-lti", "default-floquet"):

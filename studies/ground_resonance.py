@@ -688,9 +688,15 @@ def report(result: GroundResonanceResult, figures) -> str:
         _tolerance_verdict(result.tolerance_study),
         f"![tolerance]({figures['tolerance']})",
         "## 6. Exudyn cross-check of the rigid model",
-        "Exudyn against Floquet on the rigid-blade model (the flexible blades: section 4).",
+        "Exudyn against the exact linear analysis (the Coleman system: four identical blades) on the rigid-blade model, with the cross-check's verdict (the flexible blades: section 4).",
         table(
-            ["Ω (rad/s)", "Floquet (1/s)", "Exudyn simulated (1/s)", "uncertainty", "verdict"],
+            [
+                "Ω (rad/s)",
+                "linear reference (1/s)",
+                "Exudyn simulated (1/s)",
+                "uncertainty",
+                "verdict",
+            ],
             cross,
         )
         if cross

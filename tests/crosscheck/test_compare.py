@@ -139,12 +139,20 @@ def test_flexible_blade_is_neutral():
 
 
 # --- reference -----------------------------------------------------------------------------
-def test_reference_defaults_to_floquet_on_a_moving_hub(thesis_model):
-    """Hammond's hub moves: the default reference is Floquet, its largest growth at 26 rad/s
-    the thesis's 1.8513 1/s; "none" gives no exponents."""
+def test_reference_defaults_to_the_exact_method_on_a_moving_hub(thesis_model):
+    """Hammond's hub moves and its four blades are identical: the default reference is the
+    exact Coleman system, its largest growth at 26 rad/s the thesis's 1.8513 1/s, as
+    Floquet's (named, or implied by Floquet options); with one damper inoperative (Coleman
+    not exact) it is the default Floquet path; "none" gives no exponents."""
     exponents, method = reference_exponents(thesis_model, 26.0)
-    assert method == "floquet"
+    assert method == "coleman"
     assert np.max(exponents.real) == pytest.approx(1.8513, abs=1e-4)
+    floquet, method = reference_exponents(thesis_model, 26.0, {"rtol": 1e-10, "atol": 1e-12})
+    assert method == "floquet"
+    assert np.max(floquet.real) == pytest.approx(np.max(exponents.real), abs=1e-6)
+    one_off = hammond(c_b=[4067.5, 4067.5, 4067.5, 0.0])
+    _, method = reference_exponents(one_off, 26.0)
+    assert method == "default-floquet"
     none, method = reference_exponents(thesis_model, 26.0, method="none")
     assert method == "none" and len(none) == 0
 

@@ -20,7 +20,8 @@ def run(argv, capsys):
 
 
 def test_verdict_in_json_and_terminal(tmp_path, capsys):
-    """Hammond's rigid rotor at 26 rad/s (Floquet 1.85129 1/s): agrees, conclusive at the
+    """Hammond's rigid rotor at 26 rad/s (Coleman, exact, and Floquet 1.85129 1/s): agrees,
+    conclusive at the
     first record of 10 revolutions; the contract's keys stay, the verdict's are added."""
     out_json = tmp_path / "x.json"
     status, out, err = run(["crosscheck", HAMMOND, "--speed", "26", "--json", out_json], capsys)
@@ -29,7 +30,7 @@ def test_verdict_in_json_and_terminal(tmp_path, capsys):
     for key in ("speed", "floquet_max_growth", "simulated_growth", "uncertainty"):
         assert data[key] is not None
     assert data["agrees"] is True and data["reason"].startswith("agrees with the reference")
-    assert data["reference_method"] == "floquet" and data["revolutions"] == 10
+    assert data["reference_method"] == "coleman" and data["revolutions"] == 10
     assert data["record_length"] == data["duration"]
     adaptation = data["adaptation"]
     assert adaptation["adaptive"] and not adaptation["cap_reached"]
