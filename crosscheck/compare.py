@@ -254,12 +254,14 @@ def _sampling(model, speed: float, step: float, phases: int, duration: float):
     return interval, per_phase * phases, reduced, interval / (per_phase * phases)
 
 
-def _default_reference(model, speed: float, floquet_options, velocity) -> str:
-    """The reference :func:`reference_exponents` takes when none is named (its docstring)."""
+def _default_reference(model, speed: float, floquet_options, velocity):
+    """The reference :func:`reference_exponents` takes when none is named (its docstring),
+    and its exponents when choosing it computed them already (the Coleman system), else
+    ``None``."""
     if _hubs_fixed(model):
-        return "fixed-hub-lti"
+        return "fixed-hub-lti", None
     if floquet_options:
-        return "floquet"
+        return "floquet", None
     from whirlmb.stability.auto import choose_method
 
     added = None
@@ -267,9 +269,10 @@ def _default_reference(model, speed: float, floquet_options, velocity) -> str:
         from whirlmb.aero import aero_terms
 
         added = aero_terms(model, float(velocity), speed)
-    if choose_method(fem_system.periodic_system(model, speed, added=added)).method == "coleman":
-        return "coleman"
-    return "floquet" if velocity is not None else "default-floquet"
+    choice = choose_method(fem_system.periodic_system(model, speed, added=added))
+    if choice.method == "coleman":
+        return "coleman", np.asarray(choice.coleman.exponents)
+    return ("floquet" if velocity is not None else "default-floquet"), None
 
 
 def reference_exponents(
@@ -308,7 +311,9 @@ def reference_exponents(
     (not to ``"fixed-hub-lti"`` or ``"default-floquet"``, which then raise ValueError).
     """
     if method is None:
-        method = _default_reference(model, speed, floquet_options, velocity)
+        method, exponents = _default_reference(model, speed, floquet_options, velocity)
+        if exponents is not None:
+            return exponents, method
     if method == "none":  # simulate and identify only (a reference known apart)
         return np.zeros(0, dtype=complex), method
     if velocity is not None and method in ("fixed-hub-lti", "default-floquet"):

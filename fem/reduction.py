@@ -424,14 +424,24 @@ def estimate_error(
     the ``track`` lowest with Im s > 0, or with a ``band`` (rad/s) every one with
     ``|s| ≤ band`` and Im s ≥ 0, against the unreduced poles with
     ``|s| ≤ (1 + BAND_MARGIN) band``."""
-    if band is None:
-        ours = tracked_poles(reduced, track)
-        theirs = lowest_poles(full, 2 * track + 4) if ours.size else ours
-    else:
-        ours = band_poles(reduced, band)
-        ours = ours[ours.imag >= 0]
-        theirs = band_poles(full, (1.0 + BAND_MARGIN) * band) if ours.size else ours
+    if band is not None:
+        return band_error(reduced, full, band)[0]
+    ours = tracked_poles(reduced, track)
+    theirs = lowest_poles(full, 2 * track + 4) if ours.size else ours
     return pole_error(ours, theirs, reduced.speed)
+
+
+def band_error(
+    reduced: PeriodicSystem, full: PeriodicSystem, band: float, reference=None
+) -> tuple[float, np.ndarray | None]:
+    """The band estimate of :func:`estimate_error` and the unreduced poles it compared with
+    (``reference``: those poles when already computed, e.g. for several reductions of one
+    system; ``None`` is returned when the reduced system has no pole in the band)."""
+    ours = band_poles(reduced, band)
+    ours = ours[ours.imag >= 0]
+    if ours.size and reference is None:
+        reference = band_poles(full, (1.0 + BAND_MARGIN) * band)
+    return pole_error(ours, reference if ours.size else ours, reduced.speed), reference
 
 
 def pole_error(ours: np.ndarray, theirs: np.ndarray, speed: float) -> float:

@@ -300,19 +300,26 @@ def stability_point(model: Model, settings: PointSettings, speed: float) -> Stab
     elif method == "hill":
         point = _hill_point(ps, speed, settings)
     else:
-        target, checks = ps, ()
-        if settings.reduction is not None:
-            from fem.reduction import reduce_system
-
-            reduced = reduce_system(ps, settings.reduction)
-            target = reduced.system
-            checks = (("reduction_error", reduced.error), ("reduced_size", target.size))
+        target, checks = _reduced(ps, settings.reduction)
         if method == "coleman":
             point = _coleman_point(target, speed, coleman if target is ps else None)
         else:
             point = _averaged_point(target, speed)
         point = replace(point, checks=point.checks + checks)
     return replace(point, method=method, reason=reason)
+
+
+def _reduced(ps, reduction) -> tuple[object, tuple]:
+    """``ps`` reduced by ``reduction`` (itself when None) and the checks saying so."""
+    if reduction is None:
+        return ps, ()
+    from fem.reduction import reduce_system
+
+    reduced = reduce_system(ps, reduction)
+    return reduced.system, (
+        ("reduction_error", reduced.error),
+        ("reduced_size", reduced.system.size),
+    )
 
 
 @contextmanager
@@ -481,15 +488,10 @@ def _floquet_point(ps, speed, settings: PointSettings):
 def _hill_point(ps, speed, settings: PointSettings):
     from whirlmb.stability.hill import hill
 
-    target, checks = ps, []
-    if settings.reduction is not None:
-        from fem.reduction import reduce_system
-
-        reduced = reduce_system(ps, settings.reduction)
-        target = reduced.system
-        checks += [("reduction_error", reduced.error), ("reduced_size", target.size)]
+    target, checks = _reduced(ps, settings.reduction)
     result = hill(target, band=settings.band)
-    checks += [
+    checks = [
+        *checks,
         ("harmonics", int(result.harmonics)),
         ("edge_share", float(np.max(result.edge_share))),
         ("solver", result.solver),

@@ -34,15 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from fem.periodic import PeriodicSystem
-from fem.reduction import (
-    BAND_MARGIN,
-    ReducedSystem,
-    Reduction,
-    band_poles,
-    pole_error,
-    reduce_onto,
-    reduce_system,
-)
+from fem.reduction import ReducedSystem, Reduction, band_error, reduce_onto, reduce_system
 from whirlmb.stability.convergence import band_limit
 from whirlmb.stability.floquet import TIME_INVARIANT, FloquetResult, floquet
 
@@ -112,15 +104,11 @@ def reduce_for_band(system: PeriodicSystem, band: float) -> tuple[ReducedSystem 
     static corrections) whose band error is within ``REDUCTION_TOLERANCE`` (``None`` and
     why when none is). The error is that of :func:`fem.reduction.estimate_error` with a
     band; the unreduced poles are computed once for all the cutoffs."""
-    error, theirs = float("nan"), None
+    error, reference = float("nan"), None
     for factor in CUTOFF_FACTORS:
         reduction = Reduction(cutoff=factor * band, static=True, estimate=False)
         reduced, basis = reduce_onto(system, reduction)
-        ours = band_poles(reduced, band)
-        ours = ours[ours.imag >= 0]
-        if theirs is None and ours.size:
-            theirs = band_poles(system, (1.0 + BAND_MARGIN) * band)
-        error = pole_error(ours, theirs if ours.size else ours, system.speed)
+        error, reference = band_error(reduced, system, band, reference)
         if error <= REDUCTION_TOLERANCE:
             return ReducedSystem(reduced, basis, error, band), (
                 f"reduced {system.size} → {reduced.size} coordinates (modes to "

@@ -41,7 +41,7 @@ from fem.periodic import PeriodicSystem, max_abs
 from fem.rotations import axis_rotation, skew
 
 EXACT_TOLERANCE = 1e-9
-DENSE_BASIS_SIZE = 1000  # coordinates up to which a dense system is transformed by a dense B
+DENSE_BASIS_SIZE = 1000  # coordinates up to which a dense system is transformed dense
 
 
 @dataclass(frozen=True)
@@ -74,13 +74,19 @@ def _transform(
     system: PeriodicSystem, basis, max_harmonic: int, method: str, count=None, bound=None
 ) -> TransformedResult:
     """Average the transformed matrices; ``basis(phase)`` returns (B, dB/dφ, d²B/dφ²) as
-    sparse matrices (the products are dense for a dense system). ``count``/``bound``: which
-    poles (:func:`fem.modal.poles`)."""
+    sparse matrices (densified for a dense system). ``count``/``bound``: which
+    poles (:func:`fem.modal.poles`). A dense system above :data:`DENSE_BASIS_SIZE`
+    coordinates is averaged in sparse storage (its products and the shift-invert LU stay
+    sparse: 2000 coordinates 33 s → 3 s measured) and handed back dense."""
+    if not system.is_sparse and system.size > DENSE_BASIS_SIZE:
+        result = _transform(system.sparse(), basis, max_harmonic, method, count, bound)
+        dense = {k: getattr(result, k).toarray() for k in ("mass", "damping", "stiffness")}
+        return replace(result, state_basis=result.state_basis.toarray(), **dense)
     speed = system.speed
     samples_count = 2 * (2 + 2 * max_harmonic) + 1
     phases = 2 * np.pi * np.arange(samples_count) / samples_count
 
-    dense_basis = not system.is_sparse and system.size <= DENSE_BASIS_SIZE
+    dense_basis = not system.is_sparse
 
     def transformed(phase):
         M, C, K = system.matrices(phase / speed if speed > 0 else 0.0)
@@ -100,9 +106,7 @@ def _transform(
         for phase in phases:
             sample = transformed(phase)
             total = sample if total is None else [t + x for t, x in zip(total, sample)]
-        averaged = [t / samples_count for t in total]
-        if system.is_sparse:
-            averaged = [sp.csr_matrix(a) for a in averaged]
+        averaged = [sp.csr_matrix(t / samples_count) for t in total]
         periodicity = max(
             max(max_abs(x - a) / max(max_abs(a), 1e-300) for x, a in zip(sample, averaged))
             for sample in map(transformed, phases)
@@ -121,9 +125,9 @@ def _basis_matrices(size: int, fixed, entries):
     """(B, dB/dφ, d²B/dφ²) as sparse csr matrices, from a coordinate change given entry by
     entry: ``fixed`` — the coordinates left as they are (B = 1 on the diagonal); ``entries``
     — (rows, cols, w, dw, ddw), the pairs ``(rows[i], cols[i])`` weighted by the scalars or
-    arrays ``w, dw, ddw``. :func:`_transform` uses them so for a sparse system and for a
-    dense one above :data:`DENSE_BASIS_SIZE` coordinates (``Bᵀ M B`` then costs O(N n²)
-    instead of O(n³): at 2000 DOFs seconds instead of minutes), densified below it."""
+    arrays ``w, dw, ddw``. :func:`_transform` uses them so for a sparse system (a dense one
+    above :data:`DENSE_BASIS_SIZE` coordinates is made sparse first), densified for a
+    dense one."""
     fixed = np.asarray(fixed, dtype=int)
     rows = np.concatenate([fixed] + [np.ravel(e[0]) for e in entries])
     cols = np.concatenate([fixed] + [np.ravel(e[1]) for e in entries])
@@ -184,13 +188,7 @@ def coleman(
                     entries.append((rows, blades[j], *multiblade_weight(harmonic, kind, psi, k)))
         return _basis_matrices(n, fixed, entries)
 
-    if system.is_sparse or system.size <= DENSE_BASIS_SIZE:
-        return _transform(system, basis, max_harmonic, "coleman", count, bound)
-    # a large dense system: averaged in sparse storage (its products and the shift-invert LU
-    # stay sparse: 2000 coordinates 33 s → about 1 s measured), handed back dense
-    result = _transform(system.sparse(), basis, max_harmonic, "coleman", count, bound)
-    dense = {k: getattr(result, k).toarray() for k in ("mass", "damping", "stiffness")}
-    return replace(result, state_basis=result.state_basis.toarray(), **dense)
+    return _transform(system, basis, max_harmonic, "coleman", count, bound)
 
 
 def floquet_residual(
